@@ -1,0 +1,58 @@
+cmake_minimum_required(VERSION 3.25)
+project(gestureflow VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+# Hidden visibility by default: a plugin exports only its entry point, core only its API.
+set(CMAKE_CXX_VISIBILITY_PRESET hidden)
+set(CMAKE_VISIBILITY_INLINES_HIDDEN ON)
+add_compile_options(-Wall -Wextra)
+option(GF_WERROR "Treat warnings as errors" OFF)
+if(GF_WERROR)
+  add_compile_options(-Werror)
+endif()
+
+include(GNUInstallDirs)
+# The build tree mirrors the install tree: bin/gestureflow finds its plugins in ../lib/gestureflow/plugins
+# in both, so one search rule serves a build and an install.
+set(GF_PLUGIN_SUBDIR ${CMAKE_INSTALL_LIBDIR}/gestureflow/plugins)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR})
+set(GF_PLUGIN_OUTPUT_DIR ${PROJECT_BINARY_DIR}/${GF_PLUGIN_SUBDIR})
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+set(CMAKE_BUILD_RPATH_USE_ORIGIN ON)
+
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio highgui)
+find_package(yaml-cpp REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+# gf_add_plugin(NAME SOURCES...): one shared library per plugin folder, loaded at run time.
+function(gf_add_plugin name)
+  add_library(${name} MODULE ${ARGN})
+  target_link_libraries(${name} PRIVATE gestureflow_core)
+  set_target_properties(${name} PROPERTIES PREFIX "" OUTPUT_NAME ${name}
+                        LIBRARY_OUTPUT_DIRECTORY ${GF_PLUGIN_OUTPUT_DIR})
+  install(TARGETS ${name} LIBRARY DESTINATION ${GF_PLUGIN_SUBDIR})
+  set_property(GLOBAL APPEND PROPERTY GF_PLUGINS ${name})
+endfunction()
+
+add_subdirectory(core)
+add_subdirectory(plugins)
+add_subdirectory(robots)
+add_subdirectory(tools)
+
+option(GF_BUILD_TESTS "Build the test suites and benchmarks" ON)
+if(GF_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+install(DIRECTORY pipelines/ DESTINATION ${CMAKE_INSTALL_DATADIR}/gestureflow/pipelines)

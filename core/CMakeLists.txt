@@ -1,0 +1,25 @@
+add_library(gestureflow_core SHARED
+  src/types.cpp
+  src/node.cpp
+  src/registry.cpp
+  src/plugin_loader.cpp
+  src/log.cpp
+  src/diagnostics.cpp
+  src/graph_config.cpp
+  src/graph.cpp
+)
+target_include_directories(gestureflow_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(gestureflow_core
+  PUBLIC ${OpenCV_LIBS} yaml-cpp spdlog::spdlog Threads::Threads
+  PRIVATE ${CMAKE_DL_LIBS})
+target_include_directories(gestureflow_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+set_target_properties(gestureflow_core PROPERTIES OUTPUT_NAME gestureflow_core VERSION ${PROJECT_VERSION} SOVERSION 0)
+install(TARGETS gestureflow_core LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/gf DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+
+# The one-node test harness: linked into tests only.
+add_library(gestureflow_testing STATIC testing/node_runner.cpp)
+target_include_directories(gestureflow_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/testing)
+target_link_libraries(gestureflow_testing PUBLIC gestureflow_core)
+set_target_properties(gestureflow_testing PROPERTIES POSITION_INDEPENDENT_CODE ON)

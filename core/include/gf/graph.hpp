@@ -1,0 +1,82 @@
+#pragma once
+/// @file graph.hpp
+/// The runtime: builds the nodes of a validated GraphConfig and runs them on a worker pool with bounded queues.
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "gf/graph_config.hpp"
+
+namespace gf {
+
+struct LatencySummary {
+  std::uint64_t count = 0;
+  double median_us = 0, p95_us = 0, p99_us = 0, max_us = 0, mean_us = 0;
+};
+GF_API LatencySummary summarize_latency(std::vector<float> samples_us);
+
+struct NodeStats {
+  std::string id, type;
+  std::uint64_t processed = 0, errors = 0;
+  LatencySummary latency;
+};
+
+struct StreamStats {
+  std::string stream, consumer;  ///< consumer node id
+  QueuePolicy policy = QueuePolicy::Block;
+  int capacity = 0;
+  std::uint64_t pushed = 0;
+  std::uint64_t dropped = 0;    ///< by the queue policy
+  std::uint64_t unmatched = 0;  ///< dropped because another input of the consumer lacked that frame
+  std::size_t max_depth = 0;
+};
+
+struct GraphStats {
+  std::vector<NodeStats> nodes;
+  std::vector<StreamStats> streams;
+  double wall_s = 0;
+  GF_API std::string table() const;  ///< the `--stats` text
+};
+
+struct RunResult {
+  bool ok = true;
+  bool stalled = false;
+  std::vector<std::string> errors;  ///< node errors as reported (also the skipped ones)
+  std::string stop_reason;          ///< why the graph stopped early, if it did
+};
+
+struct RunOptions {
+  std::optional<int> threads;  ///< overrides the pipeline's `threads:`
+  std::optional<double> stall_timeout_s;
+};
+
+class GF_API Graph {
+ public:
+  /// Builds (constructs and opens) every node. Errors go to `diag`; returns null on failure.
+  static std::unique_ptr<Graph> create(const GraphConfig& cfg, const Registry& registry, Diagnostics& diag);
+  ~Graph();
+  Graph(const Graph&) = delete;
+  Graph& operator=(const Graph&) = delete;
+
+  /// Calls `fn` with every packet on `stream`, on the producer's thread, in order. Before run().
+  bool observe(const std::string& stream, std::function<void(const Packet&)> fn);
+
+  /// Runs to the end of every source (or an error, or stop()). Closes every node. Call once.
+  RunResult run(const RunOptions& opts = {});
+
+  /// Asks the graph to stop: sources stop, queued frames drain. Safe from any thread or a signal handler.
+  void stop();
+
+  GraphStats stats() const;
+
+  struct Impl;
+
+ private:
+  Graph();
+  std::shared_ptr<Impl> impl_;
+};
+
+}  // namespace gf

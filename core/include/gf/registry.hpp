@@ -1,0 +1,56 @@
+#pragma once
+/// @file registry.hpp
+/// The one registry of node types, shared by the host and every plugin (it lives in libgestureflow_core.so).
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "gf/node.hpp"
+
+namespace gf {
+
+using NodeFactory = std::function<std::unique_ptr<Node>()>;
+
+struct NodeTypeInfo {
+  NodeSpec spec;
+  NodeFactory factory;
+  std::string library;  ///< the .so it came from ("<builtin>" for types registered by the host)
+};
+
+class GF_API Registry {
+ public:
+  /// The process-wide registry.
+  static Registry& global();
+
+  /// Adds a type; throws std::runtime_error naming both libraries when the type exists.
+  void add(NodeSpec spec, NodeFactory factory, const std::string& library);
+  const NodeTypeInfo* find(const std::string& type) const;
+  std::vector<std::string> types() const;
+  void clear();
+
+ private:
+  std::map<std::string, NodeTypeInfo> types_;
+};
+
+/// What a plugin's registration function receives: one `add<NodeClass>()` line per node type.
+class GF_API Registrar {
+ public:
+  explicit Registrar(std::string library) : library_(std::move(library)) {}
+  /// NodeClass must have `static NodeSpec spec()` and a default constructor.
+  template <class NodeClass>
+  void add() {
+    add(NodeClass::spec(), [] { return std::unique_ptr<Node>(new NodeClass()); });
+  }
+  void add(NodeSpec spec, NodeFactory factory);
+  const std::string& library() const { return library_; }
+  /// Types collected so far; the loader commits them all or none.
+  std::vector<NodeTypeInfo>& staged() { return staged_; }
+
+ private:
+  std::string library_;
+  std::vector<NodeTypeInfo> staged_;
+};
+
+}  // namespace gf

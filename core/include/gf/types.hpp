@@ -1,0 +1,139 @@
+#pragma once
+/// @file types.hpp
+/// The closed set of port types that travel between nodes, and the immutable shared Packet that carries them.
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#define GF_API __attribute__((visibility("default")))
+
+namespace gf {
+
+/// Port type tags. Checked when a graph is built, so a mismatch never reaches run time.
+enum class PortType : std::uint8_t { Frame, Mask, HandRegions, Features, Gesture, Command, RobotState };
+
+GF_API const char* port_type_name(PortType t);
+
+/// A camera or dataset image. Sequence number and timestamp live in the Packet header.
+struct Frame {
+  cv::Mat bgr;                       ///< CV_8UC3, BGR
+  std::string source;                ///< source node id or file name
+  std::optional<std::string> label;  ///< ground-truth label, where the data has one
+  cv::Mat truth_mask;                ///< ground-truth hand mask (CV_8UC1), may be empty
+};
+
+/// A binary image, CV_8UC1 with values 0 or 255.
+struct Mask {
+  cv::Mat mask;
+};
+
+struct HandRegion {
+  std::vector<cv::Point> contour;
+  cv::Rect box;
+  cv::Point2d centroid;
+  double area = 0;
+};
+
+/// Candidate hand regions after gating. An empty `reject_reason` means the frame was accepted.
+struct HandRegions {
+  std::vector<HandRegion> regions;
+  cv::Size image_size;
+  std::string reject_reason;
+};
+
+/// A named feature vector.
+struct Features {
+  std::vector<std::string> names;
+  std::vector<double> values;
+  std::string reject_reason;
+};
+
+/// A recognized (or rejected) gesture.
+struct Gesture {
+  std::string label;
+  double score = 0;
+  bool rejected = false;
+  std::string reason;
+};
+
+/// A robot-agnostic motion command.
+struct Command {
+  std::string action;  ///< forward, backward, turn_left, turn_right, stop, turn_back, sit_down, stand_up
+  double linear = 0;   ///< m/s
+  double angular = 0;  ///< rad/s
+  int steps = 0;       ///< for walking robots
+  std::string reason;
+};
+
+/// What a robot backend reports back.
+struct RobotState {
+  double x = 0, y = 0, theta = 0;  ///< ground-truth pose
+  double v = 0, w = 0;             ///< velocities
+  double odom_x = 0, odom_y = 0, odom_theta = 0;
+  std::string mode;
+};
+
+template <class T> struct PortTraits;
+#define GF_PORT_TRAIT(T)                          \
+  template <> struct PortTraits<T> {              \
+    static constexpr PortType type = PortType::T; \
+  };
+GF_PORT_TRAIT(Frame)
+GF_PORT_TRAIT(Mask)
+GF_PORT_TRAIT(HandRegions)
+GF_PORT_TRAIT(Features)
+GF_PORT_TRAIT(Gesture)
+GF_PORT_TRAIT(Command)
+GF_PORT_TRAIT(RobotState)
+#undef GF_PORT_TRAIT
+
+/// An immutable, shared value with a header (sequence number, timestamp). Copying a Packet copies a pointer:
+/// one camera frame feeds any number of consumers without copying pixels.
+class Packet {
+ public:
+  Packet() = default;
+
+  template <class T>
+  static Packet make(T value, std::uint64_t seq, double timestamp) {
+    Packet p;
+    p.type_ = PortTraits<T>::type;
+    p.seq_ = seq;
+    p.timestamp_ = timestamp;
+    p.data_ = std::make_shared<const T>(std::move(value));
+    return p;
+  }
+
+  bool empty() const { return data_ == nullptr; }
+  PortType type() const { return type_; }
+  std::uint64_t seq() const { return seq_; }
+  double timestamp() const { return timestamp_; }
+
+  /// The payload; throws std::logic_error when the packet is empty or holds another type.
+  template <class T>
+  const T& get() const {
+    if (!data_ || type_ != PortTraits<T>::type) bad_get(PortTraits<T>::type);
+    return *static_cast<const T*>(data_.get());
+  }
+
+  /// Same payload, new header.
+  Packet restamped(std::uint64_t seq, double timestamp) const {
+    Packet p = *this;
+    p.seq_ = seq;
+    p.timestamp_ = timestamp;
+    return p;
+  }
+
+ private:
+  [[noreturn]] GF_API void bad_get(PortType wanted) const;
+  PortType type_ = PortType::Frame;
+  std::uint64_t seq_ = 0;
+  double timestamp_ = 0;
+  std::shared_ptr<const void> data_;
+};
+
+}  // namespace gf

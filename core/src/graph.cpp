@@ -1,0 +1,652 @@
+#include "gf/graph.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <iomanip>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "gf/log.hpp"
+#include <spdlog/fmt/fmt.h>
+
+namespace gf {
+
+using Clock = std::chrono::steady_clock;
+
+LatencySummary summarize_latency(std::vector<float> s) {
+  LatencySummary r;
+  r.count = s.size();
+  if (s.empty()) return r;
+  std::sort(s.begin(), s.end());
+  auto q = [&](double p) {
+    std::size_t i = static_cast<std::size_t>(p * static_cast<double>(s.size() - 1) + 0.5);
+    return static_cast<double>(s[std::min(i, s.size() - 1)]);
+  };
+  r.median_us = q(0.5);
+  r.p95_us = q(0.95);
+  r.p99_us = q(0.99);
+  r.max_us = s.back();
+  double sum = 0;
+  for (float v : s) sum += v;
+  r.mean_us = sum / static_cast<double>(s.size());
+  return r;
+}
+
+namespace {
+
+struct Queue {
+  std::string stream;
+  int producer = -1, consumer = -1, port = -1;
+  QueuePolicy policy = QueuePolicy::Block;
+  int capacity = kDefaultQueueCapacity;
+  std::deque<Packet> items;
+  std::uint64_t bound = 0;  // no packet with a smaller seq will arrive any more
+  bool closed = false;
+  int gate = -1;
+  std::uint64_t pushed = 0, dropped = 0, unmatched = 0;
+  std::size_t max_depth = 0;
+};
+
+// One frame in flight downstream of a `latest` stream.
+struct Gate {
+  int queue = -1;
+  std::vector<bool> region;  // nodes downstream of the queue's consumer, itself included
+  bool busy = false;
+  std::uint64_t seq = 0;
+};
+
+struct RtNode {
+  const NodeConfig* cfg = nullptr;
+  const NodeSpec* spec = nullptr;
+  std::unique_ptr<Node> impl;
+  Params params;
+  std::vector<int> in_q;               // per input port; -1 when unconnected
+  std::vector<std::vector<int>> out_q;  // per output port
+  std::vector<std::vector<std::function<void(const Packet&)>>> observers;  // per output port
+  std::unique_ptr<ProcessContext> ctx;
+  bool source = false, io = false;
+  bool opened = false, running = false, finished = false, hung = false;
+  std::uint64_t running_seq = 0;
+  Clock::time_point started;
+  int topo = 0;
+  std::vector<float> lat_us;
+  std::uint64_t processed = 0, errors = 0;
+  Status last_status;
+  std::string who() const { return "node '" + cfg->id + "' (" + cfg->type + ")"; }
+};
+
+}  // namespace
+
+struct Graph::Impl {
+  GraphConfig cfg;
+  std::vector<RtNode> nodes;
+  std::vector<int> order;  // topological
+  std::vector<Queue> queues;
+  std::vector<Gate> gates;
+
+  std::mutex mu;
+  std::condition_variable cv;
+  std::atomic<bool> stop_requested{false};
+  bool draining = false;  // sources stop; queued frames finish
+  bool stopping = false;  // an error: nothing new starts
+  bool done = false;
+  bool ran = false;
+  int running = 0;
+  Clock::time_point last_progress;
+  RunResult result;
+  double wall_s = 0;
+
+  // --- all below run with `mu` held ---
+
+  bool outputs_have_room(const RtNode& n) const {
+    for (auto& ports : n.out_q)
+      for (int q : ports) {
+        const Queue& Q = queues[q];
+        if (Q.policy == QueuePolicy::Block && static_cast<int>(Q.items.size()) >= Q.capacity) return false;
+      }
+    return true;
+  }
+
+  void finish(RtNode& n) {
+    if (n.finished) return;
+    n.finished = true;
+    for (auto& ports : n.out_q)
+      for (int q : ports) queues[q].closed = true;
+  }
+
+  // Aligns the heads of the input queues on one sequence number, dropping packets that can never be
+  // matched (a frame dropped on one input is dropped on all). True when a full set is at the heads.
+  bool inputs_aligned(RtNode& n) {
+    for (;;) {
+      std::uint64_t target = 0;
+      bool any_empty = false;
+      for (int q : n.in_q) {
+        if (q < 0) continue;
+        Queue& Q = queues[q];
+        if (!Q.items.empty()) {
+          target = std::max(target, Q.items.front().seq());
+        } else if (Q.closed) {
+          // No complete set can ever form again.
+          for (int q2 : n.in_q)
+            if (q2 >= 0) {
+              queues[q2].unmatched += queues[q2].items.size();
+              queues[q2].items.clear();
+            }
+          finish(n);
+          return false;
+        } else {
+          target = std::max(target, Q.bound);
+          any_empty = true;
+        }
+      }
+      bool dropped = false;
+      for (int q : n.in_q) {
+        if (q < 0) continue;
+        Queue& Q = queues[q];
+        while (!Q.items.empty() && Q.items.front().seq() < target) {
+          Q.items.pop_front();
+          ++Q.unmatched;
+          dropped = true;
+        }
+        if (Q.items.empty()) any_empty = true;
+      }
+      if (!any_empty) return true;
+      if (!dropped) return false;
+    }
+  }
+
+  bool ready(RtNode& n) {
+    if (n.running || n.finished || stopping) return false;
+    if (n.source) {
+      if (draining) {
+        finish(n);
+        return false;
+      }
+      return outputs_have_room(n);
+    }
+    if (!inputs_aligned(n)) return false;
+    for (int q : n.in_q)
+      if (q >= 0 && queues[q].gate >= 0 && gates[queues[q].gate].busy) return false;
+    return outputs_have_room(n);
+  }
+
+  // Pops the aligned inputs into the node's context and marks it running.
+  void take(RtNode& n) {
+    ProcessContext& ctx = *n.ctx;
+    if (!n.source) {
+      std::uint64_t seq = 0;
+      double ts = 0;
+      bool first = true;
+      for (std::size_t i = 0; i < n.in_q.size(); ++i) {
+        int q = n.in_q[i];
+        if (q < 0) continue;
+        Queue& Q = queues[q];
+        ctx.inputs()[i] = std::move(Q.items.front());
+        Q.items.pop_front();
+        if (first) {
+          seq = ctx.inputs()[i].seq();
+          ts = ctx.inputs()[i].timestamp();
+          first = false;
+        }
+        if (Q.gate >= 0) {
+          gates[Q.gate].busy = true;
+          gates[Q.gate].seq = seq;
+        }
+      }
+      ctx.reset(seq, ts);
+    } else {
+      ctx.reset(ctx.seq(), ctx.timestamp());
+    }
+    n.running = true;
+    n.running_seq = ctx.seq();
+    n.started = Clock::now();
+    ++running;
+  }
+
+  void push(RtNode& n, std::size_t port, const Packet& p) {
+    for (int q : n.out_q[port]) {
+      Queue& Q = queues[q];
+      ++Q.pushed;
+      if ((Q.policy == QueuePolicy::DropOldest && static_cast<int>(Q.items.size()) >= Q.capacity) ||
+          (Q.policy == QueuePolicy::Latest && !Q.items.empty())) {
+        Q.items.pop_front();
+        ++Q.dropped;
+      }
+      Q.items.push_back(p);
+      Q.max_depth = std::max(Q.max_depth, Q.items.size());
+      Q.bound = std::max(Q.bound, p.seq() + 1);
+    }
+  }
+
+  void update_gates() {
+    for (auto& g : gates) {
+      if (!g.busy) continue;
+      bool in_flight = false;
+      for (std::size_t i = 0; i < nodes.size() && !in_flight; ++i)
+        if (g.region[i] && nodes[i].running && nodes[i].running_seq == g.seq) in_flight = true;
+      for (auto& Q : queues) {
+        if (in_flight) break;
+        if (Q.producer >= 0 && g.region[Q.producer])
+          for (auto& p : Q.items)
+            if (p.seq() == g.seq) {
+              in_flight = true;
+              break;
+            }
+      }
+      if (!in_flight) g.busy = false;
+    }
+  }
+
+  void complete(RtNode& n, Status st) {
+    n.running = false;
+    --running;
+    ++n.processed;
+    ProcessContext& ctx = *n.ctx;
+    for (auto& in : ctx.inputs()) in = Packet();
+    bool emitted_any = false;
+    if (st.is_error()) {
+      ++n.errors;
+      std::string msg = n.who() + " failed on frame " + std::to_string(ctx.seq()) + ": " + st.message();
+      result.errors.push_back(msg);
+      if (n.cfg->on_error == ErrorPolicy::Skip) {
+        log().warn("{} (on_error: skip, frame dropped)", msg);
+      } else {
+        log().error("{} (on_error: stop, stopping the graph)", msg);
+        if (!stopping) {
+          result.ok = false;
+          result.stop_reason = msg;
+        }
+        stopping = true;
+      }
+      for (auto& o : ctx.outputs()) o = Packet();
+    } else {
+      for (std::size_t k = 0; k < ctx.outputs().size(); ++k)
+        if (!ctx.outputs()[k].empty()) {
+          push(n, k, ctx.outputs()[k]);
+          emitted_any = true;
+          ctx.outputs()[k] = Packet();
+        }
+    }
+    // Whatever was emitted, nothing at or before this frame will come from this node any more.
+    if (!n.source || emitted_any)
+      for (auto& ports : n.out_q)
+        for (int q : ports) queues[q].bound = std::max(queues[q].bound, ctx.seq() + 1);
+    if (st.is_end_of_stream()) {
+      if (n.source)
+        finish(n);
+    }
+    last_progress = Clock::now();
+    update_gates();
+  }
+
+  bool all_finished() const {
+    return std::all_of(nodes.begin(), nodes.end(), [](const RtNode& n) { return n.finished; });
+  }
+
+  // The highest ready node in topological order (downstream first keeps queues short).
+  RtNode* pick(int thread_class /* 0 pool, 1 io, 2 any */) {
+    for (auto it = order.rbegin(); it != order.rend(); ++it) {
+      RtNode& n = nodes[*it];
+      if (thread_class == 0 && n.io) continue;
+      if (thread_class == 1 && !n.io) continue;
+      if (ready(n)) return &n;
+    }
+    return nullptr;
+  }
+
+  std::string queue_report() const {
+    std::string s;
+    for (auto& Q : queues) {
+      bool full = static_cast<int>(Q.items.size()) >= Q.capacity;
+      if (!full) continue;
+      if (!s.empty()) s += ", ";
+      s += "'" + Q.stream + "' -> node '" + nodes[Q.consumer].cfg->id + "' " + std::to_string(Q.items.size()) + "/" +
+           std::to_string(Q.capacity);
+    }
+    return s.empty() ? "no queue is full" : "full queues: " + s;
+  }
+
+  void report_stall(const std::string& what) {
+    std::string msg = what + "; " + queue_report();
+    log().error("{}", msg);
+    result.ok = false;
+    result.stalled = true;
+    if (result.stop_reason.empty()) result.stop_reason = msg;
+    stopping = true;
+  }
+
+  // True when the run is over (or cannot go on).
+  bool check_end() {
+    if (running > 0) return false;
+    if (stopping || all_finished()) return true;
+    // Nothing running and nothing ready: nothing will ever change.
+    if (!pick(2)) {
+      if (all_finished()) return true;  // the scan itself may have finished nodes whose inputs closed
+      std::string waiting;
+      for (auto& n : nodes)
+        if (!n.finished) waiting += (waiting.empty() ? "" : ", ") + ("'" + n.cfg->id + "'");
+      report_stall("graph stalled: no node can run (waiting: " + waiting + ")");
+      return true;
+    }
+    return false;
+  }
+
+  // Runs one node's process() without the lock.
+  Status execute(RtNode& n) {
+    Status st;
+    auto t0 = Clock::now();
+    try {
+      st = n.impl->process(*n.ctx);
+    } catch (const std::exception& e) {
+      st = Status::error(std::string("exception: ") + e.what());
+    } catch (...) {
+      st = Status::error("unknown exception");
+    }
+    auto t1 = Clock::now();
+    n.lat_us.push_back(std::chrono::duration<float, std::micro>(t1 - t0).count());
+    if (!st.is_error()) {
+      auto& outs = n.ctx->outputs();
+      for (std::size_t k = 0; k < outs.size(); ++k)
+        if (!outs[k].empty())
+          for (auto& fn : n.observers[k]) fn(outs[k]);
+    }
+    return st;
+  }
+
+  void worker(int thread_class) {
+    std::unique_lock lk(mu);
+    while (!done) {
+      if (stop_requested.load()) draining = true;
+      RtNode* n = pick(thread_class);
+      if (n) {
+        take(*n);
+        lk.unlock();
+        Status st = execute(*n);
+        lk.lock();
+        complete(*n, st);
+        cv.notify_all();
+        continue;
+      }
+      cv.wait_for(lk, std::chrono::milliseconds(20));
+    }
+  }
+
+  void run_inline() {
+    std::unique_lock lk(mu);
+    for (;;) {
+      if (stop_requested.load()) draining = true;
+      RtNode* n = pick(2);
+      if (!n) {
+        if (check_end()) break;
+        continue;
+      }
+      take(*n);
+      lk.unlock();
+      Status st = execute(*n);
+      lk.lock();
+      complete(*n, st);
+    }
+  }
+
+  void run_threads(int nthreads, double stall_timeout) {
+    bool any_io = std::any_of(nodes.begin(), nodes.end(), [](const RtNode& n) { return n.io; });
+    std::vector<std::thread> threads;
+    for (int i = 0; i < nthreads; ++i) threads.emplace_back([this] { worker(0); });
+    if (any_io) threads.emplace_back([this] { worker(1); });
+    {
+      std::unique_lock lk(mu);
+      while (!done) {
+        cv.wait_for(lk, std::chrono::milliseconds(20));
+        if (stop_requested.load()) draining = true;
+        if (check_end()) {
+          done = true;
+          break;
+        }
+        double idle = std::chrono::duration<double>(Clock::now() - last_progress).count();
+        if (running > 0 && idle > stall_timeout) {
+          std::string who;
+          for (auto& n : nodes)
+            if (n.running) {
+              double t = std::chrono::duration<double>(Clock::now() - n.started).count();
+              who += fmt::format("{}{} has been in process() for {:.1f} s on frame {}", who.empty() ? "" : ", ",
+                                 n.who(), t, n.running_seq);
+              n.hung = true;
+            }
+          report_stall(fmt::format("graph made no progress for {:.1f} s (stall_timeout {} s): {}", idle,
+                                   stall_timeout, who));
+          done = true;
+          break;
+        }
+      }
+      cv.notify_all();
+    }
+    // A node stuck in process() keeps its thread; detach it (it holds the Impl alive) rather than hang here.
+    std::unique_lock lk(mu);
+    auto deadline = Clock::now() + std::chrono::milliseconds(200);
+    while (running > 0 && Clock::now() < deadline) cv.wait_for(lk, std::chrono::milliseconds(10));
+    bool stuck = running > 0;
+    lk.unlock();
+    for (auto& t : threads) {
+      if (stuck)
+        t.detach();
+      else
+        t.join();
+    }
+  }
+};
+
+Graph::Graph() : impl_(std::make_shared<Impl>()) {}
+
+Graph::~Graph() = default;
+
+std::unique_ptr<Graph> Graph::create(const GraphConfig& cfg, const Registry& registry, Diagnostics& diag) {
+  std::unique_ptr<Graph> g(new Graph());
+  Impl& I = *g->impl_;
+  I.cfg = cfg;
+  const auto& C = I.cfg;
+  I.nodes.resize(C.nodes.size());
+  std::map<std::string, std::pair<int, int>> producer;  // stream -> node, port
+  for (std::size_t i = 0; i < C.nodes.size(); ++i) {
+    RtNode& n = I.nodes[i];
+    n.cfg = &C.nodes[i];
+    const NodeTypeInfo* info = registry.find(n.cfg->type);
+    if (!info) {
+      diag.error(n.cfg->type_loc, "node '" + n.cfg->id + "': unknown node type '" + n.cfg->type + "'");
+      return nullptr;
+    }
+    n.spec = &info->spec;
+    n.source = n.spec->is_source();
+    n.io = n.spec->blocking_io;
+    n.in_q.assign(n.spec->inputs.size(), -1);
+    n.out_q.resize(n.spec->outputs.size());
+    n.observers.resize(n.spec->outputs.size());
+    n.ctx = std::make_unique<ProcessContext>(*n.spec, n.cfg->id);
+    n.params = resolve_params(*n.cfg, *n.spec);
+    for (auto& b : n.cfg->outputs) producer[b.stream] = {static_cast<int>(i), n.spec->output_index(b.tag)};
+  }
+  for (std::size_t i = 0; i < C.nodes.size(); ++i) {
+    RtNode& n = I.nodes[i];
+    for (auto& b : n.cfg->inputs) {
+      auto it = producer.find(b.stream);
+      if (it == producer.end()) continue;
+      auto [pn, pport] = it->second;
+      Queue Q;
+      Q.stream = b.stream;
+      Q.producer = pn;
+      Q.consumer = static_cast<int>(i);
+      Q.port = n.spec->input_index(b.tag);
+      const auto& pspec = I.nodes[pn].spec->outputs[pport];
+      const StreamConfig* sc = C.find_stream(b.stream);
+      Q.policy = sc && sc->policy ? *sc->policy : pspec.default_policy.value_or(QueuePolicy::Block);
+      Q.capacity = Q.policy == QueuePolicy::Latest ? 1 : (sc && sc->capacity ? *sc->capacity : kDefaultQueueCapacity);
+      int qi = static_cast<int>(I.queues.size());
+      n.in_q[Q.port] = qi;
+      I.nodes[pn].out_q[pport].push_back(qi);
+      I.queues.push_back(std::move(Q));
+    }
+  }
+  I.order = topological_order(C);
+  for (std::size_t k = 0; k < I.order.size(); ++k) I.nodes[I.order[k]].topo = static_cast<int>(k);
+  // Gates: the region of a `latest` stream is its consumer and everything downstream of it.
+  for (std::size_t qi = 0; qi < I.queues.size(); ++qi) {
+    if (I.queues[qi].policy != QueuePolicy::Latest) continue;
+    Gate gt;
+    gt.queue = static_cast<int>(qi);
+    gt.region.assign(I.nodes.size(), false);
+    std::vector<int> stack{I.queues[qi].consumer};
+    while (!stack.empty()) {
+      int u = stack.back();
+      stack.pop_back();
+      if (gt.region[u]) continue;
+      gt.region[u] = true;
+      for (auto& ports : I.nodes[u].out_q)
+        for (int q : ports) stack.push_back(I.queues[q].consumer);
+    }
+    I.queues[qi].gate = static_cast<int>(I.gates.size());
+    I.gates.push_back(std::move(gt));
+  }
+  // Open in topological order; on failure close what was opened.
+  for (int i : I.order) {
+    RtNode& n = I.nodes[i];
+    std::string err;
+    try {
+      n.impl = registry.find(n.cfg->type)->factory();
+      Status st = n.impl->open(n.params);
+      if (st.is_error()) err = st.message();
+    } catch (const std::exception& e) {
+      err = std::string("exception: ") + e.what();
+    } catch (...) {
+      err = "unknown exception";
+    }
+    if (!err.empty()) {
+      diag.error(n.cfg->loc, n.who() + ": open failed: " + err);
+      for (int j : I.order) {
+        if (I.nodes[j].opened) try {
+            I.nodes[j].impl->close();
+          } catch (...) {
+          }
+      }
+      return nullptr;
+    }
+    n.opened = true;
+  }
+  return g;
+}
+
+bool Graph::observe(const std::string& stream, std::function<void(const Packet&)> fn) {
+  for (auto& n : impl_->nodes)
+    for (auto& b : n.cfg->outputs)
+      if (b.stream == stream) {
+        n.observers[n.spec->output_index(b.tag)].push_back(std::move(fn));
+        return true;
+      }
+  return false;
+}
+
+void Graph::stop() { impl_->stop_requested.store(true); }
+
+RunResult Graph::run(const RunOptions& opts) {
+  Impl& I = *impl_;
+  if (I.ran) {
+    RunResult r;
+    r.ok = false;
+    r.stop_reason = "Graph::run called twice";
+    return r;
+  }
+  I.ran = true;
+  int threads = opts.threads.value_or(I.cfg.threads);
+  if (threads < 0) threads = std::max(1u, std::thread::hardware_concurrency());
+  double stall = opts.stall_timeout_s.value_or(I.cfg.stall_timeout_s);
+  auto t0 = Clock::now();
+  I.last_progress = t0;
+  if (threads == 0)
+    I.run_inline();
+  else
+    I.run_threads(threads, stall);
+  I.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  std::lock_guard lk(I.mu);
+  for (int i : I.order) {
+    RtNode& n = I.nodes[i];
+    if (!n.opened || n.running) continue;  // a node still in process() is not closed under its feet
+    try {
+      Status st = n.impl->close();
+      if (st.is_error()) {
+        I.result.errors.push_back(n.who() + ": close failed: " + st.message());
+        I.result.ok = false;
+      }
+    } catch (const std::exception& e) {
+      I.result.errors.push_back(n.who() + ": close failed: " + e.what());
+      I.result.ok = false;
+    }
+    n.opened = false;
+  }
+  return I.result;
+}
+
+GraphStats Graph::stats() const {
+  Impl& I = *impl_;
+  std::lock_guard lk(I.mu);
+  GraphStats s;
+  s.wall_s = I.wall_s;
+  for (int i : I.order) {
+    const RtNode& n = I.nodes[i];
+    NodeStats ns;
+    ns.id = n.cfg->id;
+    ns.type = n.cfg->type;
+    ns.processed = n.processed;
+    ns.errors = n.errors;
+    ns.latency = summarize_latency(n.lat_us);
+    s.nodes.push_back(std::move(ns));
+  }
+  for (auto& Q : I.queues) {
+    StreamStats ss;
+    ss.stream = Q.stream;
+    ss.consumer = I.nodes[Q.consumer].cfg->id;
+    ss.policy = Q.policy;
+    ss.capacity = Q.capacity;
+    ss.pushed = Q.pushed;
+    ss.dropped = Q.dropped;
+    ss.unmatched = Q.unmatched;
+    ss.max_depth = Q.max_depth;
+    s.streams.push_back(std::move(ss));
+  }
+  return s;
+}
+
+std::string GraphStats::table() const {
+  std::ostringstream o;
+  std::size_t w = 4;
+  for (auto& n : nodes) w = std::max(w, n.id.size());
+  std::size_t wt = 4;
+  for (auto& n : nodes) wt = std::max(wt, n.type.size());
+  o << std::left << std::setw(static_cast<int>(w) + 2) << "node" << std::setw(static_cast<int>(wt) + 2) << "type"
+    << std::right << std::setw(9) << "calls" << std::setw(8) << "errors" << std::setw(12) << "median_us"
+    << std::setw(12) << "p99_us" << std::setw(12) << "max_us" << "\n";
+  o << std::fixed << std::setprecision(1);
+  for (auto& n : nodes)
+    o << std::left << std::setw(static_cast<int>(w) + 2) << n.id << std::setw(static_cast<int>(wt) + 2) << n.type
+      << std::right << std::setw(9) << n.latency.count << std::setw(8) << n.errors << std::setw(12)
+      << n.latency.median_us << std::setw(12) << n.latency.p99_us << std::setw(12) << n.latency.max_us << "\n";
+  if (!streams.empty()) {
+    std::size_t ws = 6;
+    for (auto& s : streams) ws = std::max(ws, s.stream.size() + s.consumer.size() + 4);
+    o << "\n"
+      << std::left << std::setw(static_cast<int>(ws) + 2) << "stream -> consumer" << std::setw(13) << "policy"
+      << std::right << std::setw(9) << "pushed" << std::setw(9) << "dropped" << std::setw(11) << "unmatched"
+      << std::setw(11) << "max_depth" << "\n";
+    for (auto& s : streams) {
+      std::string name = s.stream + " -> " + s.consumer;
+      std::string pol = std::string(queue_policy_name(s.policy)) + "/" + std::to_string(s.capacity);
+      o << std::left << std::setw(static_cast<int>(ws) + 2) << name << std::setw(13) << pol << std::right
+        << std::setw(9) << s.pushed << std::setw(9) << s.dropped << std::setw(11) << s.unmatched << std::setw(11)
+        << s.max_depth << "\n";
+    }
+  }
+  o << std::setprecision(3) << "\nwall time " << wall_s << " s\n";
+  return o.str();
+}
+
+}  // namespace gf

@@ -1,0 +1,654 @@
+#include "gf/graph_config.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace gf {
+
+namespace {
+
+SourceLoc loc_of(const std::string& file, const YAML::Node& n) {
+  auto m = n.Mark();
+  if (m.line < 0) return {file, 0, 0};
+  return {file, m.line + 1, m.column + 1};
+}
+SourceLoc loc_of(const std::string& file, const YAML::Mark& m) {
+  if (m.line < 0) return {file, 0, 0};
+  return {file, m.line + 1, m.column + 1};
+}
+
+const std::vector<std::string> kTopKeys = {"name", "description", "threads", "stall_timeout", "include", "streams", "nodes"};
+const std::vector<std::string> kNodeKeys = {"id", "type", "params", "inputs", "outputs", "on_error"};
+const std::vector<std::string> kStreamKeys = {"policy", "capacity"};
+
+std::string kind_of(const YAML::Node& n) {
+  switch (n.Type()) {
+    case YAML::NodeType::Sequence: return "a list";
+    case YAML::NodeType::Map: return "a map";
+    case YAML::NodeType::Null: return "nothing";
+    default: return "'" + n.Scalar() + "'";
+  }
+}
+
+bool scalar_string(const YAML::Node& n, std::string& out) {
+  if (!n.IsScalar()) return false;
+  out = n.Scalar();
+  return true;
+}
+
+class Parser {
+ public:
+  Parser(GraphConfig& cfg, Diagnostics& diag) : cfg_(cfg), diag_(diag) {}
+
+  void parse_file(const std::string& path, const SourceLoc& from, bool top) {
+    std::error_code ec;
+    std::string canon = fs::weakly_canonical(path, ec).string();
+    if (std::find(stack_.begin(), stack_.end(), canon) != stack_.end()) {
+      diag_.error(from, "include cycle: '" + path + "' is already being included");
+      return;
+    }
+    std::ifstream in(path);
+    if (!in) {
+      if (top)
+        diag_.error({path, 0, 0}, "cannot open pipeline file");
+      else
+        diag_.error(from, "cannot open included file '" + path + "'");
+      return;
+    }
+    std::stringstream ss;
+    ss << in.rdbuf();
+    stack_.push_back(canon);
+    parse_text(ss.str(), path, top);
+    stack_.pop_back();
+  }
+
+  void parse_text(const std::string& text, const std::string& file, bool top) {
+    YAML::Node root;
+    try {
+      root = YAML::Load(text);
+    } catch (const YAML::ParserException& e) {
+      diag_.error(loc_of(file, e.mark), "YAML syntax error: " + e.msg);
+      return;
+    }
+    if (!root.IsMap()) {
+      diag_.error(root.IsNull() ? SourceLoc{file, 1, 1} : loc_of(file, root),
+                  "a pipeline must be a YAML map with a 'nodes:' list");
+      return;
+    }
+    for (auto it = root.begin(); it != root.end(); ++it) {
+      std::string key = it->first.Scalar();
+      const YAML::Node& v = it->second;
+      SourceLoc kl = loc_of(file, it->first);
+      if (key == "name") {
+        if (top) cfg_.name = v.IsScalar() ? v.Scalar() : "";
+      } else if (key == "description") {
+      } else if (key == "threads") {
+        std::string s;
+        if (!scalar_string(v, s)) {
+          diag_.error(loc_of(file, v), "'threads' must be auto or a whole number >= 0, got " + kind_of(v));
+        } else if (s == "auto") {
+          if (top) cfg_.threads = -1;
+        } else {
+          try {
+            std::size_t used = 0;
+            int t = std::stoi(s, &used);
+            if (used != s.size() || t < 0 || t > 256) throw std::invalid_argument(s);
+            if (top) cfg_.threads = t;
+          } catch (...) {
+            diag_.error(loc_of(file, v), "'threads' must be auto or a whole number from 0 to 256, got '" + s + "'");
+          }
+        }
+      } else if (key == "stall_timeout") {
+        double t = 0;
+        try {
+          t = v.as<double>();
+        } catch (...) {
+          t = -1;
+        }
+        if (!(t > 0))
+          diag_.error(loc_of(file, v), "'stall_timeout' must be a number of seconds > 0, got " + kind_of(v));
+        else if (top)
+          cfg_.stall_timeout_s = t;
+      } else if (key == "include") {
+        parse_includes(v, file);
+      } else if (key == "streams") {
+        parse_streams(v, file);
+      } else if (key == "nodes") {
+        parse_nodes(v, file);
+      } else {
+        diag_.error(kl, "unknown top-level key '" + key + "'" + did_you_mean(key, kTopKeys));
+      }
+    }
+  }
+
+ private:
+  void parse_includes(const YAML::Node& v, const std::string& file) {
+    std::vector<YAML::Node> items;
+    if (v.IsScalar())
+      items.push_back(v);
+    else if (v.IsSequence())
+      for (auto x : v) items.push_back(x);
+    else {
+      diag_.error(loc_of(file, v), "'include' must be a file name or a list of file names");
+      return;
+    }
+    for (auto& x : items) {
+      if (!x.IsScalar()) {
+        diag_.error(loc_of(file, x), "'include' entries must be file names, got " + kind_of(x));
+        continue;
+      }
+      fs::path p = x.Scalar();
+      if (p.is_relative()) p = fs::path(file).parent_path() / p;
+      parse_file(p.lexically_normal().string(), loc_of(file, x), false);
+    }
+  }
+
+  void parse_streams(const YAML::Node& v, const std::string& file) {
+    if (!v.IsMap()) {
+      diag_.error(loc_of(file, v), "'streams' must be a map from stream name to {policy, capacity}");
+      return;
+    }
+    for (auto it = v.begin(); it != v.end(); ++it) {
+      StreamConfig s;
+      s.name = it->first.Scalar();
+      s.loc = loc_of(file, it->first);
+      if (auto* prev = cfg_.find_stream(s.name)) {
+        diag_.error(s.loc, "stream '" + s.name + "' is configured twice (first at " + prev->loc.str() + ")");
+        continue;
+      }
+      const YAML::Node& body = it->second;
+      if (!body.IsMap()) {
+        diag_.error(loc_of(file, body), "stream '" + s.name + "': expected a map with 'policy' and/or 'capacity', got " + kind_of(body));
+        continue;
+      }
+      for (auto jt = body.begin(); jt != body.end(); ++jt) {
+        std::string k = jt->first.Scalar();
+        const YAML::Node& x = jt->second;
+        if (k == "policy") {
+          auto p = x.IsScalar() ? parse_queue_policy(x.Scalar()) : std::nullopt;
+          if (!p)
+            diag_.error(loc_of(file, x), "stream '" + s.name + "': policy " + kind_of(x) +
+                                             " is not one of block, drop_oldest, latest" +
+                                             (x.IsScalar() ? did_you_mean(x.Scalar(), {"block", "drop_oldest", "latest"}) : ""));
+          else
+            s.policy = *p;
+        } else if (k == "capacity") {
+          long long c = 0;
+          bool ok = x.IsScalar();
+          if (ok) {
+            try {
+              std::size_t used = 0;
+              c = std::stoll(x.Scalar(), &used);
+              ok = used == x.Scalar().size();
+            } catch (...) {
+              ok = false;
+            }
+          }
+          if (!ok || c < 1 || c > 100000)
+            diag_.error(loc_of(file, x), "stream '" + s.name + "': capacity " + kind_of(x) + " is not a whole number in [1, 100000]");
+          else
+            s.capacity = static_cast<int>(c);
+        } else {
+          diag_.error(loc_of(file, jt->first), "stream '" + s.name + "': unknown key '" + k + "'" + did_you_mean(k, kStreamKeys));
+        }
+      }
+      if (s.policy == QueuePolicy::Latest && s.capacity && *s.capacity != 1)
+        diag_.error(s.loc, "stream '" + s.name + "': policy 'latest' keeps one packet; capacity must be 1 or left out");
+      cfg_.streams.push_back(std::move(s));
+    }
+  }
+
+  void parse_bindings(const YAML::Node& v, const std::string& file, const std::string& what, const std::string& who,
+                      std::vector<PortBinding>& out) {
+    if (!v.IsMap()) {
+      diag_.error(loc_of(file, v), who + ": '" + what + "' must be a map from port tag to stream name, got " + kind_of(v));
+      return;
+    }
+    for (auto it = v.begin(); it != v.end(); ++it) {
+      PortBinding b;
+      b.tag = it->first.Scalar();
+      b.loc = loc_of(file, it->first);
+      b.stream_loc = loc_of(file, it->second);
+      if (!it->second.IsScalar() || it->second.Scalar().empty()) {
+        diag_.error(b.stream_loc, who + ": " + what + " '" + b.tag + "' must name one stream, got " + kind_of(it->second));
+        continue;
+      }
+      b.stream = it->second.Scalar();
+      out.push_back(std::move(b));
+    }
+  }
+
+  void parse_nodes(const YAML::Node& v, const std::string& file) {
+    if (!v.IsSequence()) {
+      diag_.error(loc_of(file, v), "'nodes' must be a list of node entries (each with id and type)");
+      return;
+    }
+    for (auto item : v) {
+      if (!item.IsMap()) {
+        diag_.error(loc_of(file, item), "a node entry must be a map with 'id' and 'type', got " + kind_of(item));
+        continue;
+      }
+      NodeConfig n;
+      n.loc = loc_of(file, item);
+      // id first: every later message names the node.
+      if (auto id = item["id"]) {
+        n.id_loc = loc_of(file, id);
+        if (id.IsScalar() && !id.Scalar().empty())
+          n.id = id.Scalar();
+        else
+          diag_.error(n.id_loc, "node 'id' must be a non-empty name, got " + kind_of(id));
+      } else {
+        diag_.error(n.loc, "node entry has no 'id'");
+      }
+      std::string who = "node '" + n.id + "'";
+      if (auto t = item["type"]) {
+        n.type_loc = loc_of(file, t);
+        if (t.IsScalar() && !t.Scalar().empty())
+          n.type = t.Scalar();
+        else
+          diag_.error(n.type_loc, who + ": 'type' must be a node type name, got " + kind_of(t));
+      } else {
+        diag_.error(n.loc, who + ": no 'type'");
+      }
+      for (auto it = item.begin(); it != item.end(); ++it) {
+        std::string k = it->first.Scalar();
+        const YAML::Node& x = it->second;
+        if (k == "id" || k == "type") continue;
+        if (k == "params") {
+          if (x.IsNull()) continue;
+          if (!x.IsMap()) {
+            diag_.error(loc_of(file, x), who + ": 'params' must be a map, got " + kind_of(x));
+            continue;
+          }
+          for (auto pt = x.begin(); pt != x.end(); ++pt)
+            n.params[pt->first.Scalar()] = ParamValue{pt->second, loc_of(file, pt->first), loc_of(file, pt->second)};
+        } else if (k == "inputs") {
+          if (!x.IsNull()) parse_bindings(x, file, "input", who, n.inputs);
+        } else if (k == "outputs") {
+          if (!x.IsNull()) parse_bindings(x, file, "output", who, n.outputs);
+        } else if (k == "on_error") {
+          if (x.IsScalar() && x.Scalar() == "stop")
+            n.on_error = ErrorPolicy::Stop;
+          else if (x.IsScalar() && x.Scalar() == "skip")
+            n.on_error = ErrorPolicy::Skip;
+          else
+            diag_.error(loc_of(file, x), who + ": on_error " + kind_of(x) + " is not one of stop, skip");
+        } else {
+          diag_.error(loc_of(file, it->first), who + ": unknown key '" + k + "'" + did_you_mean(k, kNodeKeys));
+        }
+      }
+      cfg_.nodes.push_back(std::move(n));
+    }
+  }
+
+  GraphConfig& cfg_;
+  Diagnostics& diag_;
+  std::vector<std::string> stack_;
+};
+
+// --- parameter checks ---
+
+bool parse_int(const YAML::Node& n, long long& out) {
+  if (!n.IsScalar()) return false;
+  const std::string& s = n.Scalar();
+  try {
+    std::size_t used = 0;
+    out = std::stoll(s, &used, 0);
+    return used == s.size();
+  } catch (...) {
+    return false;
+  }
+}
+
+bool parse_double(const YAML::Node& n, double& out) {
+  if (!n.IsScalar()) return false;
+  try {
+    out = n.as<double>();
+    return std::isfinite(out);
+  } catch (...) {
+    return false;
+  }
+}
+
+bool in_range(const ParamSpec& p, double v) {
+  if (p.min && (p.min_exclusive ? !(v > *p.min) : !(v >= *p.min))) return false;
+  if (p.max && (p.max_exclusive ? !(v < *p.max) : !(v <= *p.max))) return false;
+  return true;
+}
+
+// Returns an error message (without the node prefix), or empty.
+std::string check_param(const ParamSpec& p, const YAML::Node& v) {
+  const std::string want = std::string("expected ") + param_type_name(p.type) + ", got " + kind_of(v);
+  switch (p.type) {
+    case ParamType::Bool: {
+      bool b;
+      if (!v.IsScalar() || !YAML::convert<bool>::decode(v, b)) return want;
+      return {};
+    }
+    case ParamType::Int: {
+      long long i;
+      if (!parse_int(v, i)) return want;
+      if (!in_range(p, static_cast<double>(i))) return v.Scalar() + " is outside " + p.range_text();
+      return {};
+    }
+    case ParamType::Double: {
+      double d;
+      if (!parse_double(v, d)) return want;
+      if (!in_range(p, d)) return v.Scalar() + " is outside " + p.range_text();
+      return {};
+    }
+    case ParamType::String:
+      if (!v.IsScalar()) return want;
+      return {};
+    case ParamType::Enum: {
+      if (!v.IsScalar()) return want;
+      if (std::find(p.choices.begin(), p.choices.end(), v.Scalar()) != p.choices.end()) return {};
+      std::string list;
+      for (auto& c : p.choices) list += (list.empty() ? "" : ", ") + c;
+      return "'" + v.Scalar() + "' is not one of " + list + did_you_mean(v.Scalar(), p.choices);
+    }
+    case ParamType::DoubleList: {
+      if (!v.IsSequence()) return want;
+      if (p.length && v.size() != *p.length)
+        return "expected " + std::to_string(*p.length) + " numbers, got " + std::to_string(v.size());
+      for (std::size_t i = 0; i < v.size(); ++i) {
+        double d;
+        if (!parse_double(v[i], d)) return "element " + std::to_string(i) + ": expected double, got " + kind_of(v[i]);
+        if (!in_range(p, d)) return "element " + std::to_string(i) + ": " + v[i].Scalar() + " is outside " + p.range_text();
+      }
+      return {};
+    }
+    case ParamType::StringList: {
+      if (!v.IsSequence()) return want;
+      if (p.length && v.size() != *p.length)
+        return "expected " + std::to_string(*p.length) + " strings, got " + std::to_string(v.size());
+      for (std::size_t i = 0; i < v.size(); ++i)
+        if (!v[i].IsScalar()) return "element " + std::to_string(i) + ": expected string, got " + kind_of(v[i]);
+      return {};
+    }
+    case ParamType::Map:
+      if (!v.IsMap()) return want;
+      return {};
+  }
+  return {};
+}
+
+}  // namespace
+
+const NodeConfig* GraphConfig::find_node(const std::string& id) const {
+  for (auto& n : nodes)
+    if (n.id == id) return &n;
+  return nullptr;
+}
+
+const StreamConfig* GraphConfig::find_stream(const std::string& name) const {
+  for (auto& s : streams)
+    if (s.name == name) return &s;
+  return nullptr;
+}
+
+GraphConfig parse_graph_file(const std::string& path, Diagnostics& diag) {
+  GraphConfig cfg;
+  cfg.file = path;
+  Parser(cfg, diag).parse_file(path, {path, 0, 0}, true);
+  return cfg;
+}
+
+GraphConfig parse_graph_string(const std::string& yaml, const std::string& name, Diagnostics& diag) {
+  GraphConfig cfg;
+  cfg.file = name;
+  Parser(cfg, diag).parse_text(yaml, name, true);
+  return cfg;
+}
+
+void apply_overrides(GraphConfig& cfg, const std::vector<std::string>& sets, Diagnostics& diag) {
+  std::vector<std::string> ids;
+  for (auto& n : cfg.nodes) ids.push_back(n.id);
+  for (const auto& s : sets) {
+    SourceLoc loc{"--set " + s, 0, 0};
+    auto eq = s.find('=');
+    auto dot = s.find('.');
+    if (eq == std::string::npos || dot == std::string::npos || dot > eq || dot == 0 || dot + 1 == eq) {
+      diag.error(loc, "expected node.param=value");
+      continue;
+    }
+    std::string id = s.substr(0, dot), param = s.substr(dot + 1, eq - dot - 1), value = s.substr(eq + 1);
+    NodeConfig* node = nullptr;
+    for (auto& n : cfg.nodes)
+      if (n.id == id) node = &n;
+    if (!node) {
+      diag.error(loc, "no node '" + id + "' in the pipeline" + did_you_mean(id, ids));
+      continue;
+    }
+    YAML::Node v;
+    try {
+      v = YAML::Load(value);
+    } catch (const YAML::Exception& e) {
+      diag.error(loc, "value is not valid YAML: " + e.msg);
+      continue;
+    }
+    node->params[param] = ParamValue{v, loc, loc};
+  }
+}
+
+void check_node_params(const NodeConfig& n, const NodeSpec& spec, Diagnostics& diag) {
+  const std::string who = "node '" + n.id + "' (" + n.type + ")";
+  std::vector<std::string> pnames;
+  for (auto& p : spec.params) pnames.push_back(p.name);
+  for (auto& [name, pv] : n.params) {
+    const ParamSpec* ps = spec.find_param(name);
+    if (!ps) {
+      std::string hint = did_you_mean(name, pnames);
+      if (hint.empty() && pnames.empty()) hint = " (it takes no params)";
+      diag.error(pv.loc, who + ": unknown param '" + name + "'" + hint);
+      continue;
+    }
+    std::string err = check_param(*ps, pv.value);
+    if (!err.empty()) diag.error(pv.value_loc, who + ": param '" + name + "': " + err);
+  }
+  for (auto& ps : spec.params)
+    if (ps.required && !n.params.count(ps.name))
+      diag.error(n.loc, who + ": missing required param '" + ps.name + "' (" + param_type_name(ps.type) + ")");
+}
+
+void validate_graph(const GraphConfig& cfg, const Registry& registry, Diagnostics& diag) {
+  if (cfg.nodes.empty()) {
+    diag.error({cfg.file, 1, 1}, "pipeline has no nodes");
+    return;
+  }
+  const auto all_types = registry.types();
+
+  struct Producer {
+    int node;
+    std::string tag;
+    const NodeSpec* spec;
+    const PortSpec* port;
+    SourceLoc loc;
+  };
+  std::map<std::string, Producer> producers;
+  std::map<std::string, SourceLoc> ids;
+  std::vector<const NodeSpec*> specs(cfg.nodes.size(), nullptr);
+
+  for (std::size_t i = 0; i < cfg.nodes.size(); ++i) {
+    const NodeConfig& n = cfg.nodes[i];
+    if (!n.id.empty()) {
+      auto [it, fresh] = ids.emplace(n.id, n.id_loc);
+      if (!fresh) diag.error(n.id_loc, "duplicate node id '" + n.id + "' (first defined at " + it->second.str() + ")");
+    }
+    const NodeTypeInfo* info = n.type.empty() ? nullptr : registry.find(n.type);
+    if (!n.type.empty() && !info)
+      diag.error(n.type_loc, "node '" + n.id + "': unknown node type '" + n.type + "'" + did_you_mean(n.type, all_types));
+    const NodeSpec* spec = info ? &info->spec : nullptr;
+    specs[i] = spec;
+    const std::string who = "node '" + n.id + "' (" + n.type + ")";
+
+    if (spec) {
+      std::vector<std::string> inames, onames;
+      for (auto& p : spec->inputs) inames.push_back(p.tag);
+      for (auto& p : spec->outputs) onames.push_back(p.tag);
+      check_node_params(n, *spec, diag);
+      std::set<std::string> bound_inputs;
+      for (auto& b : n.inputs) {
+        if (spec->input_index(b.tag) < 0) {
+          std::string hint = did_you_mean(b.tag, inames);
+          if (hint.empty() && inames.empty()) hint = " (it is a source and takes no inputs)";
+          diag.error(b.loc, who + ": unknown input port '" + b.tag + "'" + hint);
+        } else {
+          bound_inputs.insert(b.tag);
+        }
+      }
+      for (auto& port : spec->inputs)
+        if (!port.optional && !bound_inputs.count(port.tag))
+          diag.error(n.loc, who + ": required input '" + port.tag + "' (" + port_type_name(port.type) + ") is not connected");
+      for (auto& b : n.outputs)
+        if (spec->output_index(b.tag) < 0) {
+          std::string hint = did_you_mean(b.tag, onames);
+          if (hint.empty() && onames.empty()) hint = " (it is a sink and has no outputs)";
+          diag.error(b.loc, who + ": unknown output port '" + b.tag + "'" + hint);
+        }
+    }
+    for (auto& b : n.outputs) {
+      const PortSpec* port = nullptr;
+      if (spec && spec->output_index(b.tag) >= 0) port = &spec->outputs[spec->output_index(b.tag)];
+      else if (spec) continue;  // reported above
+      auto it = producers.find(b.stream);
+      if (it != producers.end()) {
+        const auto& first = cfg.nodes[it->second.node];
+        diag.error(b.stream_loc, "stream '" + b.stream + "' has two producers: node '" + first.id + "' output '" +
+                                     it->second.tag + "' (" + it->second.loc.str() + ") and node '" + n.id +
+                                     "' output '" + b.tag + "'");
+        continue;
+      }
+      producers.emplace(b.stream, Producer{static_cast<int>(i), b.tag, spec, port, b.stream_loc});
+    }
+  }
+
+  // Consumers: every input stream must have a producer of the same type.
+  std::vector<std::string> produced;
+  for (auto& [s, _] : producers) produced.push_back(s);
+  std::set<std::string> consumed;
+  for (std::size_t i = 0; i < cfg.nodes.size(); ++i) {
+    const NodeConfig& n = cfg.nodes[i];
+    const NodeSpec* spec = specs[i];
+    const std::string who = "node '" + n.id + "' (" + n.type + ")";
+    for (auto& b : n.inputs) {
+      consumed.insert(b.stream);
+      int idx = spec ? spec->input_index(b.tag) : -1;
+      if (spec && idx < 0) continue;
+      auto it = producers.find(b.stream);
+      if (it == producers.end()) {
+        diag.error(b.stream_loc, who + ": input '" + b.tag + "' reads stream '" + b.stream +
+                                     "', which no node produces" + did_you_mean(b.stream, produced));
+        continue;
+      }
+      const Producer& p = it->second;
+      if (spec && p.port && p.port->type != spec->inputs[idx].type) {
+        const auto& pn = cfg.nodes[p.node];
+        diag.error(b.stream_loc, who + ": input '" + b.tag + "' expects " + port_type_name(spec->inputs[idx].type) +
+                                     " but stream '" + b.stream + "' carries " + port_type_name(p.port->type) +
+                                     " from node '" + pn.id + "' (" + pn.type + ") output '" + p.tag + "'");
+      }
+    }
+  }
+
+  // Stream settings must name a stream that exists.
+  std::vector<std::string> used(produced);
+  used.insert(used.end(), consumed.begin(), consumed.end());
+  for (auto& s : cfg.streams)
+    if (!producers.count(s.name) && !consumed.count(s.name))
+      diag.error(s.loc, "stream '" + s.name + "' in 'streams:' is not produced or read by any node" +
+                            did_you_mean(s.name, used));
+
+  // Cycles, through the streams.
+  const std::size_t N = cfg.nodes.size();
+  std::vector<std::vector<std::pair<int, std::string>>> succ(N);
+  for (std::size_t i = 0; i < N; ++i)
+    for (auto& b : cfg.nodes[i].inputs) {
+      auto it = producers.find(b.stream);
+      if (it != producers.end()) succ[it->second.node].push_back({static_cast<int>(i), b.stream});
+    }
+  std::vector<int> color(N, 0), parent(N, -1);
+  std::vector<std::string> via(N);
+  std::function<void(int)> dfs = [&](int u) {
+    color[u] = 1;
+    for (auto& [v, stream] : succ[u]) {
+      if (color[v] == 0) {
+        parent[v] = u;
+        via[v] = stream;
+        dfs(v);
+      } else if (color[v] == 1) {
+        std::vector<int> path{u};
+        std::vector<std::string> streams{stream};
+        for (int w = u; w != v; w = parent[w]) {
+          streams.push_back(via[w]);
+          path.push_back(parent[w]);
+        }
+        std::reverse(path.begin(), path.end());
+        std::reverse(streams.begin(), streams.end());
+        std::string msg = "cycle: node '" + cfg.nodes[v].id + "'";
+        for (std::size_t k = 1; k < path.size(); ++k) msg += " -> '" + cfg.nodes[path[k]].id + "'";
+        msg += " -> '" + cfg.nodes[v].id + "' (streams";
+        for (std::size_t k = 0; k < streams.size(); ++k) msg += (k ? ", '" : " '") + streams[k] + "'";
+        msg += "); graphs must be acyclic";
+        diag.error(cfg.nodes[v].loc, msg);
+      }
+    }
+    color[u] = 2;
+  };
+  for (std::size_t i = 0; i < N; ++i)
+    if (color[i] == 0) dfs(static_cast<int>(i));
+
+  bool all_known = std::all_of(specs.begin(), specs.end(), [](auto* s) { return s != nullptr; });
+  bool any_source = std::any_of(specs.begin(), specs.end(), [](auto* s) { return s && s->is_source(); });
+  if (all_known && !any_source) diag.error({cfg.file, 1, 1}, "pipeline has no source node (a node with no inputs)");
+  diag.sort();
+}
+
+Params resolve_params(const NodeConfig& n, const NodeSpec& spec) {
+  Params p;
+  for (auto& ps : spec.params)
+    if (!ps.required) p.set(ps.name, YAML::Clone(ps.default_value));
+  for (auto& [name, pv] : n.params) p.set(name, pv.value);
+  return p;
+}
+
+std::vector<int> topological_order(const GraphConfig& cfg) {
+  const std::size_t N = cfg.nodes.size();
+  std::map<std::string, int> producer;
+  for (std::size_t i = 0; i < N; ++i)
+    for (auto& b : cfg.nodes[i].outputs) producer.emplace(b.stream, static_cast<int>(i));
+  std::vector<int> indeg(N, 0);
+  std::vector<std::vector<int>> succ(N);
+  for (std::size_t i = 0; i < N; ++i)
+    for (auto& b : cfg.nodes[i].inputs) {
+      auto it = producer.find(b.stream);
+      if (it == producer.end()) continue;
+      succ[it->second].push_back(static_cast<int>(i));
+      ++indeg[i];
+    }
+  std::vector<int> order;
+  std::vector<bool> done(N, false);
+  // Stable: always take the first ready node in file order.
+  while (order.size() < N) {
+    int pick = -1;
+    for (std::size_t i = 0; i < N; ++i)
+      if (!done[i] && indeg[i] == 0) {
+        pick = static_cast<int>(i);
+        break;
+      }
+    if (pick < 0) break;  // cycle: validation reports it
+    done[pick] = true;
+    order.push_back(pick);
+    for (int v : succ[pick]) --indeg[v];
+  }
+  return order;
+}
+
+}  // namespace gf

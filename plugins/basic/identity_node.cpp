@@ -1,0 +1,50 @@
+#include "identity_node.hpp"
+
+#include <chrono>
+#include <stdexcept>
+#include <thread>
+
+namespace gf {
+
+NodeSpec IdentityNode::spec() {
+  NodeSpec s;
+  s.type = "Identity";
+  s.summary = "Passes frames through; can sleep, fail or drop frames (debugging and tests)";
+  s.doc = "Emits its input packet unchanged (no pixel copy). sleep_ms simulates a slow stage; fail_every/"
+          "fail_offset make it fail on frames with seq % fail_every == fail_offset; drop_every/drop_offset make "
+          "it emit nothing for such frames.";
+  s.input("IN", PortType::Frame, "any frame");
+  s.output("OUT", PortType::Frame, "the same frame");
+  s.param(param_double("sleep_ms", 0, "sleep this long per frame").range(0, 600000));
+  s.param(param_int("fail_every", 0, "fail on frames with seq % fail_every == fail_offset (0 = never)").range(0, 1e9));
+  s.param(param_int("fail_offset", 0, "see fail_every").range(0, 1e9));
+  s.param(param_bool("throw", false, "fail by throwing an exception instead of returning an error"));
+  s.param(param_int("drop_every", 0, "emit nothing for frames with seq % drop_every == drop_offset (0 = never)").range(0, 1e9));
+  s.param(param_int("drop_offset", 0, "see drop_every").range(0, 1e9));
+  s.example = "- id: pass\n  type: Identity\n  inputs: {IN: frames}\n  outputs: {OUT: frames2}";
+  return s;
+}
+
+Status IdentityNode::open(const Params& p) {
+  sleep_ms_ = p.get<double>("sleep_ms");
+  fail_every_ = p.get<long long>("fail_every");
+  fail_offset_ = p.get<long long>("fail_offset");
+  throw_ = p.get<bool>("throw");
+  drop_every_ = p.get<long long>("drop_every");
+  drop_offset_ = p.get<long long>("drop_offset");
+  return Status::ok();
+}
+
+Status IdentityNode::process(ProcessContext& ctx) {
+  if (sleep_ms_ > 0) std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(sleep_ms_));
+  const auto seq = static_cast<long long>(ctx.seq());
+  if (fail_every_ > 0 && seq % fail_every_ == fail_offset_) {
+    if (throw_) throw std::runtime_error("planted exception");
+    return Status::error("planted failure");
+  }
+  if (drop_every_ > 0 && seq % drop_every_ == drop_offset_) return Status::ok();
+  ctx.emit_packet(0, ctx.input(0));
+  return Status::ok();
+}
+
+}  // namespace gf

@@ -1,0 +1,220 @@
+// gestureflow — run, validate and inspect YAML gesture pipelines built from plugin nodes.
+#include <unistd.h>
+
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include <CLI/CLI.hpp>
+
+#include "gf/graph.hpp"
+#include "gf/log.hpp"
+#include "gf/plugin.hpp"
+#include "gf/version.hpp"
+#include "inspect.hpp"
+
+namespace {
+
+constexpr int kExitOk = 0, kExitRuntime = 1, kExitInvalid = 2;
+
+std::string exe_path(const char* argv0) {
+  char buf[4096];
+  ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n > 0) return std::string(buf, static_cast<std::size_t>(n));
+  return argv0;
+}
+
+struct Env {
+  std::vector<std::string> plugin_dirs;
+  gf::PluginReport report;
+};
+
+// Loads plugins; prints rejections. Returns false when any plugin was rejected.
+bool load(Env& env, const std::string& exe, const std::vector<std::string>& extra) {
+  env.plugin_dirs = extra;
+  for (auto& d : gf::default_plugin_dirs(exe)) env.plugin_dirs.push_back(d);
+  env.report = gf::load_plugins(gf::Registry::global(), env.plugin_dirs);
+  for (auto& e : env.report.errors) std::cerr << "error: " << e << "\n";
+  return env.report.errors.empty();
+}
+
+// Parses, applies --set, validates. Prints every error. Returns false on any.
+bool prepare(const std::string& file, const std::vector<std::string>& sets, gf::GraphConfig& cfg) {
+  gf::Diagnostics diag;
+  cfg = gf::parse_graph_file(file, diag);
+  if (diag.empty()) gf::apply_overrides(cfg, sets, diag);
+  if (diag.empty()) gf::validate_graph(cfg, gf::Registry::global(), diag);
+  if (!diag.empty()) {
+    diag.sort();
+    std::cerr << diag.str();
+    std::cerr << file << ": " << diag.size() << (diag.size() == 1 ? " error" : " errors") << "\n";
+    return false;
+  }
+  return true;
+}
+
+gf::Graph* g_running = nullptr;
+void on_signal(int) {
+  if (g_running) g_running->stop();
+  std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C kills
+  std::signal(SIGTERM, SIG_DFL);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"gestureflow " GF_CORE_VERSION
+               " - turn a camera's view of a hand into robot motion.\n"
+               "Pipelines are YAML graphs of plugin nodes; see docs/yaml.md.\n"
+               "Exit codes: 0 success, 1 runtime failure, 2 invalid pipeline or arguments."};
+  app.require_subcommand(1);
+  std::string log_level = "info";
+  std::vector<std::string> extra_dirs;
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical, off")->default_val("info");
+  app.add_option("--plugin-dir", extra_dirs, "extra plugin folder, searched first (repeatable)");
+  app.set_version_flag("--version", std::string("gestureflow ") + GF_CORE_VERSION + " (" + gf::core_build_id() + ")");
+
+  // run
+  auto* run = app.add_subcommand("run", "Run a pipeline to the end of its sources");
+  std::string run_file;
+  std::vector<std::string> run_sets;
+  bool run_stats = false;
+  int run_threads = -2;
+  double run_stall = 0;
+  run->add_option("pipeline", run_file, "pipeline YAML file")->required();
+  run->add_option("--set", run_sets, "override a param: node.param=value (repeatable)");
+  run->add_option("--threads", run_threads, "worker threads: 0 = calling thread in topological order (deterministic); default: the pipeline's 'threads:'")
+      ->check(CLI::Range(0, 256));
+  run->add_option("--stall-timeout", run_stall, "seconds without progress before a running graph is reported stalled")
+      ->check(CLI::PositiveNumber);
+  run->add_flag("--stats", run_stats, "print per-node latency (median, p99) and per-stream drop counts at the end");
+
+  // validate
+  auto* validate = app.add_subcommand("validate", "Check pipelines without building any node; lists every error");
+  std::vector<std::string> val_files;
+  std::vector<std::string> val_sets;
+  validate->add_option("pipelines", val_files, "pipeline YAML files")->required();
+  validate->add_option("--set", val_sets, "override a param: node.param=value (repeatable)");
+
+  // plugins
+  auto* plugins = app.add_subcommand("plugins", "List the plugin search path, the plugins found and their node types");
+
+  // inspect
+  auto* inspect = app.add_subcommand("inspect", "Print a node type's ports, params and an example, from its spec");
+  std::string insp_type;
+  bool insp_all = false, insp_md = false;
+  inspect->add_option("type", insp_type, "node type (PascalCase)");
+  inspect->add_flag("--all", insp_all, "every node type");
+  inspect->add_flag("--markdown", insp_md, "with --all: the Markdown reference (docs/nodes.md)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    int rc = app.exit(e);
+    return rc == 0 ? kExitOk : kExitInvalid;
+  }
+  if (!gf::set_log_level(log_level)) {
+    std::cerr << "error: --log-level: unknown level '" << log_level << "'\n";
+    return kExitInvalid;
+  }
+  Env env;
+  const std::string exe = exe_path(argv[0]);
+
+  if (*plugins) {
+    bool ok = load(env, exe, extra_dirs);
+    std::cout << "plugin search path:\n";
+    for (auto& d : env.report.searched) std::cout << "  " << d << "\n";
+    std::cout << "\n";
+    for (auto& p : env.report.loaded) {
+      std::cout << p.name << " " << p.version << "  " << p.path << "\n";
+      for (auto& t : p.types)
+        std::cout << "  " << t << " - " << gf::Registry::global().find(t)->spec.summary << "\n";
+    }
+    if (env.report.loaded.empty()) std::cout << "no plugins found\n";
+    return ok ? kExitOk : kExitRuntime;
+  }
+
+  if (!load(env, exe, extra_dirs)) {
+    std::cerr << "error: plugins were rejected (above); nothing was started\n";
+    return kExitInvalid;
+  }
+
+  if (*inspect) {
+    const auto& reg = gf::Registry::global();
+    if (insp_all) {
+      if (insp_md) {
+        std::cout << gf::cli::nodes_markdown(reg);
+      } else {
+        bool first = true;
+        for (auto& t : reg.types()) {
+          std::cout << (first ? "" : "\n") << gf::cli::describe_node(*reg.find(t));
+          first = false;
+        }
+      }
+      return kExitOk;
+    }
+    if (insp_type.empty()) {
+      std::cerr << "error: inspect: give a node type, or --all\n";
+      return kExitInvalid;
+    }
+    const gf::NodeTypeInfo* info = reg.find(insp_type);
+    if (!info) {
+      std::cerr << "error: unknown node type '" << insp_type << "'" << gf::did_you_mean(insp_type, reg.types())
+                << " (gestureflow plugins lists them)\n";
+      return kExitInvalid;
+    }
+    std::cout << gf::cli::describe_node(*info);
+    return kExitOk;
+  }
+
+  if (*validate) {
+    int bad = 0;
+    for (auto& f : val_files) {
+      gf::GraphConfig cfg;
+      if (prepare(f, val_sets, cfg))
+        std::cout << f << ": ok (" << cfg.nodes.size() << " nodes)\n";
+      else
+        ++bad;
+    }
+    return bad ? kExitInvalid : kExitOk;
+  }
+
+  if (*run) {
+    gf::GraphConfig cfg;
+    if (!prepare(run_file, run_sets, cfg)) return kExitInvalid;
+    gf::Diagnostics diag;
+    auto graph = gf::Graph::create(cfg, gf::Registry::global(), diag);
+    if (!graph) {
+      std::cerr << diag.str();
+      return kExitRuntime;
+    }
+    gf::RunOptions opts;
+    if (run_threads >= 0) opts.threads = run_threads;
+    if (run_stall > 0) opts.stall_timeout_s = run_stall;
+    g_running = graph.get();
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    gf::log().info("running {} ({} nodes)", run_file, cfg.nodes.size());
+    gf::RunResult r = graph->run(opts);
+    g_running = nullptr;
+    gf::GraphStats st = graph->stats();
+    if (run_stats) std::cout << st.table();
+    if (!r.ok) {
+      std::cerr << "error: " << (r.stop_reason.empty() ? "the run failed" : r.stop_reason) << "\n";
+      for (auto& e : r.errors)
+        if (e != r.stop_reason) std::cerr << "  " << e << "\n";
+      std::cout.flush();
+      if (r.stalled) {
+        // A node stuck in process() cannot be joined; leave without running its destructors.
+        std::fflush(nullptr);
+        std::_Exit(kExitRuntime);
+      }
+      return kExitRuntime;
+    }
+    if (!r.errors.empty()) gf::log().warn("{} frame(s) skipped after node errors (on_error: skip)", r.errors.size());
+    gf::log().info("done in {:.2f} s", st.wall_s);
+    return kExitOk;
+  }
+  return kExitInvalid;
+}

@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# The README's quick start, on a fresh Debian 12 machine:
+#   bash tools/quickstart.sh demo   installs the packages, builds, runs the demo pipeline
+#   bash tools/quickstart.sh test   installs the packages, builds, runs every test (what CI runs)
+#   bash tools/quickstart.sh build  installs and builds only
+# BUILD_DIR (default: build) and JOBS (default: all cores) may be set.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+what=${1:-demo}
+BUILD_DIR=${BUILD_DIR:-build}
+JOBS=${JOBS:-$(nproc)}
+case "$what" in demo|test|build) ;; *) echo "usage: $0 demo|test|build" >&2; exit 2;; esac
+
+bash tools/install_deps.sh
+cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGF_WERROR=ON >/dev/null
+cmake --build "$BUILD_DIR" -j "$JOBS"
+
+case "$what" in
+  demo)
+    "$BUILD_DIR/bin/gestureflow" run pipelines/demo_core.yaml --stats
+    ;;
+  test)
+    ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS" --timeout 600
+    ;;
+esac

@@ -1,1 +1,43 @@
-# tests added below
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+include(GoogleTest)
+
+set(GF_TEST_PLUGIN_DIR ${CMAKE_CURRENT_BINARY_DIR}/plugins)
+set(GF_BROKEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/broken_plugins)
+
+# Test-only node types, in their own folder (never on the default search path).
+add_library(gf_test_nodes MODULE plugins/test_nodes_plugin.cpp)
+target_link_libraries(gf_test_nodes PRIVATE gestureflow_core)
+set_target_properties(gf_test_nodes PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${GF_TEST_PLUGIN_DIR})
+
+# Deliberately broken plugins, each in its own folder so a test can load exactly one.
+set(GF_BROKEN_TARGETS)
+foreach(b wrong_abi wrong_build no_entry dup_type throws)
+  add_library(gf_broken_${b} MODULE broken_plugins/${b}.cpp)
+  target_link_libraries(gf_broken_${b} PRIVATE gestureflow_core)
+  set_target_properties(gf_broken_${b} PROPERTIES PREFIX "" OUTPUT_NAME gf_${b}
+                        LIBRARY_OUTPUT_DIRECTORY ${GF_BROKEN_DIR}/${b})
+  list(APPEND GF_BROKEN_TARGETS gf_broken_${b})
+endforeach()
+file(MAKE_DIRECTORY ${GF_BROKEN_DIR}/not_a_library)
+file(WRITE ${GF_BROKEN_DIR}/not_a_library/gf_not_a_library.so "this is a text file, not a shared library\n")
+
+add_executable(core_tests
+  core/test_env.cpp
+  core/packet_test.cpp
+  core/registry_loader_test.cpp
+  core/graph_config_test.cpp
+  core/scheduler_test.cpp
+  core/basic_nodes_test.cpp
+  core/cli_test.cpp)
+target_link_libraries(core_tests PRIVATE gestureflow_testing GTest::gtest GTest::gtest_main)
+target_compile_definitions(core_tests PRIVATE
+  GF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  GF_PLUGIN_DIR="${GF_PLUGIN_OUTPUT_DIR}"
+  GF_TEST_PLUGIN_DIR="${GF_TEST_PLUGIN_DIR}"
+  GF_BROKEN_DIR="${GF_BROKEN_DIR}"
+  GF_CLI="$<TARGET_FILE:gestureflow>")
+add_dependencies(core_tests gestureflow gf_basic gf_test_nodes ${GF_BROKEN_TARGETS})
+gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+
+add_subdirectory(bench)

@@ -6,6 +6,7 @@
 namespace gf {
 
 std::string SourceLoc::str() const {
+  if (!text.empty()) return text;
   if (line <= 0) return file;
   return file + ":" + std::to_string(line) + ":" + std::to_string(col);
 }
@@ -53,9 +54,23 @@ std::string did_you_mean(const std::string& word, const std::vector<std::string>
     }
   }
   if (!pick) return {};
+  // A prefix ("sleep" for "sleep_ms") is a likely slip too.
+  if (best > 0 && word.size() >= 3)
+    for (auto& c : candidates)
+      if (c.rfind(word, 0) == 0 || word.rfind(c, 0) == 0) return "; did you mean '" + c + "'?";
   std::size_t limit = std::max<std::size_t>(2, std::max(word.size(), pick->size()) / 3);
   if (best > limit) return {};
   return "; did you mean '" + *pick + "'?";
 }
 
+}  // namespace gf
+
+namespace gf {
+std::string hint_or_list(const std::string& word, const std::vector<std::string>& candidates) {
+  std::string h = did_you_mean(word, candidates);
+  if (!h.empty() || candidates.empty() || candidates.size() > 12) return h;
+  std::string list;
+  for (auto& c : candidates) list += (list.empty() ? "'" : ", '") + c + "'";
+  return "; expected " + std::string(candidates.size() == 1 ? "" : "one of ") + list;
+}
 }  // namespace gf

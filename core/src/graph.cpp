@@ -6,6 +6,7 @@
 #include <deque>
 #include <iomanip>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -80,7 +81,7 @@ struct RtNode {
 
 }  // namespace
 
-struct Graph::Impl {
+struct Graph::Impl : std::enable_shared_from_this<Graph::Impl> {
   GraphConfig cfg;
   std::vector<RtNode> nodes;
   std::vector<int> order;  // topological
@@ -91,7 +92,8 @@ struct Graph::Impl {
   std::condition_variable cv;
   std::atomic<bool> stop_requested{false};
   bool draining = false;  // sources stop; queued frames finish
-  bool stopping = false;  // an error: nothing new starts
+  std::optional<std::uint64_t> cutoff;  // after an on_error: stop, frames from this one on are discarded
+  bool halted = false;    // a stall: nothing new starts
   bool done = false;
   bool ran = false;
   int running = 0;
@@ -158,8 +160,20 @@ struct Graph::Impl {
     }
   }
 
+  void purge_after_cutoff(RtNode& n) {
+    for (int q : n.in_q) {
+      if (q < 0) continue;
+      auto& items = queues[q].items;
+      while (!items.empty() && items.back().seq() >= *cutoff) {
+        items.pop_back();
+        ++queues[q].dropped;
+      }
+    }
+  }
+
   bool ready(RtNode& n) {
-    if (n.running || n.finished || stopping) return false;
+    if (n.running || n.finished || halted) return false;
+    if (cutoff && !n.source) purge_after_cutoff(n);
     if (n.source) {
       if (draining) {
         finish(n);
@@ -255,11 +269,11 @@ struct Graph::Impl {
         log().warn("{} (on_error: skip, frame dropped)", msg);
       } else {
         log().error("{} (on_error: stop, stopping the graph)", msg);
-        if (!stopping) {
-          result.ok = false;
-          result.stop_reason = msg;
-        }
-        stopping = true;
+        if (result.stop_reason.empty()) result.stop_reason = msg;
+        result.ok = false;
+        // Frames before this one finish their way through the graph; this one and later ones are discarded.
+        if (!cutoff || ctx.seq() < *cutoff) cutoff = ctx.seq();
+        draining = true;
       }
       for (auto& o : ctx.outputs()) o = Packet();
     } else {
@@ -315,16 +329,23 @@ struct Graph::Impl {
     result.ok = false;
     result.stalled = true;
     if (result.stop_reason.empty()) result.stop_reason = msg;
-    stopping = true;
+    halted = true;
   }
 
   // True when the run is over (or cannot go on).
   bool check_end() {
     if (running > 0) return false;
-    if (stopping || all_finished()) return true;
-    // Nothing running and nothing ready: nothing will ever change.
-    if (!pick(2)) {
-      if (all_finished()) return true;  // the scan itself may have finished nodes whose inputs closed
+    if (halted || all_finished()) return true;
+    // Nothing running and nothing ready: nothing will ever change. A scan may itself finish nodes whose inputs
+    // closed (one per scan, since it runs downstream first), so scan until that settles.
+    for (;;) {
+      auto finished_before = std::count_if(nodes.begin(), nodes.end(), [](const RtNode& n) { return n.finished; });
+      if (pick(2)) return false;
+      auto finished_after = std::count_if(nodes.begin(), nodes.end(), [](const RtNode& n) { return n.finished; });
+      if (finished_after == finished_before) break;
+    }
+    {
+      if (all_finished()) return true;
       std::string waiting;
       for (auto& n : nodes)
         if (!n.finished) waiting += (waiting.empty() ? "" : ", ") + ("'" + n.cfg->id + "'");
@@ -394,8 +415,10 @@ struct Graph::Impl {
   void run_threads(int nthreads, double stall_timeout) {
     bool any_io = std::any_of(nodes.begin(), nodes.end(), [](const RtNode& n) { return n.io; });
     std::vector<std::thread> threads;
-    for (int i = 0; i < nthreads; ++i) threads.emplace_back([this] { worker(0); });
-    if (any_io) threads.emplace_back([this] { worker(1); });
+    // Each thread holds the state alive: a thread stuck in a node's process() may outlive run().
+    auto self = shared_from_this();
+    for (int i = 0; i < nthreads; ++i) threads.emplace_back([self] { self->worker(0); });
+    if (any_io) threads.emplace_back([self] { self->worker(1); });
     {
       std::unique_lock lk(mu);
       while (!done) {
@@ -631,7 +654,7 @@ std::string GraphStats::table() const {
       << std::right << std::setw(9) << n.latency.count << std::setw(8) << n.errors << std::setw(12)
       << n.latency.median_us << std::setw(12) << n.latency.p99_us << std::setw(12) << n.latency.max_us << "\n";
   if (!streams.empty()) {
-    std::size_t ws = 6;
+    std::size_t ws = 18;
     for (auto& s : streams) ws = std::max(ws, s.stream.size() + s.consumer.size() + 4);
     o << "\n"
       << std::left << std::setw(static_cast<int>(ws) + 2) << "stream -> consumer" << std::setw(13) << "policy"

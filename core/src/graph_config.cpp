@@ -411,8 +411,10 @@ GraphConfig parse_graph_string(const std::string& yaml, const std::string& name,
 void apply_overrides(GraphConfig& cfg, const std::vector<std::string>& sets, Diagnostics& diag) {
   std::vector<std::string> ids;
   for (auto& n : cfg.nodes) ids.push_back(n.id);
-  for (const auto& s : sets) {
-    SourceLoc loc{"--set " + s, 0, 0};
+  for (std::size_t k = 0; k < sets.size(); ++k) {
+    const std::string& s = sets[k];
+    // All --set items sort together, in command-line order.
+    SourceLoc loc{"<command line>", 0, static_cast<int>(k) + 1, "--set " + s};
     auto eq = s.find('=');
     auto dot = s.find('.');
     if (eq == std::string::npos || dot == std::string::npos || dot > eq || dot == 0 || dot + 1 == eq) {
@@ -445,8 +447,8 @@ void check_node_params(const NodeConfig& n, const NodeSpec& spec, Diagnostics& d
   for (auto& [name, pv] : n.params) {
     const ParamSpec* ps = spec.find_param(name);
     if (!ps) {
-      std::string hint = did_you_mean(name, pnames);
-      if (hint.empty() && pnames.empty()) hint = " (it takes no params)";
+      std::string hint = hint_or_list(name, pnames);
+      if (pnames.empty()) hint = " (it takes no params)";
       diag.error(pv.loc, who + ": unknown param '" + name + "'" + hint);
       continue;
     }
@@ -497,8 +499,8 @@ void validate_graph(const GraphConfig& cfg, const Registry& registry, Diagnostic
       std::set<std::string> bound_inputs;
       for (auto& b : n.inputs) {
         if (spec->input_index(b.tag) < 0) {
-          std::string hint = did_you_mean(b.tag, inames);
-          if (hint.empty() && inames.empty()) hint = " (it is a source and takes no inputs)";
+          std::string hint = hint_or_list(b.tag, inames);
+          if (inames.empty()) hint = " (it is a source and takes no inputs)";
           diag.error(b.loc, who + ": unknown input port '" + b.tag + "'" + hint);
         } else {
           bound_inputs.insert(b.tag);
@@ -509,8 +511,8 @@ void validate_graph(const GraphConfig& cfg, const Registry& registry, Diagnostic
           diag.error(n.loc, who + ": required input '" + port.tag + "' (" + port_type_name(port.type) + ") is not connected");
       for (auto& b : n.outputs)
         if (spec->output_index(b.tag) < 0) {
-          std::string hint = did_you_mean(b.tag, onames);
-          if (hint.empty() && onames.empty()) hint = " (it is a sink and has no outputs)";
+          std::string hint = hint_or_list(b.tag, onames);
+          if (onames.empty()) hint = " (it is a sink and has no outputs)";
           diag.error(b.loc, who + ": unknown output port '" + b.tag + "'" + hint);
         }
     }

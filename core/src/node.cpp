@@ -1,6 +1,8 @@
 #include "gf/node.hpp"
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <sstream>
 
 namespace gf {
@@ -52,6 +54,16 @@ std::string ParamSpec::range_text() const {
   return s;
 }
 
+// Shortest text that reads back as the same double ("117.4", not "117.40000000000001").
+static YAML::Node double_node(double v) {
+  char buf[64];
+  for (int prec = 6; prec <= 17; ++prec) {
+    std::snprintf(buf, sizeof buf, "%.*g", prec, v);
+    if (std::strtod(buf, nullptr) == v) break;
+  }
+  return YAML::Node(std::string(buf));
+}
+
 static ParamSpec make(std::string name, ParamType t, YAML::Node def, std::string doc) {
   ParamSpec p;
   p.name = std::move(name);
@@ -68,7 +80,7 @@ ParamSpec param_int(std::string name, long long def, std::string doc) {
   return make(std::move(name), ParamType::Int, YAML::Node(def), std::move(doc));
 }
 ParamSpec param_double(std::string name, double def, std::string doc) {
-  return make(std::move(name), ParamType::Double, YAML::Node(def), std::move(doc));
+  return make(std::move(name), ParamType::Double, double_node(def), std::move(doc));
 }
 ParamSpec param_string(std::string name, std::string def, std::string doc) {
   return make(std::move(name), ParamType::String, YAML::Node(def), std::move(doc));
@@ -80,7 +92,7 @@ ParamSpec param_enum(std::string name, std::string def, std::vector<std::string>
 }
 ParamSpec param_doubles(std::string name, std::vector<double> def, std::string doc) {
   YAML::Node n(YAML::NodeType::Sequence);
-  for (double d : def) n.push_back(d);
+  for (double d : def) n.push_back(double_node(d));
   return make(std::move(name), ParamType::DoubleList, n, std::move(doc));
 }
 ParamSpec param_strings(std::string name, std::vector<std::string> def, std::string doc) {

@@ -32,7 +32,11 @@ Status BlendNode::process(ProcessContext& ctx) {
   const Frame& fb = b.get<Frame>();
   if (fa.bgr.size() != fb.bgr.size() || fa.bgr.type() != fb.bgr.type())
     return Status::error("A and B differ in size or type");
-  Frame out = fa;
+  Frame out;
+  out.source = fa.source;
+  out.label = fa.label;
+  out.truth_mask = fa.truth_mask;
+  // A fresh buffer: packets are immutable and shared, so never write into an input's pixels.
   cv::addWeighted(fa.bgr, alpha_, fb.bgr, 1.0 - alpha_, 0.0, out.bgr);
   ctx.emit("OUT", std::move(out));
   return Status::ok();

@@ -51,14 +51,20 @@ std::string describe_node(const NodeTypeInfo& info) {
       return;
     }
     o << "\n";
-    std::size_t w = 3;
-    for (auto& p : v) w = std::max(w, p.tag.size());
-    for (auto& p : v) {
+    auto type_of = [](const PortSpec& p) {
       std::string t = port_type_name(p.type);
       if (p.optional) t += " (optional)";
       if (p.default_policy) t += std::string(" [") + queue_policy_name(*p.default_policy) + "]";
-      o << "  " << std::left << std::setw(static_cast<int>(w) + 2) << p.tag << std::setw(20) << t << p.doc << "\n";
+      return t;
+    };
+    std::size_t w = 3, wt = 4;
+    for (auto& p : v) {
+      w = std::max(w, p.tag.size());
+      wt = std::max(wt, type_of(p).size());
     }
+    for (auto& p : v)
+      o << "  " << std::left << std::setw(static_cast<int>(w) + 2) << p.tag << std::setw(static_cast<int>(wt) + 2)
+        << type_of(p) << p.doc << "\n";
   };
   ports("inputs", s.inputs);
   ports("outputs", s.outputs);

@@ -43,8 +43,9 @@ bool load(Env& env, const std::string& exe, const std::vector<std::string>& extr
 bool prepare(const std::string& file, const std::vector<std::string>& sets, gf::GraphConfig& cfg) {
   gf::Diagnostics diag;
   cfg = gf::parse_graph_file(file, diag);
-  if (diag.empty()) gf::apply_overrides(cfg, sets, diag);
-  if (diag.empty()) gf::validate_graph(cfg, gf::Registry::global(), diag);
+  const bool readable = !cfg.nodes.empty() || diag.empty();  // a syntax error leaves nothing to check
+  gf::apply_overrides(cfg, sets, diag);
+  if (readable) gf::validate_graph(cfg, gf::Registry::global(), diag);
   if (!diag.empty()) {
     diag.sort();
     std::cerr << diag.str();

@@ -10,9 +10,13 @@ namespace gf {
 
 /// A place in a pipeline file (1-based line and column), or a command-line item (line 0).
 struct SourceLoc {
+  SourceLoc() = default;
+  SourceLoc(std::string f, int l, int c, std::string t = {})
+      : file(std::move(f)), line(l), col(c), text(std::move(t)) {}
   std::string file;
   int line = 0;
   int col = 0;
+  std::string text;  ///< when set, printed instead of file:line:col (command-line items)
   GF_API std::string str() const;  ///< "file:line:col" or "file"
 };
 
@@ -40,5 +44,8 @@ class GF_API Diagnostics {
 GF_API std::size_t edit_distance(const std::string& a, const std::string& b);
 /// "; did you mean 'x'?" for the closest candidate within a sensible distance, else "".
 GF_API std::string did_you_mean(const std::string& word, const std::vector<std::string>& candidates);
+
+/// did_you_mean(), or when nothing is close, "; expected one of 'a', 'b'" (for short lists).
+GF_API std::string hint_or_list(const std::string& word, const std::vector<std::string>& candidates);
 
 }  // namespace gf

@@ -1,0 +1,140 @@
+// The `gestureflow` command, run as a user runs it: golden validation errors, exit codes, plugins, inspect,
+// rejected plugins, the demo, and docs/nodes.md kept in step with the node specs.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include "test_env.hpp"
+
+namespace fs = std::filesystem;
+using gf::test::read_file;
+using gf::test::shell;
+
+namespace {
+const std::string kCli = GF_CLI;
+const std::string kInvalid = std::string(GF_SOURCE_DIR) + "/tests/data/invalid";
+// The CLI with the test-only node types, and no plugin path inherited from the user's environment.
+std::string cli() { return "env -u GESTUREFLOW_PLUGIN_PATH " + kCli + " --plugin-dir " + GF_TEST_PLUGIN_DIR + " "; }
+std::string trim(std::string s) {
+  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
+  return s;
+}
+}  // namespace
+
+TEST(CliGolden, EveryInvalidPipelinePrintsExactlyItsErrorsAndExits2) {
+  std::vector<fs::path> files;
+  for (auto& e : fs::directory_iterator(kInvalid))
+    if (e.path().extension() == ".yaml") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  ASSERT_GE(files.size(), 20u);
+  const bool update = std::getenv("GF_UPDATE_GOLDEN") != nullptr;
+  for (auto& f : files) {
+    SCOPED_TRACE(f.filename().string());
+    fs::path args = f;
+    args.replace_extension(".args");
+    std::string extra = fs::exists(args) ? trim(read_file(args.string())) : "";
+    std::string out;
+    int rc = shell("cd " + kInvalid + " && " + cli() + "validate " + f.filename().string() + " " + extra +
+                       " 2>&1 >/dev/null",
+                   out);
+    EXPECT_EQ(rc, 2);
+    fs::path expected = f;
+    expected.replace_extension(".expected");
+    if (update) std::ofstream(expected) << out;
+    ASSERT_TRUE(fs::exists(expected)) << "no golden file " << expected;
+    EXPECT_EQ(out, read_file(expected.string()));
+  }
+}
+
+TEST(Cli, ValidateAcceptsTheShippedPipelines) {
+  std::string out;
+  for (auto& e : fs::directory_iterator(std::string(GF_SOURCE_DIR) + "/pipelines")) {
+    if (e.path().extension() != ".yaml") continue;
+    int rc = shell(cli() + "validate " + e.path().string() + " 2>&1", out);
+    EXPECT_EQ(rc, 0) << e.path() << "\n" << out;
+  }
+}
+
+TEST(Cli, RunsTheDemoAndPrintsStats) {
+  std::string out;
+  int rc = shell(cli() + "run " + GF_SOURCE_DIR + "/pipelines/demo_core.yaml --set camera.count=40 --stats 2>&1", out);
+  ASSERT_EQ(rc, 0) << out;
+  EXPECT_NE(out.find("count: 40 frames, seq 0..39, 0 skipped"), std::string::npos) << out;
+  EXPECT_NE(out.find("median_us"), std::string::npos);
+  EXPECT_NE(out.find("frames -> mix"), std::string::npos);
+}
+
+TEST(Cli, RuntimeFailureExits1WithTheNodeAndFrame) {
+  std::string out;
+  int rc = shell(cli() + "run " + GF_SOURCE_DIR +
+                     "/pipelines/demo_core.yaml --threads 0 --set slow_branch.fail_every=1000 "
+                     "--set slow_branch.fail_offset=7 --set slow_branch.sleep_ms=0 2>&1",
+                 out);
+  EXPECT_EQ(rc, 1);
+  EXPECT_NE(out.find("error: node 'slow_branch' (Identity) failed on frame 7: planted failure"), std::string::npos)
+      << out;
+  EXPECT_NE(out.find("count: 7 frames, seq 0..6"), std::string::npos) << "frames before the failure were kept\n" << out;
+}
+
+TEST(Cli, InvalidArgumentsExit2) {
+  std::string out;
+  EXPECT_EQ(shell(cli() + "run 2>&1", out), 2);
+  EXPECT_EQ(shell(cli() + "frobnicate 2>&1", out), 2);
+  EXPECT_EQ(shell(cli() + "--log-level loud plugins 2>&1", out), 2);
+  EXPECT_EQ(trim(out), "error: --log-level: unknown level 'loud'");
+  EXPECT_EQ(shell(cli() + "validate /nonexistent.yaml 2>&1", out), 2);
+  EXPECT_EQ(out, "/nonexistent.yaml: cannot open pipeline file\n/nonexistent.yaml: 1 error\n");
+  EXPECT_EQ(shell(cli() + "run --help 2>&1", out), 0);
+  EXPECT_NE(out.find("--stats"), std::string::npos);
+}
+
+TEST(Cli, PluginsListsSearchPathAndTypes) {
+  std::string out;
+  ASSERT_EQ(shell(cli() + "plugins", out), 0) << out;
+  EXPECT_NE(out.find(std::string("plugin search path:\n  ") + GF_TEST_PLUGIN_DIR + "\n"), std::string::npos) << out;
+  EXPECT_NE(out.find(std::string(GF_PLUGIN_DIR)), std::string::npos) << out;
+  EXPECT_NE(out.find(std::string("basic 0.1.0  ") + GF_PLUGIN_DIR + "/gf_basic.so\n  SyntheticSource - "),
+            std::string::npos)
+      << out;
+}
+
+TEST(Cli, InspectPrintsFromTheSpec) {
+  std::string out;
+  ASSERT_EQ(shell(cli() + "inspect Blend", out), 0);
+  EXPECT_NE(out.find("Blend - Weighted sum of two aligned frames (cv::addWeighted)\n"), std::string::npos) << out;
+  EXPECT_NE(out.find("  alpha  double  0.5      [0, 1]  weight of A\n"), std::string::npos) << out;
+  EXPECT_NE(out.find("example:\n  - id: mix\n"), std::string::npos) << out;
+  ASSERT_EQ(shell(cli() + "inspect TestSpec", out), 0);
+  EXPECT_NE(out.find("  model      string              (required)"), std::string::npos) << out;
+  EXPECT_NE(out.find("  mean       list of double (2)  [117.4, 156.6]  [0, 255]  a 2-vector"), std::string::npos) << out;
+  EXPECT_EQ(shell(cli() + "inspect Blnd 2>&1", out), 2);
+  EXPECT_EQ(trim(out), "error: unknown node type 'Blnd'; did you mean 'Blend'? (gestureflow plugins lists them)");
+}
+
+TEST(Cli, RejectedPluginStopsBeforeAnythingStarts) {
+  std::string out;
+  std::string env = std::string("GESTUREFLOW_PLUGIN_PATH=") + GF_BROKEN_DIR + "/wrong_abi:" + GF_BROKEN_DIR +
+                    "/no_entry ";
+  int rc = shell(env + kCli + " run " + GF_SOURCE_DIR + "/pipelines/demo_core.yaml 2>&1", out);
+  EXPECT_EQ(rc, 2);
+  EXPECT_NE(out.find("error: plugin " + std::string(GF_BROKEN_DIR) +
+                     "/wrong_abi/gf_wrong_abi.so has ABI version 999 but this gestureflow expects ABI version 1"),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find("/no_entry/gf_no_entry.so has no entry point 'gf_plugin_entry'"), std::string::npos) << out;
+  EXPECT_NE(out.find("error: plugins were rejected (above); nothing was started"), std::string::npos) << out;
+  EXPECT_EQ(out.find("running"), std::string::npos) << out;
+  // `plugins` still lists what loaded, and says what was rejected.
+  rc = shell(env + kCli + " plugins 2>&1", out);
+  EXPECT_EQ(rc, 1);
+  EXPECT_NE(out.find("gf_basic.so"), std::string::npos) << out;
+}
+
+TEST(Docs, NodeReferenceMatchesTheSpecs) {
+  std::string out;
+  ASSERT_EQ(shell("env -u GESTUREFLOW_PLUGIN_PATH " + kCli + " inspect --all --markdown", out), 0);
+  EXPECT_EQ(out, read_file(std::string(GF_SOURCE_DIR) + "/docs/nodes.md"))
+      << "docs/nodes.md is stale: regenerate it with `gestureflow inspect --all --markdown > docs/nodes.md`";
+}

@@ -1,0 +1,106 @@
+#include <gtest/gtest.h>
+
+#include "gf/plugin.hpp"
+#include "test_env.hpp"
+
+using namespace gf;
+
+namespace {
+const std::string kBasic = std::string(GF_PLUGIN_DIR) + "/gf_basic.so";
+std::string broken(const std::string& name) { return std::string(GF_BROKEN_DIR) + "/" + name + "/gf_" + name + ".so"; }
+}  // namespace
+
+TEST(Registry, DuplicateTypeNamesBothLibraries) {
+  Registry r;
+  NodeSpec s;
+  s.type = "X";
+  r.add(s, nullptr, "a.so");
+  try {
+    r.add(s, nullptr, "b.so");
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "node type 'X' from b.so is already registered by a.so");
+  }
+}
+
+TEST(Loader, LoadsBasicPluginWithExplicitTypes) {
+  Registry r;
+  PluginReport rep = load_plugins(r, {GF_PLUGIN_DIR});
+  ASSERT_TRUE(rep.errors.empty());
+  ASSERT_EQ(rep.loaded.size(), 1u);
+  EXPECT_EQ(rep.loaded[0].name, "basic");
+  EXPECT_EQ(rep.loaded[0].types,
+            (std::vector<std::string>{"SyntheticSource", "Identity", "Blend", "Threshold", "FrameCounter"}));
+  ASSERT_NE(r.find("Identity"), nullptr);
+  EXPECT_EQ(r.find("Identity")->library, kBasic);
+  // Loading the same folder again is a no-op, not a duplicate.
+  PluginReport again = load_plugins(r, {GF_PLUGIN_DIR});
+  EXPECT_TRUE(again.errors.empty());
+  EXPECT_TRUE(again.loaded.empty());
+}
+
+TEST(Loader, RejectsWrongAbiVersion) {
+  Registry r;
+  PluginReport rep = load_plugins(r, {std::string(GF_BROKEN_DIR) + "/wrong_abi"});
+  ASSERT_EQ(rep.errors.size(), 1u);
+  EXPECT_EQ(rep.errors[0], "plugin " + broken("wrong_abi") +
+                               " has ABI version 999 but this gestureflow expects ABI version 1; rebuild the plugin "
+                               "against this core");
+  EXPECT_TRUE(r.types().empty());
+}
+
+TEST(Loader, RejectsWrongBuildId) {
+  Registry r;
+  PluginReport rep = load_plugins(r, {std::string(GF_BROKEN_DIR) + "/wrong_build"});
+  ASSERT_EQ(rep.errors.size(), 1u);
+  EXPECT_EQ(rep.errors[0], "plugin " + broken("wrong_build") +
+                               " was built as 'gcc-7 cxx11abi-0 opencv-3.2.0 core-0.0.1' but core is '" +
+                               core_build_id() + "'; rebuild the plugin against this core");
+}
+
+TEST(Loader, RejectsLibraryWithoutEntryPoint) {
+  Registry r;
+  PluginReport rep = load_plugins(r, {std::string(GF_BROKEN_DIR) + "/no_entry"});
+  ASSERT_EQ(rep.errors.size(), 1u);
+  EXPECT_EQ(rep.errors[0], "plugin " + broken("no_entry") +
+                               " has no entry point 'gf_plugin_entry' (is it a gestureflow plugin?)");
+}
+
+TEST(Loader, RejectsDuplicateTypeAndRegistersNothingOfThatPlugin) {
+  Registry r;
+  PluginReport rep = load_plugins(r, {GF_PLUGIN_DIR, std::string(GF_BROKEN_DIR) + "/dup_type"});
+  ASSERT_EQ(rep.errors.size(), 1u);
+  EXPECT_EQ(rep.errors[0], "plugin " + broken("dup_type") + " registers node type 'Identity', which " + kBasic +
+                               " already registers");
+  EXPECT_EQ(r.find("TestUniqueFromDup"), nullptr);
+  EXPECT_EQ(r.find("Identity")->library, kBasic);
+}
+
+TEST(Loader, RejectsFileThatIsNotALibrary) {
+  Registry r;
+  PluginReport rep = load_plugins(r, {std::string(GF_BROKEN_DIR) + "/not_a_library"});
+  ASSERT_EQ(rep.errors.size(), 1u);
+  const std::string path = std::string(GF_BROKEN_DIR) + "/not_a_library/gf_not_a_library.so";
+  EXPECT_EQ(rep.errors[0].rfind("plugin " + path + " failed to load: ", 0), 0u) << rep.errors[0];
+}
+
+TEST(Loader, RegistrationExceptionDoesNotCrossTheEntryPoint) {
+  Registry r;
+  PluginReport rep = load_plugins(r, {std::string(GF_BROKEN_DIR) + "/throws"});
+  ASSERT_EQ(rep.errors.size(), 1u);
+  EXPECT_EQ(rep.errors[0], "plugin " + broken("throws") + " failed to register its node types: boom while registering");
+}
+
+TEST(Loader, MissingFolderIsSearchedButNotAnError) {
+  Registry r;
+  PluginReport rep = load_plugins(r, {"/nonexistent/gestureflow/plugins"});
+  EXPECT_TRUE(rep.errors.empty());
+  EXPECT_EQ(rep.searched, std::vector<std::string>{"/nonexistent/gestureflow/plugins"});
+}
+
+TEST(Loader, SearchPathPutsEnvironmentFirst) {
+  setenv("GESTUREFLOW_PLUGIN_PATH", "/a:/b::/c", 1);
+  auto dirs = default_plugin_dirs("/opt/gf/bin/gestureflow");
+  unsetenv("GESTUREFLOW_PLUGIN_PATH");
+  EXPECT_EQ(dirs, (std::vector<std::string>{"/a", "/b", "/c", "/opt/gf/lib/gestureflow/plugins"}));
+}

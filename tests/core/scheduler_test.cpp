@@ -1,0 +1,290 @@
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <mutex>
+#include <thread>
+
+#include "test_env.hpp"
+
+using namespace gf;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+std::string chain(int count, const std::string& threads, const std::string& extra_params = "",
+                  const std::string& on_error = "stop") {
+  return "threads: " + threads + R"(
+nodes:
+  - id: src
+    type: SyntheticSource
+    params: {count: )" + std::to_string(count) + R"(, width: 64, height: 48}
+    outputs: {FRAME: a}
+  - id: p1
+    type: Identity
+    inputs: {IN: a}
+    outputs: {OUT: b}
+  - id: flaky
+    type: Identity
+    on_error: )" + on_error + R"(
+    params: {)" + extra_params + R"(}
+    inputs: {IN: b}
+    outputs: {OUT: c}
+  - id: slow
+    type: Identity
+    params: {sleep_ms: 0.05}
+    inputs: {IN: c}
+    outputs: {OUT: out}
+)";
+}
+
+
+const StreamStats& stream_stats(const GraphStats& s, const std::string& stream, const std::string& consumer) {
+  for (auto& x : s.streams)
+    if (x.stream == stream && x.consumer == consumer) return x;
+  throw std::runtime_error("no stream " + stream);
+}
+const NodeStats& node_stats(const GraphStats& s, const std::string& id) {
+  for (auto& x : s.nodes)
+    if (x.id == id) return x;
+  throw std::runtime_error("no node " + id);
+}
+
+}  // namespace
+
+class Lossless : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(Lossless, DeliversNofNInOrder) {
+  auto g = test::graph(chain(500, GetParam()));
+  std::vector<std::uint64_t> seen;
+  ASSERT_TRUE(g->observe("out", [&](const Packet& p) { seen.push_back(p.seq()); }));
+  RunResult r = g->run();
+  ASSERT_TRUE(r.ok) << r.stop_reason;
+  ASSERT_EQ(seen.size(), 500u);
+  for (std::size_t i = 0; i < seen.size(); ++i) ASSERT_EQ(seen[i], i);
+  GraphStats s = g->stats();
+  for (auto& q : s.streams) {
+    EXPECT_EQ(q.pushed, 500u) << q.stream;
+    EXPECT_EQ(q.dropped + q.unmatched, 0u) << q.stream;
+    EXPECT_LE(q.max_depth, static_cast<std::size_t>(kDefaultQueueCapacity)) << q.stream;
+  }
+  EXPECT_EQ(node_stats(s, "slow").processed, 500u);
+}
+INSTANTIATE_TEST_SUITE_P(Threads, Lossless, ::testing::Values("0", "1", "2", "auto"));
+
+TEST(Scheduler, InlineModeIsDeterministic) {
+  auto trace = [] {
+    auto g = test::graph(R"(
+threads: 0
+nodes:
+  - {id: src, type: SyntheticSource, params: {count: 40, width: 32, height: 32}, outputs: {FRAME: a}}
+  - {id: x, type: Identity, params: {drop_every: 3}, inputs: {IN: a}, outputs: {OUT: b}}
+  - {id: y, type: Identity, inputs: {IN: a}, outputs: {OUT: c}}
+  - {id: mix, type: Blend, inputs: {A: b, B: c}, outputs: {OUT: d}}
+)");
+    std::vector<std::string> events;
+    for (std::string s : {"a", "b", "c", "d"})
+      g->observe(s, [&events, s](const Packet& p) { events.push_back(s + std::to_string(p.seq())); });
+    EXPECT_TRUE(g->run().ok);
+    return events;
+  };
+  auto first = trace();
+  EXPECT_EQ(first.size(), 40u + 26u + 40u + 26u);
+  EXPECT_EQ(first, trace());
+}
+
+TEST(Scheduler, FrameDroppedOnOneInputIsDroppedOnAll) {
+  // Blend fails if it is ever handed A and B from different frames.
+  auto g = test::graph(R"(
+threads: 2
+streams:
+  lossy: {policy: drop_oldest, capacity: 1}
+nodes:
+  - {id: src, type: SyntheticSource, params: {count: 200, width: 32, height: 32}, outputs: {FRAME: a}}
+  - {id: fast, type: Identity, inputs: {IN: a}, outputs: {OUT: lossy}}
+  - {id: slow, type: Identity, params: {sleep_ms: 0.3}, inputs: {IN: lossy}, outputs: {OUT: b}}
+  - {id: mix, type: Blend, inputs: {A: a, B: b}, outputs: {OUT: d}}
+)");
+  std::vector<std::uint64_t> seen;
+  g->observe("d", [&](const Packet& p) { seen.push_back(p.seq()); });
+  RunResult r = g->run();
+  ASSERT_TRUE(r.ok) << r.stop_reason;
+  GraphStats s = g->stats();
+  const auto& lossy = stream_stats(s, "lossy", "slow");
+  EXPECT_GT(lossy.dropped, 0u);
+  EXPECT_EQ(node_stats(s, "mix").errors, 0u);
+  EXPECT_EQ(node_stats(s, "mix").processed, node_stats(s, "slow").processed);
+  EXPECT_EQ(stream_stats(s, "a", "mix").unmatched, lossy.dropped);
+  EXPECT_TRUE(std::is_sorted(seen.begin(), seen.end()));
+}
+
+TEST(Scheduler, LatestKeepsOneFrameInFlightAndCountsDrops) {
+  // A live 500 fps camera into a 2-stage pipeline that needs ~8 ms per frame.
+  auto g = test::graph(R"(
+threads: 2
+streams:
+  frames: {policy: latest}
+nodes:
+  - {id: cam, type: SyntheticSource, params: {count: 150, width: 64, height: 48, fps: 500, live: true}, outputs: {FRAME: frames}}
+  - {id: a, type: Identity, params: {sleep_ms: 4}, inputs: {IN: frames}, outputs: {OUT: x}}
+  - {id: b, type: Identity, params: {sleep_ms: 4}, inputs: {IN: x}, outputs: {OUT: y}}
+)");
+  std::mutex mu;
+  std::vector<std::pair<char, std::uint64_t>> events;
+  g->observe("x", [&](const Packet& p) { std::lock_guard l(mu); events.push_back({'a', p.seq()}); });
+  g->observe("y", [&](const Packet& p) { std::lock_guard l(mu); events.push_back({'b', p.seq()}); });
+  RunResult r = g->run();
+  ASSERT_TRUE(r.ok) << r.stop_reason;
+  ASSERT_GE(events.size(), 4u);
+  // One frame in flight: stage a never starts frame k+1 before stage b has finished frame k.
+  for (std::size_t i = 0; i < events.size(); ++i) {
+    ASSERT_EQ(events[i].first, i % 2 == 0 ? 'a' : 'b') << "event " << i;
+    if (i % 2 == 1) {
+      ASSERT_EQ(events[i].second, events[i - 1].second);
+    }
+  }
+  GraphStats s = g->stats();
+  const auto& q = stream_stats(s, "frames", "a");
+  EXPECT_EQ(q.pushed, 150u);
+  EXPECT_GT(q.dropped, 50u);
+  EXPECT_EQ(q.pushed, q.dropped + node_stats(s, "a").processed);
+  EXPECT_LE(q.max_depth, 1u);
+}
+
+TEST(Scheduler, OnErrorSkipLosesOnlyTheFailingFrames) {
+  auto g = test::graph(chain(100, "2", "fail_every: 10, fail_offset: 3", "skip"));
+  std::vector<std::uint64_t> seen;
+  g->observe("out", [&](const Packet& p) { seen.push_back(p.seq()); });
+  RunResult r = g->run();
+  EXPECT_TRUE(r.ok);
+  ASSERT_EQ(r.errors.size(), 10u);
+  EXPECT_EQ(r.errors[0], "node 'flaky' (Identity) failed on frame 3: planted failure");
+  ASSERT_EQ(seen.size(), 90u);
+  for (auto s : seen) EXPECT_NE(s % 10, 3u);
+  EXPECT_EQ(node_stats(g->stats(), "flaky").errors, 10u);
+}
+
+TEST(Scheduler, OnErrorStopStopsCleanlyAndClosesNodes) {
+  auto g = test::graph(chain(100000, "2", "fail_every: 1000000, fail_offset: 20, throw: true", "stop"));
+  std::vector<std::uint64_t> seen;
+  g->observe("out", [&](const Packet& p) { seen.push_back(p.seq()); });
+  auto t0 = Clock::now();
+  RunResult r = g->run();
+  EXPECT_LT(std::chrono::duration<double>(Clock::now() - t0).count(), 10.0);
+  EXPECT_FALSE(r.ok);
+  EXPECT_FALSE(r.stalled);
+  EXPECT_EQ(r.stop_reason, "node 'flaky' (Identity) failed on frame 20: exception: planted exception");
+  ASSERT_EQ(seen.size(), 20u) << "frames before the failure went through";
+  EXPECT_LT(node_stats(g->stats(), "src").processed, 100000u) << "the source stopped";
+}
+
+TEST(Scheduler, HungNodeIsReportedWithinTheStallTimeout) {
+  auto g = test::graph(R"(
+threads: 2
+stall_timeout: 0.3
+nodes:
+  - {id: src, type: SyntheticSource, params: {count: 50, width: 32, height: 32}, outputs: {FRAME: a}}
+  - {id: stuck, type: Identity, params: {sleep_ms: 4000}, inputs: {IN: a}, outputs: {OUT: b}}
+  - {id: sink, type: FrameCounter, inputs: {FRAME: b}}
+)");
+  auto t0 = Clock::now();
+  RunResult r = g->run();
+  double took = std::chrono::duration<double>(Clock::now() - t0).count();
+  EXPECT_LT(took, 2.0);
+  EXPECT_FALSE(r.ok);
+  EXPECT_TRUE(r.stalled);
+  EXPECT_NE(r.stop_reason.find("graph made no progress for 0."), std::string::npos) << r.stop_reason;
+  EXPECT_NE(r.stop_reason.find("node 'stuck' (Identity) has been in process() for 0."), std::string::npos)
+      << r.stop_reason;
+  EXPECT_NE(r.stop_reason.find("on frame 0; full queues: 'a' -> node 'stuck' 8/8"), std::string::npos)
+      << r.stop_reason;
+}
+
+TEST(Scheduler, NodeIsNeverRunConcurrentlyWithItself) {
+  auto g = test::graph(R"(
+threads: 4
+nodes:
+  - {id: src, type: SyntheticSource, params: {count: 400, width: 16, height: 16, share: true}, outputs: {FRAME: a}}
+  - {id: probe, type: TestReentrancyProbe, params: {sleep_ms: 0.1}, inputs: {IN: a}, outputs: {OUT: b}}
+  - {id: probe2, type: TestReentrancyProbe, params: {sleep_ms: 0.1}, inputs: {IN: b}, outputs: {OUT: c}}
+)");
+  RunResult r = g->run();
+  EXPECT_TRUE(r.ok) << r.stop_reason;
+  EXPECT_EQ(node_stats(g->stats(), "probe2").processed, 400u);
+}
+
+TEST(Scheduler, DifferentNodesWorkOnDifferentFramesAtOnce) {
+  // Three 10 ms stages over 30 frames: 900 ms one after another, about 300 ms pipelined.
+  auto g = test::graph(R"(
+threads: 3
+nodes:
+  - {id: src, type: SyntheticSource, params: {count: 30, width: 16, height: 16}, outputs: {FRAME: a}}
+  - {id: s1, type: Identity, params: {sleep_ms: 10}, inputs: {IN: a}, outputs: {OUT: b}}
+  - {id: s2, type: Identity, params: {sleep_ms: 10}, inputs: {IN: b}, outputs: {OUT: c}}
+  - {id: s3, type: Identity, params: {sleep_ms: 10}, inputs: {IN: c}, outputs: {OUT: d}}
+)");
+  ASSERT_TRUE(g->run().ok);
+  EXPECT_LT(g->stats().wall_s, 0.7);
+}
+
+TEST(Scheduler, StopDrainsQueuedFrames) {
+  auto g = test::graph(R"(
+threads: 2
+nodes:
+  - {id: src, type: SyntheticSource, params: {count: 0, width: 32, height: 32}, outputs: {FRAME: a}}
+  - {id: slow, type: Identity, params: {sleep_ms: 1}, inputs: {IN: a}, outputs: {OUT: b}}
+)");
+  std::uint64_t delivered = 0;
+  g->observe("b", [&](const Packet&) { ++delivered; });
+  std::thread stopper([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    g->stop();
+  });
+  RunResult r = g->run();
+  stopper.join();
+  EXPECT_TRUE(r.ok);
+  GraphStats s = g->stats();
+  EXPECT_GT(delivered, 10u);
+  EXPECT_EQ(delivered, stream_stats(s, "a", "slow").pushed) << "every frame emitted before stop was processed";
+}
+
+TEST(Scheduler, OpenFailureNamesTheNode) {
+  test::load_plugins();
+  GraphConfig cfg = test::config(R"(
+nodes:
+  - {id: gs, type: TestGestureSource, outputs: {GESTURE: g}}
+  - {id: spec, type: TestSpec, params: {model: missing.svm, fail_open: true}, inputs: {GESTURE: g}}
+)");
+  Diagnostics d;
+  EXPECT_EQ(Graph::create(cfg, Registry::global(), d), nullptr);
+  EXPECT_EQ(d.str(), "test.yaml:4:5: node 'spec' (TestSpec): open failed: cannot read model 'missing.svm'\n");
+}
+
+TEST(Scheduler, NonFramePortsFlow) {
+  auto g = test::graph(R"(
+threads: 1
+nodes:
+  - {id: gs, type: TestGestureSource, params: {count: 12}, outputs: {GESTURE: g}}
+  - {id: spec, type: TestSpec, params: {model: m}, inputs: {GESTURE: g}, outputs: {COMMAND: c}}
+)");
+  std::vector<std::string> actions;
+  g->observe("c", [&](const Packet& p) { actions.push_back(p.get<Command>().action); });
+  ASSERT_TRUE(g->run().ok);
+  ASSERT_EQ(actions.size(), 12u);
+  EXPECT_EQ(actions[7], "1");
+}
+
+TEST(Scheduler, ObserveUnknownStreamIsRefused) {
+  auto g = test::graph(chain(1, "0"));
+  EXPECT_FALSE(g->observe("nope", [](const Packet&) {}));
+}
+
+TEST(Latency, Summary) {
+  std::vector<float> v;
+  for (int i = 1; i <= 100; ++i) v.push_back(static_cast<float>(i));
+  LatencySummary s = summarize_latency(v);
+  EXPECT_EQ(s.count, 100u);
+  EXPECT_DOUBLE_EQ(s.median_us, 51);
+  EXPECT_DOUBLE_EQ(s.p99_us, 99);
+  EXPECT_DOUBLE_EQ(s.max_us, 100);
+  EXPECT_DOUBLE_EQ(s.mean_us, 50.5);
+}

@@ -1,0 +1,6 @@
+nodes:
+  - type: SyntheticSource
+    outputs: {FRAME: frames}
+  - id: pass
+    inputs: {IN: frames}
+  - just a string

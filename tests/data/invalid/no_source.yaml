@@ -1,0 +1,5 @@
+nodes:
+  - id: a
+    type: Identity
+    inputs: {IN: x}
+    outputs: {OUT: y}

@@ -1,0 +1,7 @@
+nodes:
+  - id: src
+    type: SyntheticSource
+    outputs: {FRAME: frames}
+  - id: pass
+    type: Identity
+    inputs: {IN: framez}

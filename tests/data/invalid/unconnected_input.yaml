@@ -1,0 +1,7 @@
+nodes:
+  - id: src
+    type: SyntheticSource
+    outputs: {FRAME: frames}
+  - id: mix
+    type: Blend
+    inputs: {A: frames}

@@ -1,0 +1,4 @@
+name: typo
+node:
+  - id: src
+    type: SyntheticSource

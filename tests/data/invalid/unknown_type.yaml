@@ -1,0 +1,7 @@
+nodes:
+  - id: src
+    type: SyntheticSource
+    outputs: {FRAME: frames}
+  - id: pass
+    type: Identiy
+    inputs: {IN: frames}

@@ -1,0 +1,6 @@
+streams:
+  frame: {policy: latest}
+nodes:
+  - id: src
+    type: SyntheticSource
+    outputs: {FRAME: frames}

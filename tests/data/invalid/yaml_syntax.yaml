@@ -1,0 +1,5 @@
+nodes:
+  - id: src
+    type: SyntheticSource
+    params: {count: 3
+    outputs: {FRAME: frames}

@@ -1,0 +1,107 @@
+// Node types used only by the tests: every param type, a required param, non-Frame ports, a probe that fails
+// if it is ever entered concurrently, and a node whose open() fails on request.
+#include <atomic>
+#include <chrono>
+#include <thread>
+
+#include "gf/plugin.hpp"
+
+namespace {
+
+class TestSpecNode : public gf::Node {
+ public:
+  static gf::NodeSpec spec() {
+    gf::NodeSpec s;
+    s.type = "TestSpec";
+    s.summary = "Takes every kind of param; Gesture in, Command out";
+    s.input("GESTURE", gf::PortType::Gesture, "a gesture");
+    s.optional_input("STATE", gf::PortType::RobotState, "robot state");
+    s.output("COMMAND", gf::PortType::Command, "a command");
+    s.param(gf::param_required("model", gf::ParamType::String, "model file"));
+    s.param(gf::param_doubles("mean", {117.4, 156.6}, "a 2-vector").size(2).range(0, 255));
+    s.param(gf::param_strings("labels", {"0", "1"}, "class names"));
+    s.param(gf::param_map("mapping", "label to command"));
+    s.param(gf::param_double("sigma", 1, "a width").above(0).at_most(50));
+    s.param(gf::param_bool("fail_open", false, "make open() fail"));
+    s.example = "- id: spec\n  type: TestSpec\n  params: {model: m.svm}\n  inputs: {GESTURE: g}\n  outputs: {COMMAND: c}";
+    return s;
+  }
+  gf::Status open(const gf::Params& p) override {
+    if (p.get<bool>("fail_open")) return gf::Status::error("cannot read model '" + p.get<std::string>("model") + "'");
+    return gf::Status::ok();
+  }
+  gf::Status process(gf::ProcessContext& ctx) override {
+    gf::Command c;
+    c.action = ctx.in<gf::Gesture>("GESTURE").label;
+    ctx.emit("COMMAND", c);
+    return gf::Status::ok();
+  }
+};
+
+class TestGestureSource : public gf::Node {
+ public:
+  static gf::NodeSpec spec() {
+    gf::NodeSpec s;
+    s.type = "TestGestureSource";
+    s.summary = "Emits `count` gestures labelled by seq % 6";
+    s.output("GESTURE", gf::PortType::Gesture, "gesture");
+    s.param(gf::param_int("count", 10, "how many").range(0, 1e9));
+    return s;
+  }
+  gf::Status open(const gf::Params& p) override {
+    count_ = p.get<long long>("count");
+    return gf::Status::ok();
+  }
+  gf::Status process(gf::ProcessContext& ctx) override {
+    if (n_ >= count_) return gf::Status::end_of_stream();
+    ctx.set_clock(static_cast<std::uint64_t>(n_), static_cast<double>(n_) * 0.1);
+    ctx.emit("GESTURE", gf::Gesture{std::to_string(n_ % 6), 1.0, false, ""});
+    ++n_;
+    return gf::Status::ok();
+  }
+
+ private:
+  long long count_ = 0, n_ = 0;
+};
+
+// Fails if process() is ever entered while another call is running.
+class TestReentrancyProbe : public gf::Node {
+ public:
+  static gf::NodeSpec spec() {
+    gf::NodeSpec s;
+    s.type = "TestReentrancyProbe";
+    s.summary = "Fails if entered concurrently";
+    s.input("IN", gf::PortType::Frame);
+    s.output("OUT", gf::PortType::Frame);
+    s.param(gf::param_double("sleep_ms", 0.2, "time inside").range(0, 1000));
+    return s;
+  }
+  gf::Status open(const gf::Params& p) override {
+    sleep_ms_ = p.get<double>("sleep_ms");
+    return gf::Status::ok();
+  }
+  gf::Status process(gf::ProcessContext& ctx) override {
+    if (inside_.fetch_add(1) != 0) {
+      inside_.fetch_sub(1);
+      return gf::Status::error("entered concurrently");
+    }
+    std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(sleep_ms_));
+    ctx.emit_packet(0, ctx.input(0));
+    inside_.fetch_sub(1);
+    return gf::Status::ok();
+  }
+
+ private:
+  std::atomic<int> inside_{0};
+  double sleep_ms_ = 0;
+};
+
+void register_nodes(gf::Registrar& r) {
+  r.add<TestSpecNode>();
+  r.add<TestGestureSource>();
+  r.add<TestReentrancyProbe>();
+}
+
+}  // namespace
+
+GF_PLUGIN("test_nodes", "0.0.1", register_nodes)

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <mutex>
+#include <set>
 #include <thread>
 
 #include "test_env.hpp"
@@ -224,6 +225,25 @@ nodes:
 )");
   ASSERT_TRUE(g->run().ok);
   EXPECT_LT(g->stats().wall_s, 0.7);
+}
+
+TEST(Scheduler, BlockingIoNodesRunOnTheirOwnThread) {
+  auto g = test::graph(R"(
+threads: 2
+nodes:
+  - {id: cam, type: TestIoSource, params: {count: 30}, outputs: {FRAME: a}}
+  - {id: p1, type: Identity, params: {sleep_ms: 0.5}, inputs: {IN: a}, outputs: {OUT: b}}
+  - {id: p2, type: Identity, params: {sleep_ms: 0.5}, inputs: {IN: b}, outputs: {OUT: c}}
+)");
+  std::mutex mu;
+  std::set<std::thread::id> io_threads, pool_threads;
+  g->observe("a", [&](const Packet&) { std::lock_guard l(mu); io_threads.insert(std::this_thread::get_id()); });
+  for (std::string s : {"b", "c"})
+    g->observe(s, [&](const Packet&) { std::lock_guard l(mu); pool_threads.insert(std::this_thread::get_id()); });
+  ASSERT_TRUE(g->run().ok);
+  ASSERT_EQ(io_threads.size(), 1u) << "one I/O thread";
+  EXPECT_EQ(pool_threads.count(*io_threads.begin()), 0u) << "no pool node ran on the I/O thread";
+  EXPECT_EQ(pool_threads.count(std::this_thread::get_id()), 0u) << "nor on the caller's thread";
 }
 
 TEST(Scheduler, StopDrainsQueuedFrames) {

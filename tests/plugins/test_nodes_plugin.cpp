@@ -64,6 +64,35 @@ class TestGestureSource : public gf::Node {
   long long count_ = 0, n_ = 0;
 };
 
+// A source that blocks like a camera read: runs on the I/O thread.
+class TestIoSource : public gf::Node {
+ public:
+  static gf::NodeSpec spec() {
+    gf::NodeSpec s;
+    s.type = "TestIoSource";
+    s.summary = "A blocking source (1 ms per frame) that runs on the I/O thread";
+    s.blocking_io = true;
+    s.output("FRAME", gf::PortType::Frame, "frame");
+    s.param(gf::param_int("count", 20, "how many").range(0, 1e9));
+    return s;
+  }
+  gf::Status open(const gf::Params& p) override {
+    count_ = p.get<long long>("count");
+    return gf::Status::ok();
+  }
+  gf::Status process(gf::ProcessContext& ctx) override {
+    if (n_ >= count_) return gf::Status::end_of_stream();
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    ctx.set_clock(static_cast<std::uint64_t>(n_), static_cast<double>(n_));
+    ctx.emit("FRAME", gf::Frame{cv::Mat(8, 8, CV_8UC3), "io", std::nullopt, {}});
+    ++n_;
+    return gf::Status::ok();
+  }
+
+ private:
+  long long count_ = 0, n_ = 0;
+};
+
 // Fails if process() is ever entered while another call is running.
 class TestReentrancyProbe : public gf::Node {
  public:
@@ -100,6 +129,7 @@ void register_nodes(gf::Registrar& r) {
   r.add<TestSpecNode>();
   r.add<TestGestureSource>();
   r.add<TestReentrancyProbe>();
+  r.add<TestIoSource>();
 }
 
 }  // namespace

@@ -7,12 +7,14 @@ add_library(gestureflow_core SHARED
   src/diagnostics.cpp
   src/graph_config.cpp
   src/graph.cpp
+  src/results.cpp
+  src/dataset.cpp
 )
 target_include_directories(gestureflow_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(gestureflow_core
   PUBLIC ${OpenCV_LIBS} yaml-cpp spdlog::spdlog Threads::Threads
-  PRIVATE ${CMAKE_DL_LIBS})
+  PRIVATE ${CMAKE_DL_LIBS} nlohmann_json::nlohmann_json)
 target_include_directories(gestureflow_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 set_target_properties(gestureflow_core PROPERTIES OUTPUT_NAME gestureflow_core VERSION ${PROJECT_VERSION} SOVERSION 0)
 install(TARGETS gestureflow_core LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

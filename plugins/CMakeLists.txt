@@ -1,1 +1,3 @@
 add_subdirectory(basic)
+add_subdirectory(sources)
+add_subdirectory(synth)

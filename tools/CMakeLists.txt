@@ -1,6 +1,7 @@
 add_executable(gestureflow
   gestureflow/main.cpp
-  gestureflow/inspect.cpp)
-target_link_libraries(gestureflow PRIVATE gestureflow_core CLI11::CLI11)
+  gestureflow/inspect.cpp
+  gestureflow/synth_cmd.cpp)
+target_link_libraries(gestureflow PRIVATE gestureflow_core CLI11::CLI11 gf_synth_render)
 set_target_properties(gestureflow PROPERTIES BUILD_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 install(TARGETS gestureflow RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -75,7 +75,7 @@ struct RtNode {
   int topo = 0;
   std::vector<float> lat_us;
   std::uint64_t processed = 0, errors = 0;
-  Status last_status;
+  double emit_time = 0;  // sources: when the last process() returned
   std::string who() const { return "node '" + cfg->id + "' (" + cfg->type + ")"; }
 };
 
@@ -254,12 +254,29 @@ struct Graph::Impl : std::enable_shared_from_this<Graph::Impl> {
     }
   }
 
+  // The path of the frame so far (the union of the inputs' paths) plus this node's call.
+  std::shared_ptr<const std::vector<TraceEntry>> make_trace(const RtNode& n, double& origin) {
+    auto t = std::make_shared<std::vector<TraceEntry>>();
+    std::size_t cap = 1;
+    for (const Packet& in : n.ctx->inputs()) cap += in.trace().size();
+    t->reserve(cap);
+    origin = 0;
+    for (const Packet& in : n.ctx->inputs()) {
+      if (in.empty()) continue;
+      if (origin == 0 || (in.origin() > 0 && in.origin() < origin)) origin = in.origin();
+      for (const TraceEntry& e : in.trace())
+        if (std::none_of(t->begin(), t->end(), [&](const TraceEntry& x) { return x.node == e.node; })) t->push_back(e);
+    }
+    if (n.source) origin = n.emit_time;
+    t->push_back({n.cfg->id, n.lat_us.empty() ? 0.f : n.lat_us.back()});
+    return t;
+  }
+
   void complete(RtNode& n, Status st) {
     n.running = false;
     --running;
     ++n.processed;
     ProcessContext& ctx = *n.ctx;
-    for (auto& in : ctx.inputs()) in = Packet();
     bool emitted_any = false;
     if (st.is_error()) {
       ++n.errors;
@@ -284,6 +301,7 @@ struct Graph::Impl : std::enable_shared_from_this<Graph::Impl> {
           ctx.outputs()[k] = Packet();
         }
     }
+    for (auto& in : ctx.inputs()) in = Packet();
     // Whatever was emitted, nothing at or before this frame will come from this node any more.
     if (!n.source || emitted_any)
       for (auto& ports : n.out_q)
@@ -368,11 +386,17 @@ struct Graph::Impl : std::enable_shared_from_this<Graph::Impl> {
     }
     auto t1 = Clock::now();
     n.lat_us.push_back(std::chrono::duration<float, std::micro>(t1 - t0).count());
+    if (n.source) n.emit_time = std::chrono::duration<double>(t1.time_since_epoch()).count();
     if (!st.is_error()) {
       auto& outs = n.ctx->outputs();
+      std::shared_ptr<const std::vector<TraceEntry>> trace;
+      double origin = 0;
       for (std::size_t k = 0; k < outs.size(); ++k)
-        if (!outs[k].empty())
+        if (!outs[k].empty()) {
+          if (!trace) trace = make_trace(n, origin);
+          outs[k].set_trace(trace, origin);
           for (auto& fn : n.observers[k]) fn(outs[k]);
+        }
     }
     return st;
   }

@@ -1,5 +1,7 @@
 #include "gf/types.hpp"
 
+#include <chrono>
+
 #include "gf/version.hpp"
 
 namespace gf {
@@ -17,6 +19,15 @@ const char* port_type_name(PortType t) {
     case PortType::RobotState: return "RobotState";
   }
   return "?";
+}
+
+const std::vector<TraceEntry>& Packet::trace() const {
+  static const std::vector<TraceEntry> none;
+  return trace_ ? *trace_ : none;
+}
+
+double steady_seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 void Packet::bad_get(PortType wanted) const {

@@ -72,6 +72,23 @@ TEST_P(Lossless, DeliversNofNInOrder) {
 }
 INSTANTIATE_TEST_SUITE_P(Threads, Lossless, ::testing::Values("0", "1", "2", "auto"));
 
+TEST(Scheduler, PacketsCarryTheirPathAndOrigin) {
+  auto g = test::graph(chain(5, "0", "sleep_ms: 2"));
+  std::vector<Packet> out;
+  g->observe("out", [&](const Packet& p) { out.push_back(p); });
+  double before = steady_seconds();
+  ASSERT_TRUE(g->run().ok);
+  ASSERT_EQ(out.size(), 5u);
+  const auto& t = out[4].trace();
+  ASSERT_EQ(t.size(), 4u);
+  EXPECT_EQ(t[0].node, "src");
+  EXPECT_EQ(t[2].node, "flaky");
+  EXPECT_GE(t[2].process_us, 2000.f);
+  EXPECT_EQ(t[3].node, "slow");
+  EXPECT_GT(out[4].origin(), before);
+  EXPECT_LT(out[4].origin(), steady_seconds());
+}
+
 TEST(Scheduler, InlineModeIsDeterministic) {
   auto trace = [] {
     auto g = test::graph(R"(

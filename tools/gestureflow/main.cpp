@@ -13,6 +13,7 @@
 #include "gf/plugin.hpp"
 #include "gf/version.hpp"
 #include "inspect.hpp"
+#include "synth_cmd.hpp"
 
 namespace {
 
@@ -109,6 +110,10 @@ int main(int argc, char** argv) {
   inspect->add_flag("--all", insp_all, "every node type");
   inspect->add_flag("--markdown", insp_md, "with --all: the Markdown reference (docs/nodes.md)");
 
+  // synth
+  auto run_synth = gf::cli::add_synth_command(app);
+  auto* synth = app.get_subcommand("synth");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -119,6 +124,8 @@ int main(int argc, char** argv) {
     std::cerr << "error: --log-level: unknown level '" << log_level << "'\n";
     return kExitInvalid;
   }
+  if (*synth) return run_synth();  // needs no plugins
+
   Env env;
   const std::string exe = exe_path(argv[0]);
 

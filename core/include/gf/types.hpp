@@ -50,6 +50,7 @@ struct HandRegions {
 struct Features {
   std::vector<std::string> names;
   std::vector<double> values;
+  std::vector<cv::Point2f> points;  ///< keypoints behind the features (e.g. fingertips), for overlays
   std::string reject_reason;
 };
 
@@ -76,6 +77,12 @@ struct RobotState {
   double v = 0, w = 0;             ///< velocities
   double odom_x = 0, odom_y = 0, odom_theta = 0;
   std::string mode;
+};
+
+/// One node's share of a frame's path through the graph.
+struct TraceEntry {
+  std::string node;
+  float process_us = 0;
 };
 
 template <class T> struct PortTraits;
@@ -128,12 +135,27 @@ class Packet {
     return p;
   }
 
+  /// Where the frame has been: the nodes on its path so far with their process() time. Set by the runtime.
+  GF_API const std::vector<TraceEntry>& trace() const;
+  /// Steady-clock time (s) at which the frame entered the graph (its source emitted it); 0 if unknown.
+  double origin() const { return origin_; }
+  /// The runtime's: attach the path and origin.
+  void set_trace(std::shared_ptr<const std::vector<TraceEntry>> t, double origin) {
+    trace_ = std::move(t);
+    origin_ = origin;
+  }
+
  private:
   [[noreturn]] GF_API void bad_get(PortType wanted) const;
   PortType type_ = PortType::Frame;
   std::uint64_t seq_ = 0;
   double timestamp_ = 0;
+  double origin_ = 0;
   std::shared_ptr<const void> data_;
+  std::shared_ptr<const std::vector<TraceEntry>> trace_;
 };
+
+/// Seconds on the steady clock, the time base of Packet::origin().
+GF_API double steady_seconds();
 
 }  // namespace gf

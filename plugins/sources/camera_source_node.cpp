@@ -1,0 +1,103 @@
+#include "camera_source_node.hpp"
+
+#include <thread>
+
+#include "gf/log.hpp"
+
+namespace gf {
+
+using Clock = std::chrono::steady_clock;
+
+NodeSpec CameraSourceNode::spec() {
+  NodeSpec s;
+  s.type = "CameraSource";
+  s.summary = "Live camera (OpenCV VideoCapture), reconnects with back-off";
+  s.doc = "device: a V4L2 index (\"0\"), a device path, or anything VideoCapture opens. Frames are timestamped "
+          "with the time since open. A camera that stops delivering is reopened with back-off; after "
+          "reconnect_timeout seconds without a frame the node fails.";
+  s.blocking_io = true;
+  s.output("FRAME", PortType::Frame, "camera frame", QueuePolicy::Latest);
+  s.param(param_string("device", "0", "V4L2 index, device path or URL"));
+  s.param(param_int("width", 0, "requested width (0 = device default)").range(0, 16384));
+  s.param(param_int("height", 0, "requested height (0 = device default)").range(0, 16384));
+  s.param(param_double("fps", 0, "requested frame rate (0 = device default)").range(0, 1000));
+  s.param(param_double("reconnect_timeout", 10, "seconds without a frame before the node fails").above(0).at_most(3600));
+  s.example = "- id: camera\n  type: CameraSource\n  params: {device: \"0\", width: 640, height: 480}\n  outputs: {FRAME: frames}";
+  return s;
+}
+
+bool CameraSourceNode::connect() {
+  cap_.release();
+  bool ok = false;
+  try {
+    bool is_index = !device_.empty() && device_.find_first_not_of("0123456789") == std::string::npos;
+    ok = is_index ? cap_.open(std::stoi(device_), cv::CAP_ANY) : cap_.open(device_);
+  } catch (const cv::Exception&) {
+    ok = false;
+  }
+  if (!ok) return false;
+  if (width_ > 0) cap_.set(cv::CAP_PROP_FRAME_WIDTH, width_);
+  if (height_ > 0) cap_.set(cv::CAP_PROP_FRAME_HEIGHT, height_);
+  if (fps_ > 0) cap_.set(cv::CAP_PROP_FPS, fps_);
+  return true;
+}
+
+Status CameraSourceNode::open(const Params& p) {
+  device_ = p.get<std::string>("device");
+  width_ = p.get<int>("width");
+  height_ = p.get<int>("height");
+  fps_ = p.get<double>("fps");
+  reconnect_timeout_ = p.get<double>("reconnect_timeout");
+  if (!connect())
+    return Status::error("cannot open camera '" + device_ + "' (no such device, busy, or no permission)");
+  t0_ = Clock::now();
+  return Status::ok();
+}
+
+Status CameraSourceNode::process(ProcessContext& ctx) {
+  id_ = ctx.node_id();
+  const auto now = Clock::now();
+  if (lost_) {
+    const double gone = std::chrono::duration<double>(now - lost_since_).count();
+    if (gone > reconnect_timeout_)
+      return Status::error("camera '" + device_ + "' lost: no frame for " + std::to_string(static_cast<int>(gone)) +
+                           " s after " + std::to_string(attempts_) + " reconnect attempts");
+    if (now < next_try_) {
+      // Wait a little and yield: the runtime keeps the rest of the graph going meanwhile.
+      std::this_thread::sleep_for(std::min(std::chrono::duration<double>(next_try_ - now), std::chrono::duration<double>(0.05)));
+      return Status::ok();
+    }
+    ++attempts_;
+    if (!connect()) {
+      log().warn("{}: camera '{}' reconnect attempt {} failed; next in {:.1f} s", id_, device_, attempts_, backoff_);
+      next_try_ = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(backoff_));
+      backoff_ = std::min(2.0, backoff_ * 2);
+      return Status::ok();
+    }
+    log().info("{}: camera '{}' reconnected after {} attempt(s)", id_, device_, attempts_);
+    lost_ = false;
+  }
+  cv::Mat img;
+  if (!cap_.read(img) || img.empty()) {
+    lost_ = true;
+    lost_since_ = Clock::now();
+    next_try_ = lost_since_;
+    backoff_ = 0.1;
+    attempts_ = 0;
+    log().warn("{}: camera '{}' delivered no frame (disconnected?); reconnecting", id_, device_);
+    return Status::ok();
+  }
+  Frame f;
+  f.bgr = std::move(img);
+  f.source = device_;
+  ctx.set_clock(n_++, std::chrono::duration<double>(Clock::now() - t0_).count());
+  ctx.emit("FRAME", std::move(f));
+  return Status::ok();
+}
+
+Status CameraSourceNode::close() {
+  cap_.release();
+  return Status::ok();
+}
+
+}  // namespace gf

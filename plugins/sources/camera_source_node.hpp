@@ -1,0 +1,44 @@
+#pragma once
+// CameraSource — a live camera through OpenCV VideoCapture (a V4L2 device index such as "0", a device path such as
+// /dev/video2, or any URL/file VideoCapture opens). Its output defaults to the `latest` policy: the newest frame
+// wins and at most one frame is in flight downstream. A camera that stops delivering frames is released and
+// reopened with back-off (0.1 s doubling to 2 s), each attempt reported, without blocking the rest of the graph;
+// after `reconnect_timeout` seconds without a frame the node fails with that reason.
+//
+// Outputs: FRAME (Frame, default policy latest)
+// Params:  device string = "0", width int = 0, height int = 0, fps double = 0 (0 = the device's default),
+//          reconnect_timeout double (0, 3600] = 10
+//
+//   - id: camera
+//     type: CameraSource
+//     params: {device: "0", width: 640, height: 480}
+//     outputs: {FRAME: frames}
+#include <chrono>
+
+#include <opencv2/videoio.hpp>
+
+#include "gf/node.hpp"
+
+namespace gf {
+
+class CameraSourceNode : public Node {
+ public:
+  static NodeSpec spec();
+  Status open(const Params& p) override;
+  Status process(ProcessContext& ctx) override;
+  Status close() override;
+
+ private:
+  bool connect();
+  cv::VideoCapture cap_;
+  std::string device_;
+  int width_ = 0, height_ = 0;
+  double fps_ = 0, reconnect_timeout_ = 10, backoff_ = 0.1;
+  std::uint64_t n_ = 0;
+  bool lost_ = false;
+  std::chrono::steady_clock::time_point t0_, lost_since_, next_try_;
+  int attempts_ = 0;
+  std::string id_;
+};
+
+}  // namespace gf

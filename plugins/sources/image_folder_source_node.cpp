@@ -1,0 +1,110 @@
+#include "image_folder_source_node.hpp"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "gf/log.hpp"
+
+namespace gf {
+
+NodeSpec ImageFolderSourceNode::spec() {
+  NodeSpec s;
+  s.type = "ImageFolderSource";
+  s.summary = "Frames of a labeled image dataset (folder per label or manifest), with splits";
+  s.doc = "Frame n is dataset item n (sorted by path), with its label, path and ground-truth mask if any. "
+          "Unreadable or corrupt files are reported and skipped. See docs/datasets.md.";
+  s.blocking_io = true;
+  s.output("FRAME", PortType::Frame, "image with label and truth mask");
+  s.param(param_required("path", ParamType::String, "dataset folder, or a .csv/.yaml manifest"));
+  s.param(param_strings("classes", {}, "dataset labels to keep, in this order (empty = all)"));
+  s.param(param_strings("aliases", {}, "label renames, each 'label=name' (e.g. '0=fist')"));
+  s.param(param_enum("split", "all", {"all", "train", "test"}, "which part of the split to read"));
+  s.param(param_enum("split_by", "seed", {"seed", "group"}, "split on a seeded hash of the path, or of the person/session"));
+  s.param(param_double("test_fraction", 0.3, "share of items (or groups) in the test split").range(0, 1));
+  s.param(param_int("seed", 1, "split seed").range(0, 2147483647));
+  s.param(param_string("group_regex", "", "folder datasets: person/session from the file name (first capture group)"));
+  s.param(param_int("group_size", 0, "with group_regex: group = (number - group_origin) / group_size").range(0, 1e9));
+  s.param(param_int("group_origin", 0, "see group_size").range(-1e12, 1e12));
+  s.param(param_int("max_side", 0, "shrink images whose longer side exceeds this (0 = keep size)").range(0, 100000));
+  s.param(param_int("limit", 0, "read at most this many items (0 = all)").range(0, 1e9));
+  s.param(param_double("fps", 30, "frame rate for timestamps").above(0).at_most(10000));
+  s.example =
+      "- id: data\n  type: ImageFolderSource\n  params: {path: ../shared/data/sign-language-digits/Dataset, "
+      "classes: [\"0\", \"1\", \"2\"]}\n  outputs: {FRAME: frames}";
+  return s;
+}
+
+Status ImageFolderSourceNode::open(const Params& p) {
+  DatasetOptions o;
+  o.classes = p.get<std::vector<std::string>>("classes");
+  try {
+    for (auto& a : p.get<std::vector<std::string>>("aliases"))
+      for (auto& [k, v] : parse_aliases(a)) o.aliases[k] = v;
+    o.split = p.get<std::string>("split");
+    o.split_by = p.get<std::string>("split_by");
+    o.test_fraction = p.get<double>("test_fraction");
+    o.seed = static_cast<std::uint64_t>(p.get<long long>("seed"));
+    o.group_regex = p.get<std::string>("group_regex");
+    o.group_size = p.get<long long>("group_size");
+    o.group_origin = p.get<long long>("group_origin");
+    ds_ = load_dataset(p.get<std::string>("path"), o);
+  } catch (const DatasetError& e) {
+    return Status::error(e.what());
+  }
+  max_side_ = p.get<int>("max_side");
+  limit_ = static_cast<std::size_t>(p.get<long long>("limit"));
+  fps_ = p.get<double>("fps");
+  std::string counts;
+  for (auto& l : ds_.labels) counts += (counts.empty() ? "" : ", ") + l + ": " + std::to_string(ds_.per_label[l]);
+  log().info("dataset {}: {} images ({}){}", ds_.root, ds_.items.size(), counts,
+             ds_.groups ? ", " + std::to_string(ds_.groups) + " persons/sessions" : std::string());
+  return Status::ok();
+}
+
+Status ImageFolderSourceNode::process(ProcessContext& ctx) {
+  id_ = ctx.node_id();
+  while (next_ < ds_.items.size() && (limit_ == 0 || next_ < limit_)) {
+    const std::size_t i = next_++;
+    const DatasetItem& it = ds_.items[i];
+    Frame f;
+    try {
+      f.bgr = cv::imread(it.path, cv::IMREAD_COLOR);
+    } catch (const cv::Exception& e) {
+      log().warn("{}: skipping {}: {}", id_, it.path, e.what());
+    }
+    if (f.bgr.empty()) {
+      log().warn("{}: skipping {}: cannot read or decode the image", id_, it.path);
+      ++skipped_;
+      continue;
+    }
+    if (!it.mask_path.empty()) {
+      f.truth_mask = cv::imread(it.mask_path, cv::IMREAD_GRAYSCALE);
+      if (f.truth_mask.empty() || f.truth_mask.size() != f.bgr.size()) {
+        log().warn("{}: {}: mask {} is unreadable or of another size; frame kept without mask", id_, it.path,
+                   it.mask_path);
+        f.truth_mask.release();
+      } else {
+        cv::threshold(f.truth_mask, f.truth_mask, 127, 255, cv::THRESH_BINARY);
+      }
+    }
+    if (max_side_ > 0 && std::max(f.bgr.cols, f.bgr.rows) > max_side_) {
+      const double k = static_cast<double>(max_side_) / std::max(f.bgr.cols, f.bgr.rows);
+      cv::resize(f.bgr, f.bgr, cv::Size(), k, k, cv::INTER_AREA);
+      if (!f.truth_mask.empty()) cv::resize(f.truth_mask, f.truth_mask, f.bgr.size(), 0, 0, cv::INTER_NEAREST);
+    }
+    f.source = it.path;
+    f.label = it.label;
+    ctx.set_clock(i, static_cast<double>(i) / fps_);
+    ctx.emit("FRAME", std::move(f));
+    ++emitted_;
+    return Status::ok();
+  }
+  return Status::end_of_stream();
+}
+
+Status ImageFolderSourceNode::close() {
+  if (skipped_) log().warn("{}: {} of {} images skipped (unreadable)", id_, skipped_, emitted_ + skipped_);
+  return Status::ok();
+}
+
+}  // namespace gf

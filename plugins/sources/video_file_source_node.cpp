@@ -1,0 +1,77 @@
+#include "video_file_source_node.hpp"
+
+#include <filesystem>
+
+#include "gf/log.hpp"
+
+namespace gf {
+
+NodeSpec VideoFileSourceNode::spec() {
+  NodeSpec s;
+  s.type = "VideoFileSource";
+  s.summary = "Frames of a video file, lossless, with an optional per-frame label track";
+  s.doc = "Any file OpenCV/FFmpeg decodes. Timestamps come from the file. Labels from a CSV 'frame,label' track "
+          "(default: <video>.labels.csv if present). Undecodable frames are reported and skipped.";
+  s.blocking_io = true;
+  s.output("FRAME", PortType::Frame, "decoded frame with its label");
+  s.param(param_required("path", ParamType::String, "video file"));
+  s.param(param_string("labels", "", "label track CSV; empty = <path>.labels.csv if it exists; 'none' = no labels"));
+  s.param(param_int("limit", 0, "read at most this many frames (0 = all)").range(0, 1e12));
+  s.example = "- id: video\n  type: VideoFileSource\n  params: {path: recording.avi}\n  outputs: {FRAME: frames}";
+  return s;
+}
+
+Status VideoFileSourceNode::open(const Params& p) {
+  path_ = p.get<std::string>("path");
+  limit_ = p.get<long long>("limit");
+  if (!std::filesystem::exists(path_)) return Status::error(path_ + ": no such video file");
+  if (!cap_.open(path_)) return Status::error(path_ + ": cannot open the video (not a video, or no decoder for it)");
+  expected_ = static_cast<long long>(cap_.get(cv::CAP_PROP_FRAME_COUNT));
+  fps_ = cap_.get(cv::CAP_PROP_FPS);
+  if (!(fps_ > 0)) fps_ = 30;
+  std::string lp = p.get<std::string>("labels");
+  if (lp.empty() && std::filesystem::exists(path_ + ".labels.csv")) lp = path_ + ".labels.csv";
+  if (!lp.empty() && lp != "none") {
+    try {
+      labels_ = LabelTrack::load(lp);
+    } catch (const std::exception& e) {
+      return Status::error(e.what());
+    }
+  }
+  log().info("video {}: {} frames at {:.1f} fps{}", path_, expected_, fps_, labels_.empty() ? "" : ", with labels");
+  return Status::ok();
+}
+
+Status VideoFileSourceNode::process(ProcessContext& ctx) {
+  id_ = ctx.node_id();
+  if (limit_ > 0 && n_ >= limit_) return Status::end_of_stream();
+  cv::Mat img;
+  // Skip over frames that do not decode, as long as the file says more should come.
+  while (!cap_.read(img) || img.empty()) {
+    if (n_ + failures_ >= expected_ || failures_ > 25) {
+      if (expected_ > 0 && n_ < expected_)
+        log().warn("{}: {} ended after {} of {} frames ({} undecodable)", id_, path_, n_, expected_, failures_);
+      return Status::end_of_stream();
+    }
+    ++failures_;
+    log().warn("{}: {}: frame {} could not be decoded; skipped", id_, path_, n_ + failures_ - 1);
+  }
+  const long long index = n_ + failures_;
+  double ts = cap_.get(cv::CAP_PROP_POS_MSEC) / 1000.0;
+  if (!(ts >= 0)) ts = static_cast<double>(index) / fps_;
+  Frame f;
+  f.bgr = std::move(img);
+  f.source = path_;
+  f.label = labels_.at(index);
+  ctx.set_clock(static_cast<std::uint64_t>(index), ts);
+  ctx.emit("FRAME", std::move(f));
+  ++n_;
+  return Status::ok();
+}
+
+Status VideoFileSourceNode::close() {
+  cap_.release();
+  return Status::ok();
+}
+
+}  // namespace gf

@@ -1,0 +1,91 @@
+#include "synth_source_node.hpp"
+
+#include <chrono>
+#include <thread>
+
+namespace gf {
+
+NodeSpec SynthSourceNode::spec() {
+  NodeSpec s;
+  s.type = "SynthSource";
+  s.summary = "Rendered hand-gesture scenes (finger counts 0-5) with pixel-exact masks, on the fly";
+  s.doc = "Random mode: `count` scenes of `persons` simulated persons, cycling through `classes`. Sequence mode "
+          "(`sequence` set): one person showing the timed gestures, e.g. \"5:2,0:1\". Labels are finger counts.";
+  s.output("FRAME", PortType::Frame, "scene with label and truth mask");
+  s.param(param_int("count", 120, "scenes in random mode (0 = endless)").range(0, 1e12));
+  s.param(param_string("sequence", "", "timed gestures 'count:seconds,...' (sequence mode)"));
+  s.param(param_int("seed", 1, "random seed: same seed, same frames").range(0, 2147483647));
+  s.param(param_int("width", 640, "frame width").range(64, 8192));
+  s.param(param_int("height", 480, "frame height").range(64, 8192));
+  s.param(param_double("fps", 30, "frame rate of the timestamps (and the sequence)").above(0).at_most(1000));
+  s.param(param_enum("difficulty", "medium", {"easy", "medium", "hard"}, "background clutter, lighting, noise"));
+  s.param(param_strings("classes", {"0", "1", "2", "3", "4", "5"}, "finger counts to show (random mode)"));
+  s.param(param_int("persons", 6, "simulated persons (random mode)").range(1, 1000));
+  s.param(param_bool("live", false, "pace frames to the wall clock at fps"));
+  s.example = "- id: camera\n  type: SynthSource\n  params: {sequence: \"5:2,0:1,2:2,1:2\", difficulty: easy}\n  outputs: {FRAME: frames}";
+  return s;
+}
+
+Status SynthSourceNode::open(const Params& p) {
+  opts_.width = p.get<int>("width");
+  opts_.height = p.get<int>("height");
+  opts_.difficulty = synth::parse_difficulty(p.get<std::string>("difficulty"));
+  fps_ = p.get<double>("fps");
+  live_ = p.get<bool>("live");
+  count_ = p.get<long long>("count");
+  const auto seed = static_cast<std::uint64_t>(p.get<long long>("seed"));
+  const std::string seq = p.get<std::string>("sequence");
+  try {
+    if (!seq.empty()) {
+      sequence_ = std::make_unique<synth::SequenceGenerator>(seed, opts_, synth::parse_sequence(seq), fps_);
+      count_ = sequence_->total_frames();
+    } else {
+      for (auto& c : p.get<std::vector<std::string>>("classes")) {
+        std::size_t used = 0;
+        int k = -1;
+        try {
+          k = std::stoi(c, &used);
+        } catch (...) {
+        }
+        if (used != c.size() || k < 0 || k > 5) return Status::error("classes: '" + c + "' is not a finger count 0..5");
+        classes_.push_back(k);
+      }
+      if (classes_.empty()) return Status::error("classes: give at least one finger count");
+      renderer_ = std::make_unique<synth::Renderer>(seed);
+      for (long long i = 0; i < p.get<long long>("persons"); ++i) persons_.push_back(renderer_->sample_person(opts_));
+    }
+  } catch (const std::invalid_argument& e) {
+    return Status::error(e.what());
+  }
+  t0_ = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  return Status::ok();
+}
+
+Status SynthSourceNode::process(ProcessContext& ctx) {
+  if (count_ > 0 && n_ >= count_) return Status::end_of_stream();
+  const double ts = static_cast<double>(n_) / fps_;
+  if (live_) {
+    const double now = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+    if (now - t0_ < ts) std::this_thread::sleep_for(std::chrono::duration<double>(ts - (now - t0_)));
+  }
+  int fingers = 0;
+  synth::Rendered r;
+  if (sequence_) {
+    r = sequence_->frame(n_, fingers);
+  } else {
+    fingers = classes_[static_cast<std::size_t>(n_) % classes_.size()];
+    const auto& person = persons_[static_cast<std::size_t>(n_ / static_cast<long long>(classes_.size())) % persons_.size()];
+    r = renderer_->render(renderer_->sample_scene(person, fingers, opts_));
+  }
+  Frame f;
+  f.bgr = std::move(r.bgr);
+  f.truth_mask = std::move(r.mask);
+  f.label = std::to_string(fingers);
+  f.source = "synth";
+  ctx.set_clock(static_cast<std::uint64_t>(n_), ts);
+  ctx.emit("FRAME", std::move(f));
+  ++n_;
+  return Status::ok();
+}
+
+}  // namespace gf

@@ -1,0 +1,40 @@
+#pragma once
+// SynthSource — rendered gesture scenes with pixel-exact ground truth, generated on the fly (nothing stored):
+// random scenes of several simulated persons cycling through the classes, or a timed gesture sequence
+// (`sequence: "5:2,0:1,2:2"`: five fingers for 2 s, a fist for 1 s, two fingers for 2 s). Each frame carries its
+// label (the finger count, "0".."5") and its hand mask. See hand_renderer.hpp for what varies.
+//
+// Outputs: FRAME (Frame)
+// Params:  count int = 120 (random mode; 0 = endless), sequence string = "" (sequence mode), seed int = 1,
+//          width int = 640, height int = 480, fps double = 30, difficulty easy|medium|hard = medium,
+//          classes list of string = [0..5], persons int [1, 1000] = 6, live bool = false
+//
+//   - id: camera
+//     type: SynthSource
+//     params: {sequence: "5:2,0:1,2:2,1:2", difficulty: easy}
+//     outputs: {FRAME: frames}
+#include <memory>
+
+#include "gf/node.hpp"
+#include "hand_renderer.hpp"
+
+namespace gf {
+
+class SynthSourceNode : public Node {
+ public:
+  static NodeSpec spec();
+  Status open(const Params& p) override;
+  Status process(ProcessContext& ctx) override;
+
+ private:
+  std::unique_ptr<synth::Renderer> renderer_;
+  std::unique_ptr<synth::SequenceGenerator> sequence_;
+  std::vector<synth::Person> persons_;
+  std::vector<int> classes_;
+  synth::Options opts_;
+  long long count_ = 0, n_ = 0;
+  double fps_ = 30, t0_ = 0;
+  bool live_ = false;
+};
+
+}  // namespace gf

@@ -1,3 +1,6 @@
 add_subdirectory(basic)
 add_subdirectory(sources)
 add_subdirectory(synth)
+add_subdirectory(sinks)
+add_subdirectory(rosbag)
+set(GF_ROS_FOUND ${GF_ROS_FOUND} PARENT_SCOPE)

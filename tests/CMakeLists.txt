@@ -41,3 +41,33 @@ add_dependencies(core_tests gestureflow gf_basic gf_test_nodes ${GF_BROKEN_TARGE
 gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 
 add_subdirectory(bench)
+
+# Sources, datasets, synth and sinks.
+add_executable(io_tests
+  core/test_env.cpp
+  io/io_env.cpp
+  io/sources_test.cpp
+  io/synth_test.cpp
+  io/sinks_test.cpp)
+target_include_directories(io_tests PRIVATE core)
+target_link_libraries(io_tests PRIVATE gestureflow_testing gf_synth_render GTest::gtest GTest::gtest_main)
+target_compile_definitions(io_tests PRIVATE
+  GF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  GF_PLUGIN_DIR="${GF_PLUGIN_OUTPUT_DIR}"
+  GF_TEST_PLUGIN_DIR="${GF_TEST_PLUGIN_DIR}"
+  GF_BROKEN_DIR="${GF_BROKEN_DIR}"
+  GF_CLI="$<TARGET_FILE:gestureflow>")
+add_dependencies(io_tests gestureflow gf_basic gf_sources gf_synth gf_sinks gf_test_nodes)
+gtest_discover_tests(io_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# RosbagSource, where ROS 1 is installed (tools/install_deps.sh --with-ros; CI installs it).
+if(GF_ROS_FOUND)
+  add_executable(ros_tests ros/rosbag_source_test.cpp)
+  set_target_properties(ros_tests PROPERTIES CXX_STANDARD 17)
+  target_link_libraries(ros_tests PRIVATE gestureflow_core gf_ros_deps GTest::gtest GTest::gtest_main)
+  target_compile_definitions(ros_tests PRIVATE GF_PLUGIN_DIR="${GF_PLUGIN_OUTPUT_DIR}")
+  add_dependencies(ros_tests gf_rosbag)
+  gtest_discover_tests(ros_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+else()
+  message(STATUS "ROS 1 not found: the RosbagSource tests are not built (tools/install_deps.sh --with-ros)")
+endif()

@@ -1,6 +1,16 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages gestureflow needs to build and test. Idempotent and quiet when all are present.
+#   --with-ros    also ROS 1 (RosbagSource and its tests; the TurtleBot bridge)
+#   --with-xvfb   also Xvfb (the OverlayWindow test under a virtual display)
 set -euo pipefail
+EXTRA=()
+for a in "$@"; do
+  case "$a" in
+    --with-ros) EXTRA+=(ros-core libroscpp-dev libgeometry-msgs-dev libsensor-msgs-dev librosbag-dev python3-geometry-msgs) ;;
+    --with-xvfb) EXTRA+=(xvfb xauth) ;;
+    *) echo "install_deps: unknown option $a (use --with-ros, --with-xvfb)" >&2; exit 2 ;;
+  esac
+done
 PKGS=(
   build-essential cmake ninja-build pkg-config
   libopencv-dev libyaml-cpp-dev libspdlog-dev libcli11-dev nlohmann-json3-dev
@@ -8,6 +18,7 @@ PKGS=(
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 missing=()
+PKGS+=("${EXTRA[@]}")
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done

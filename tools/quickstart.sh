@@ -17,7 +17,7 @@ cmake --build "$BUILD_DIR" -j "$JOBS"
 
 case "$what" in
   demo)
-    "$BUILD_DIR/bin/gestureflow" run pipelines/demo_core.yaml --stats
+    "$BUILD_DIR/bin/gestureflow" run pipelines/demo.yaml --stats
     ;;
   test)
     ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS" --timeout 600

@@ -76,6 +76,8 @@ struct RtNode {
   std::vector<float> lat_us;
   std::uint64_t processed = 0, errors = 0;
   double emit_time = 0;  // sources: when the last process() returned
+  bool emitted_any = false;
+  std::uint64_t last_emitted = 0;
   std::string who() const { return "node '" + cfg->id + "' (" + cfg->type + ")"; }
 };
 
@@ -280,7 +282,9 @@ struct Graph::Impl : std::enable_shared_from_this<Graph::Impl> {
     bool emitted_any = false;
     if (st.is_error()) {
       ++n.errors;
-      std::string msg = n.who() + " failed on frame " + std::to_string(ctx.seq()) + ": " + st.message();
+      // A source fails on the frame it was trying to make: the one after the last it emitted.
+      const std::uint64_t frame = n.source ? (n.emitted_any ? n.last_emitted + 1 : 0) : ctx.seq();
+      std::string msg = n.who() + " failed on frame " + std::to_string(frame) + ": " + st.message();
       result.errors.push_back(msg);
       if (n.cfg->on_error == ErrorPolicy::Skip) {
         log().warn("{} (on_error: skip, frame dropped)", msg);
@@ -289,13 +293,15 @@ struct Graph::Impl : std::enable_shared_from_this<Graph::Impl> {
         if (result.stop_reason.empty()) result.stop_reason = msg;
         result.ok = false;
         // Frames before this one finish their way through the graph; this one and later ones are discarded.
-        if (!cutoff || ctx.seq() < *cutoff) cutoff = ctx.seq();
+        if (!cutoff || frame < *cutoff) cutoff = frame;
         draining = true;
       }
       for (auto& o : ctx.outputs()) o = Packet();
     } else {
       for (std::size_t k = 0; k < ctx.outputs().size(); ++k)
         if (!ctx.outputs()[k].empty()) {
+          n.last_emitted = std::max(n.emitted_any ? n.last_emitted : 0, ctx.outputs()[k].seq());
+          n.emitted_any = true;
           push(n, k, ctx.outputs()[k]);
           emitted_any = true;
           ctx.outputs()[k] = Packet();
@@ -309,6 +315,10 @@ struct Graph::Impl : std::enable_shared_from_this<Graph::Impl> {
     if (st.is_end_of_stream()) {
       if (n.source)
         finish(n);
+    }
+    if (ctx.stop_requested()) {
+      log().info("{} asked the graph to stop", n.who());
+      draining = true;
     }
     last_progress = Clock::now();
     update_gates();

@@ -46,8 +46,8 @@ ResultsFile read_results(const std::string& path) {
   std::size_t lineno = 0;
   while (std::getline(in, line)) {
     ++lineno;
+    const bool complete = !in.eof();  // getline stopped at a newline (test before peek(), which may set eof)
     const bool last = in.peek() == std::char_traits<char>::eof();
-    const bool complete = !in.eof();  // getline stopped at a newline
     if (line.empty()) continue;
     json j;
     try {

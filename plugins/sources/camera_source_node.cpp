@@ -31,7 +31,9 @@ bool CameraSourceNode::connect() {
   bool ok = false;
   try {
     bool is_index = !device_.empty() && device_.find_first_not_of("0123456789") == std::string::npos;
-    ok = is_index ? cap_.open(std::stoi(device_), cv::CAP_ANY) : cap_.open(device_);
+    // A path: FFmpeg first (CAP_ANY would also try the image-sequence reader, which complains on stderr).
+    ok = is_index ? cap_.open(std::stoi(device_), cv::CAP_ANY)
+                  : (cap_.open(device_, cv::CAP_FFMPEG) || cap_.open(device_, cv::CAP_ANY));
   } catch (const cv::Exception&) {
     ok = false;
   }
@@ -60,8 +62,8 @@ Status CameraSourceNode::process(ProcessContext& ctx) {
   if (lost_) {
     const double gone = std::chrono::duration<double>(now - lost_since_).count();
     if (gone > reconnect_timeout_)
-      return Status::error("camera '" + device_ + "' lost: no frame for " + std::to_string(static_cast<int>(gone)) +
-                           " s after " + std::to_string(attempts_) + " reconnect attempts");
+      return Status::error(fmt::format("camera '{}' lost: no frame for {:.1f} s after {} reconnect attempts", device_,
+                                       gone, attempts_));
     if (now < next_try_) {
       // Wait a little and yield: the runtime keeps the rest of the graph going meanwhile.
       std::this_thread::sleep_for(std::min(std::chrono::duration<double>(next_try_ - now), std::chrono::duration<double>(0.05)));

@@ -25,7 +25,7 @@ Status VideoFileSourceNode::open(const Params& p) {
   path_ = p.get<std::string>("path");
   limit_ = p.get<long long>("limit");
   if (!std::filesystem::exists(path_)) return Status::error(path_ + ": no such video file");
-  if (!cap_.open(path_)) return Status::error(path_ + ": cannot open the video (not a video, or no decoder for it)");
+  if (!cap_.open(path_, cv::CAP_FFMPEG) && !cap_.open(path_, cv::CAP_ANY)) return Status::error(path_ + ": cannot open the video (not a video, or no decoder for it)");
   expected_ = static_cast<long long>(cap_.get(cv::CAP_PROP_FRAME_COUNT));
   fps_ = cap_.get(cv::CAP_PROP_FPS);
   if (!(fps_ > 0)) fps_ = 30;

@@ -5,6 +5,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <set>
 
 #include "test_env.hpp"
 
@@ -132,9 +134,29 @@ TEST(Cli, RejectedPluginStopsBeforeAnythingStarts) {
   EXPECT_NE(out.find("gf_basic.so"), std::string::npos) << out;
 }
 
+// Splits the node reference into "## Type" sections.
+static std::map<std::string, std::string> sections(const std::string& md) {
+  std::map<std::string, std::string> out;
+  std::size_t pos = md.find("\n## ");
+  while (pos != std::string::npos) {
+    std::size_t next = md.find("\n## ", pos + 1);
+    std::string sec = md.substr(pos + 1, next == std::string::npos ? std::string::npos : next - pos);
+    out[sec.substr(3, sec.find('\n') - 3)] = sec;
+    pos = next;
+  }
+  return out;
+}
+
 TEST(Docs, NodeReferenceMatchesTheSpecs) {
   std::string out;
   ASSERT_EQ(shell("env -u GESTUREFLOW_PLUGIN_PATH " + kCli + " inspect --all --markdown", out), 0);
-  EXPECT_EQ(out, read_file(std::string(GF_SOURCE_DIR) + "/docs/nodes.md"))
-      << "docs/nodes.md is stale: regenerate it with `gestureflow inspect --all --markdown > docs/nodes.md`";
+  const std::string doc = read_file(std::string(GF_SOURCE_DIR) + "/docs/nodes.md");
+  const std::string fix = "docs/nodes.md is stale: regenerate it with `gestureflow inspect --all --markdown > docs/nodes.md`";
+  auto built = sections(out), documented = sections(doc);
+  ASSERT_GT(built.size(), 5u);
+  for (auto& [type, text] : built) EXPECT_EQ(documented[type], text) << type << ": " << fix;
+  // Optional plugins (built only where their packages are) may be documented without being built here.
+  const std::set<std::string> optional = {"RosbagSource"};
+  for (auto& [type, text] : documented)
+    EXPECT_TRUE(built.count(type) || optional.count(type)) << type << " is documented but no plugin has it: " << fix;
 }

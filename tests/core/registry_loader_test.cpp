@@ -25,18 +25,18 @@ TEST(Registry, DuplicateTypeNamesBothLibraries) {
 
 TEST(Loader, LoadsBasicPluginWithExplicitTypes) {
   Registry r;
-  PluginReport rep = load_plugins(r, {GF_PLUGIN_DIR});
-  ASSERT_TRUE(rep.errors.empty());
+  PluginReport rep;
+  ASSERT_EQ(load_plugin_file(r, kBasic, rep), "");
   ASSERT_EQ(rep.loaded.size(), 1u);
   EXPECT_EQ(rep.loaded[0].name, "basic");
   EXPECT_EQ(rep.loaded[0].types,
             (std::vector<std::string>{"SyntheticSource", "Identity", "Blend", "Threshold", "FrameCounter"}));
   ASSERT_NE(r.find("Identity"), nullptr);
   EXPECT_EQ(r.find("Identity")->library, kBasic);
-  // Loading the same folder again is a no-op, not a duplicate.
+  // Loading the same file again is a no-op, not a duplicate; the rest of the folder loads beside it.
   PluginReport again = load_plugins(r, {GF_PLUGIN_DIR});
   EXPECT_TRUE(again.errors.empty());
-  EXPECT_TRUE(again.loaded.empty());
+  for (auto& p : again.loaded) EXPECT_NE(p.path, kBasic);
 }
 
 TEST(Loader, RejectsWrongAbiVersion) {
@@ -68,7 +68,9 @@ TEST(Loader, RejectsLibraryWithoutEntryPoint) {
 
 TEST(Loader, RejectsDuplicateTypeAndRegistersNothingOfThatPlugin) {
   Registry r;
-  PluginReport rep = load_plugins(r, {GF_PLUGIN_DIR, std::string(GF_BROKEN_DIR) + "/dup_type"});
+  PluginReport first;
+  ASSERT_EQ(load_plugin_file(r, kBasic, first), "");
+  PluginReport rep = load_plugins(r, {std::string(GF_BROKEN_DIR) + "/dup_type"});
   ASSERT_EQ(rep.errors.size(), 1u);
   EXPECT_EQ(rep.errors[0], "plugin " + broken("dup_type") + " registers node type 'Identity', which " + kBasic +
                                " already registers");

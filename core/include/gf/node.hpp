@@ -145,6 +145,10 @@ class GF_API ProcessContext {
   void emit_packet(std::string_view tag, Packet p);
   void emit_packet(int index, Packet p);
 
+  /// Ask the graph to stop (as Ctrl-C does): sources stop, queued frames drain. E.g. a window's "q".
+  void request_stop() { stop_requested_ = true; }
+  bool stop_requested() const { return stop_requested_; }
+
   /// Sources: set the header of the packets emitted next.
   void set_clock(std::uint64_t seq, double timestamp) { seq_ = seq; timestamp_ = timestamp; }
 
@@ -160,6 +164,7 @@ class GF_API ProcessContext {
   std::uint64_t seq_ = 0;
   double timestamp_ = 0;
   std::vector<Packet> inputs_, outputs_;
+  bool stop_requested_ = false;
 };
 
 /// Base class of every node.

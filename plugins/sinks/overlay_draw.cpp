@@ -1,0 +1,104 @@
+#include "overlay_draw.hpp"
+
+#include <cstdio>
+
+#include <opencv2/imgproc.hpp>
+
+namespace gf {
+
+void add_overlay_ports(NodeSpec& s) {
+  s.input("FRAME", PortType::Frame, "the frame to annotate");
+  s.optional_input("MASK", PortType::Mask, "skin mask: outline in green");
+  s.optional_input("REGIONS", PortType::HandRegions, "hand regions: contour (yellow), hull (cyan), box (blue)");
+  s.optional_input("FEATURES", PortType::Features, "features: their keypoints (fingertips) as red dots");
+  s.optional_input("GESTURE", PortType::Gesture, "the recognized gesture and score, or the rejection reason");
+  s.optional_input("COMMAND", PortType::Command, "the robot command");
+}
+
+OverlayInputs overlay_inputs(const ProcessContext& ctx) {
+  OverlayInputs in;
+  in.frame = &ctx.in<Frame>("FRAME");
+  if (ctx.has_input("MASK")) in.mask = &ctx.in<Mask>("MASK");
+  if (ctx.has_input("REGIONS")) in.regions = &ctx.in<HandRegions>("REGIONS");
+  if (ctx.has_input("FEATURES")) in.features = &ctx.in<Features>("FEATURES");
+  if (ctx.has_input("GESTURE")) in.gesture = &ctx.in<Gesture>("GESTURE");
+  if (ctx.has_input("COMMAND")) in.command = &ctx.in<Command>("COMMAND");
+  return in;
+}
+
+double FpsMeter::tick(double ts) {
+  if (last_ >= 0 && ts > last_) {
+    const double inst = 1.0 / (ts - last_);
+    fps_ = fps_ == 0 ? inst : 0.9 * fps_ + 0.1 * inst;
+  }
+  last_ = ts;
+  return fps_;
+}
+
+static void label(cv::Mat& img, const std::string& text, cv::Point org, double scale, const cv::Scalar& color) {
+  int base = 0;
+  const int thick = std::max(1, static_cast<int>(scale * 2));
+  cv::Size sz = cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, scale, thick, &base);
+  cv::rectangle(img, org + cv::Point(-3, base + 3), org + cv::Point(sz.width + 3, -sz.height - 3), cv::Scalar(0, 0, 0),
+                cv::FILLED);
+  cv::putText(img, text, org, cv::FONT_HERSHEY_SIMPLEX, scale, color, thick, cv::LINE_AA);
+}
+
+cv::Mat draw_overlay(const OverlayInputs& in) {
+  cv::Mat img = in.frame->bgr.clone();
+  const double s = std::max(0.4, img.rows / 480.0);
+  const int t = std::max(1, static_cast<int>(std::lround(2 * s)));
+  if (in.show_truth && !in.frame->truth_mask.empty() && in.frame->truth_mask.size() == img.size()) {
+    std::vector<std::vector<cv::Point>> c;
+    cv::findContours(in.frame->truth_mask.clone(), c, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+    cv::drawContours(img, c, -1, cv::Scalar(255, 0, 255), 1, cv::LINE_AA);  // truth: thin magenta
+  }
+  if (in.mask && !in.mask->mask.empty() && in.mask->mask.size() == img.size()) {
+    std::vector<std::vector<cv::Point>> c;
+    cv::findContours(in.mask->mask.clone(), c, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+    cv::drawContours(img, c, -1, cv::Scalar(0, 220, 0), t, cv::LINE_AA);
+  }
+  if (in.regions)
+    for (const auto& r : in.regions->regions) {
+      if (!r.contour.empty()) {
+        cv::polylines(img, r.contour, true, cv::Scalar(0, 230, 255), t, cv::LINE_AA);
+        std::vector<cv::Point> hull;
+        cv::convexHull(r.contour, hull);
+        cv::polylines(img, hull, true, cv::Scalar(255, 255, 0), 1, cv::LINE_AA);
+      }
+      cv::rectangle(img, r.box, cv::Scalar(255, 120, 0), 1);
+      cv::circle(img, cv::Point(static_cast<int>(r.centroid.x), static_cast<int>(r.centroid.y)), 3 * t,
+                 cv::Scalar(255, 120, 0), cv::FILLED);
+    }
+  if (in.features)
+    for (const auto& p : in.features->points) cv::circle(img, p, 5 * t, cv::Scalar(0, 0, 255), t, cv::LINE_AA);
+  char buf[256];
+  int y = static_cast<int>(34 * s);
+  if (in.gesture) {
+    if (in.gesture->rejected)
+      std::snprintf(buf, sizeof buf, "rejected: %s", in.gesture->reason.c_str());
+    else
+      std::snprintf(buf, sizeof buf, "gesture %s  %.2f", in.gesture->label.c_str(), in.gesture->score);
+    label(img, buf, cv::Point(static_cast<int>(10 * s), y), 0.9 * s,
+          in.gesture->rejected ? cv::Scalar(80, 80, 255) : cv::Scalar(80, 255, 80));
+    y += static_cast<int>(34 * s);
+  }
+  if (in.show_truth && in.frame->label) {
+    std::snprintf(buf, sizeof buf, "truth %s", in.frame->label->c_str());
+    label(img, buf, cv::Point(static_cast<int>(10 * s), y), 0.6 * s, cv::Scalar(255, 160, 255));
+  }
+  if (in.command) {
+    std::snprintf(buf, sizeof buf, "%s  v=%.2f w=%.2f", in.command->action.c_str(), in.command->linear,
+                  in.command->angular);
+    label(img, buf, cv::Point(static_cast<int>(10 * s), img.rows - static_cast<int>(12 * s)), 0.7 * s,
+          cv::Scalar(255, 255, 255));
+  }
+  if (in.fps > 0) {
+    std::snprintf(buf, sizeof buf, "%.1f fps", in.fps);
+    label(img, buf, cv::Point(img.cols - static_cast<int>(110 * s), static_cast<int>(24 * s)), 0.55 * s,
+          cv::Scalar(255, 255, 255));
+  }
+  return img;
+}
+
+}  // namespace gf

@@ -1,0 +1,38 @@
+#pragma once
+// The overlay drawn by OverlayWriter and OverlayWindow: mask outline, hand contour, convex hull, fingertips,
+// bounding box, recognized gesture and score (or the reason it was rejected), ground truth, robot command, fps.
+#include <opencv2/core.hpp>
+
+#include "gf/node.hpp"
+
+namespace gf {
+
+struct OverlayInputs {
+  const Frame* frame = nullptr;
+  const Mask* mask = nullptr;
+  const HandRegions* regions = nullptr;
+  const Features* features = nullptr;
+  const Gesture* gesture = nullptr;
+  const Command* command = nullptr;
+  double fps = 0;
+  bool show_truth = true;
+};
+
+/// The annotated image (a new buffer; the frame is not touched).
+cv::Mat draw_overlay(const OverlayInputs& in);
+
+/// The overlay ports, shared by both overlay nodes.
+void add_overlay_ports(NodeSpec& s);
+/// Collects the connected overlay inputs of a process() call.
+OverlayInputs overlay_inputs(const ProcessContext& ctx);
+
+/// Frames per second from frame timestamps (smoothed).
+class FpsMeter {
+ public:
+  double tick(double timestamp);
+
+ private:
+  double last_ = -1, fps_ = 0;
+};
+
+}  // namespace gf

@@ -1,0 +1,62 @@
+#include "overlay_window_node.hpp"
+
+#include <cstdlib>
+
+#include <opencv2/highgui.hpp>
+
+#include "gf/log.hpp"
+
+namespace gf {
+
+NodeSpec OverlayWindowNode::spec() {
+  NodeSpec s;
+  s.type = "OverlayWindow";
+  s.summary = "Live window with the overlay; q quits; skipped with a message when there is no display";
+  s.doc = "cv::imshow of the same overlay OverlayWriter writes. q or Esc stops the graph (like Ctrl-C).";
+  s.blocking_io = true;  // GUI calls stay on one thread
+  add_overlay_ports(s);
+  s.param(param_string("title", "gestureflow", "window title"));
+  s.param(param_bool("show_truth", true, "draw the ground-truth mask outline and label"));
+  s.example = "- id: window\n  type: OverlayWindow\n  inputs: {FRAME: frames, GESTURE: gesture}";
+  return s;
+}
+
+Status OverlayWindowNode::open(const Params& p) {
+  title_ = p.get<std::string>("title");
+  show_truth_ = p.get<bool>("show_truth");
+  const char* x = std::getenv("DISPLAY");
+  const char* w = std::getenv("WAYLAND_DISPLAY");
+  enabled_ = (x && *x) || (w && *w);
+  if (!enabled_) log().warn("OverlayWindow: no display (DISPLAY and WAYLAND_DISPLAY are unset): the window is skipped");
+  return Status::ok();
+}
+
+Status OverlayWindowNode::process(ProcessContext& ctx) {
+  if (!enabled_) return Status::ok();
+  OverlayInputs in = overlay_inputs(ctx);
+  in.fps = meter_.tick(ctx.timestamp());
+  in.show_truth = show_truth_;
+  try {
+    cv::imshow(title_, draw_overlay(in));
+    shown_ = true;
+    const int key = cv::waitKey(1);
+    if (key == 'q' || key == 'Q' || key == 27) ctx.request_stop();
+  } catch (const cv::Exception& e) {
+    log().warn("OverlayWindow: cannot open a window ({}); the window is skipped", e.what());
+    enabled_ = false;
+  }
+  return Status::ok();
+}
+
+Status OverlayWindowNode::close() {
+  if (shown_) {
+    try {
+      cv::destroyWindow(title_);
+      cv::waitKey(1);
+    } catch (const cv::Exception&) {
+    }
+  }
+  return Status::ok();
+}
+
+}  // namespace gf

@@ -1,0 +1,76 @@
+#include "overlay_writer_node.hpp"
+
+#include <filesystem>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "gf/log.hpp"
+
+namespace fs = std::filesystem;
+
+namespace gf {
+
+NodeSpec OverlayWriterNode::spec() {
+  NodeSpec s;
+  s.type = "OverlayWriter";
+  s.summary = "Annotated video (or PNG sequence): mask, contour, hull, fingertips, box, gesture, command, fps";
+  s.doc = "A path ending in .avi (MJPG), .mp4 or .mkv writes a video; any other path is a folder of "
+          "frame_<seq>.png. The truth mask (thin magenta) and label are drawn when the frame has them.";
+  add_overlay_ports(s);
+  s.param(param_required("path", ParamType::String, "video file or image folder"));
+  s.param(param_double("fps", 0, "video frame rate (0 = from the frame timestamps)").range(0, 1000));
+  s.param(param_bool("show_truth", true, "draw the ground-truth mask outline and label"));
+  s.example = "- id: overlay\n  type: OverlayWriter\n  params: {path: out/overlay.avi}\n  inputs: {FRAME: frames, MASK: mask, GESTURE: gesture}";
+  return s;
+}
+
+Status OverlayWriterNode::open(const Params& p) {
+  path_ = p.get<std::string>("path");
+  fps_ = p.get<double>("fps");
+  show_truth_ = p.get<bool>("show_truth");
+  const std::string ext = fs::path(path_).extension().string();
+  video_ = ext == ".avi" || ext == ".mp4" || ext == ".mkv";
+  std::error_code ec;
+  const fs::path dir = video_ ? fs::path(path_).parent_path() : fs::path(path_);
+  if (!dir.empty()) fs::create_directories(dir, ec);
+  if (ec) return Status::error("cannot create " + dir.string() + ": " + ec.message());
+  return Status::ok();
+}
+
+Status OverlayWriterNode::process(ProcessContext& ctx) {
+  OverlayInputs in = overlay_inputs(ctx);
+  in.fps = meter_.tick(ctx.timestamp());
+  in.show_truth = show_truth_;
+  cv::Mat img = draw_overlay(in);
+  if (!video_) {
+    char name[64];
+    std::snprintf(name, sizeof name, "frame_%06llu.png", static_cast<unsigned long long>(ctx.seq()));
+    const std::string file = (fs::path(path_) / name).string();
+    if (!cv::imwrite(file, img)) return Status::error("cannot write " + file);
+    ++written_;
+    return Status::ok();
+  }
+  if (!writer_.isOpened()) {
+    double fps = fps_ > 0 ? fps_ : (in.fps > 0 ? in.fps : 30.0);
+    const std::string ext = fs::path(path_).extension().string();
+    const int fourcc = ext == ".avi" ? cv::VideoWriter::fourcc('M', 'J', 'P', 'G')
+                       : ext == ".mp4" ? cv::VideoWriter::fourcc('m', 'p', '4', 'v')
+                                       : cv::VideoWriter::fourcc('X', 'V', 'I', 'D');
+    if (!writer_.open(path_, fourcc, fps, img.size()))
+      return Status::error("cannot write video " + path_ + " (no encoder for it? .avi always works)");
+    frame_size_ = img.size();
+  }
+  if (img.size() != frame_size_) cv::resize(img, img, frame_size_);
+  writer_.write(img);
+  ++written_;
+  return Status::ok();
+}
+
+Status OverlayWriterNode::close() {
+  if (writer_.isOpened()) writer_.release();
+  if (written_) log().info("overlay: {} frames in {}", written_, path_);
+  return Status::ok();
+}
+
+}  // namespace gf

@@ -1,0 +1,38 @@
+#pragma once
+// OverlayWriter — writes the annotated frames (overlay_draw.hpp: mask outline, contour, hull, fingertips, box,
+// gesture and score, truth, command, fps) to a video (.avi as MJPG, .mp4, .mkv) or, for any other path, to a
+// folder of PNGs named frame_<seq>.png.
+//
+// Inputs:  FRAME (Frame); MASK, REGIONS, FEATURES, GESTURE, COMMAND (all optional)
+// Params:  path string (required), fps double [0, 1000] = 0 (0 = from the frame timestamps),
+//          show_truth bool = true
+//
+//   - id: overlay
+//     type: OverlayWriter
+//     params: {path: out/overlay.avi}
+//     inputs: {FRAME: frames, MASK: mask, GESTURE: gesture}
+#include <opencv2/videoio.hpp>
+
+#include "gf/node.hpp"
+#include "overlay_draw.hpp"
+
+namespace gf {
+
+class OverlayWriterNode : public Node {
+ public:
+  static NodeSpec spec();
+  Status open(const Params& p) override;
+  Status process(ProcessContext& ctx) override;
+  Status close() override;
+
+ private:
+  std::string path_;
+  bool video_ = false, show_truth_ = true;
+  double fps_ = 0, first_ts_ = -1;
+  cv::VideoWriter writer_;
+  cv::Size frame_size_;
+  FpsMeter meter_;
+  std::uint64_t written_ = 0;
+};
+
+}  // namespace gf

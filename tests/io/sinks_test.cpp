@@ -1,0 +1,189 @@
+// Results file, overlays and the live window.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "gf/results.hpp"
+#include "io_env.hpp"
+#include "node_runner.hpp"
+
+namespace fs = std::filesystem;
+using namespace gf;
+using gf::test::TempDir;
+
+TEST(MaskScores, HandComputed) {
+  cv::Mat t = cv::Mat::zeros(10, 10, CV_8UC1), p = cv::Mat::zeros(10, 10, CV_8UC1);
+  t(cv::Rect(0, 0, 4, 5)).setTo(255);  // 20 px
+  p(cv::Rect(2, 0, 4, 5)).setTo(255);  // 20 px, 10 shared
+  MaskScores s = score_mask(p, t);
+  EXPECT_DOUBLE_EQ(s.iou, 10.0 / 30.0);
+  EXPECT_DOUBLE_EQ(s.precision, 0.5);
+  EXPECT_DOUBLE_EQ(s.recall, 0.5);
+  EXPECT_DOUBLE_EQ(score_mask(t, t).iou, 1.0);
+}
+
+TEST(ResultsWriter, OneRecordPerFrameWithEveryField) {
+  test::load_plugins();
+  TempDir d("results");
+  const std::string path = d.str("sub/r.jsonl");
+  {
+    gf::testing::NodeRunner r("ResultsWriter", "{path: '" + path + "', pipeline: p9}");
+    ASSERT_TRUE(r.ok()) << r.error();
+    Frame f;
+    f.bgr = cv::Mat(10, 10, CV_8UC3);
+    f.source = "img_3.png";
+    f.label = "3";
+    f.truth_mask = cv::Mat::zeros(10, 10, CV_8UC1);
+    f.truth_mask(cv::Rect(0, 0, 5, 10)).setTo(255);
+    Mask m;
+    m.mask = f.truth_mask.clone();
+    r.push_packet("FRAME", Packet::make(f, 4, 0.5));
+    r.push_packet("GESTURE", Packet::make(Gesture{"2", 0.75, false, ""}, 4, 0.5));
+    r.push_packet("MASK", Packet::make(m, 4, 0.5));
+    ASSERT_TRUE(r.run().is_ok());
+    r.push_packet("GESTURE", Packet::make(Gesture{"", 0.1, true, "too_small"}, 5, 0.6));
+    ASSERT_TRUE(r.run().is_ok());
+    ASSERT_TRUE(r.close().is_ok());
+  }
+  ResultsFile rf = read_results(path);
+  ASSERT_EQ(rf.records.size(), 2u);
+  EXPECT_TRUE(rf.warnings.empty());
+  const ResultRecord& a = rf.records[0];
+  EXPECT_EQ(a.frame, 4u);
+  EXPECT_EQ(a.pipeline, "p9");
+  EXPECT_EQ(a.source, "img_3.png");
+  EXPECT_EQ(a.truth, "3");
+  EXPECT_EQ(a.gesture, "2");
+  EXPECT_DOUBLE_EQ(a.score, 0.75);
+  ASSERT_TRUE(a.iou.has_value());
+  EXPECT_DOUBLE_EQ(*a.iou, 1.0);
+  const ResultRecord& b = rf.records[1];
+  EXPECT_TRUE(b.rejected);
+  EXPECT_EQ(b.reason, "too_small");
+  EXPECT_FALSE(b.gesture.has_value());
+  EXPECT_FALSE(b.truth.has_value());
+}
+
+TEST(ResultsWriter, RecordsCarryLatencyOfEveryNodeOnThePath) {
+  TempDir d("latency");
+  RunResult r = test::run_yaml("threads: 2\nnodes:\n"
+                               "  - {id: cam, type: SynthSource, params: {count: 6, width: 96, height: 72}, outputs: {FRAME: f}}\n"
+                               "  - {id: slow, type: Identity, params: {sleep_ms: 3}, inputs: {IN: f}, outputs: {OUT: g}}\n"
+                               "  - {id: out, type: ResultsWriter, params: {path: '" + d.str("r.jsonl") +
+                               "'}, inputs: {FRAME: g}}\n");
+  ASSERT_TRUE(r.ok) << r.stop_reason;
+  ResultsFile rf = read_results(d.str("r.jsonl"));
+  ASSERT_EQ(rf.records.size(), 6u);
+  for (auto& rec : rf.records) {
+    EXPECT_EQ(rec.pipeline, "out");
+    EXPECT_GE(rec.node_ms.at("slow"), 3.0);
+    EXPECT_GT(rec.node_ms.at("cam"), 0.0);
+    EXPECT_GE(rec.e2e_ms, 3.0) << "from the frame entering the graph to its record";
+  }
+}
+
+TEST(ResultsFile, TruncatedLastRecordIsIgnoredMalformedMiddleLineIsAnError) {
+  TempDir d("trunc");
+  ResultRecord r;
+  r.frame = 1;
+  r.gesture = "5";
+  const std::string line = to_json_line(r);
+  std::ofstream(d.str("a.jsonl")) << line << "\n" << line << "\n" << line.substr(0, line.size() / 2);
+  ResultsFile rf = read_results(d.str("a.jsonl"));
+  EXPECT_EQ(rf.records.size(), 2u);
+  ASSERT_EQ(rf.warnings.size(), 1u);
+  EXPECT_EQ(rf.warnings[0], d.str("a.jsonl") + ":3: truncated last record ignored (the run was cut short)");
+  std::ofstream(d.str("b.jsonl")) << line << "\n{oops\n" << line << "\n";
+  try {
+    read_results(d.str("b.jsonl"));
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(d.str("b.jsonl") + ":2: not a results record", 0), 0u) << e.what();
+  }
+  EXPECT_THROW(read_results(d.str("none.jsonl")), std::runtime_error);
+}
+
+TEST(ResultsWriter, AKilledRunLeavesAFileThatParsesToItsLastRecord) {
+  TempDir d("killed");
+  const std::string yaml = d.str("endless.yaml");
+  std::ofstream(yaml) << "nodes:\n"
+                         "  - {id: cam, type: SynthSource, params: {count: 0, width: 64, height: 64}, outputs: {FRAME: f}}\n"
+                         "  - {id: out, type: ResultsWriter, params: {path: '"
+                      << d.str("r.jsonl") << "'}, inputs: {FRAME: f}}\n";
+  pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    execl(GF_CLI, GF_CLI, "--log-level", "error", "run", yaml.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  ResultsFile rf = read_results(d.str("r.jsonl"));
+  EXPECT_GT(rf.records.size(), 20u);
+  for (std::size_t i = 0; i < rf.records.size(); ++i) ASSERT_EQ(rf.records[i].frame, i);
+}
+
+TEST(OverlayWriter, WritesPngSequenceAndVideo) {
+  TempDir d("overlay");
+  RunResult r = test::run_yaml(
+      "threads: 0\nnodes:\n"
+      "  - {id: cam, type: SynthSource, params: {count: 5, width: 160, height: 120, difficulty: easy}, outputs: {FRAME: f}}\n"
+      "  - {id: m, type: Threshold, params: {threshold: 100, invert: true}, inputs: {FRAME: f}, outputs: {MASK: mask}}\n"
+      "  - {id: png, type: OverlayWriter, params: {path: '" + d.str("frames") + "'}, inputs: {FRAME: f, MASK: mask}}\n"
+      "  - {id: vid, type: OverlayWriter, params: {path: '" + d.str("v/o.avi") + "'}, inputs: {FRAME: f}}\n");
+  ASSERT_TRUE(r.ok) << r.stop_reason;
+  for (int i = 0; i < 5; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%06d.png", i);
+    cv::Mat img = cv::imread(d.str(std::string("frames/") + name));
+    ASSERT_FALSE(img.empty()) << name;
+    // The mask outline is drawn in pure-ish green somewhere.
+    cv::Mat green;
+    cv::inRange(img, cv::Scalar(0, 200, 0), cv::Scalar(40, 255, 40), green);
+    EXPECT_GT(cv::countNonZero(green), 20) << name;
+  }
+  std::size_t n = 0;
+  RunResult back = test::run_yaml("threads: 0\nnodes:\n  - {id: v, type: VideoFileSource, params: {path: '" +
+                                      d.str("v/o.avi") + "'}, outputs: {FRAME: f}}\n",
+                                  nullptr, {{"f", [&](const Packet&) { ++n; }}});
+  EXPECT_TRUE(back.ok);
+  EXPECT_EQ(n, 5u);
+}
+
+TEST(OverlayWindow, WithoutADisplayTheFramesStillFlow) {
+  std::string out;
+  TempDir d("window");
+  std::ofstream(d.str("w.yaml")) << "nodes:\n"
+                                    "  - {id: cam, type: SynthSource, params: {count: 4, width: 96, height: 72}, outputs: {FRAME: f}}\n"
+                                    "  - {id: win, type: OverlayWindow, inputs: {FRAME: f}}\n"
+                                    "  - {id: count, type: FrameCounter, inputs: {FRAME: f}}\n";
+  int rc = test::shell("env -u DISPLAY -u WAYLAND_DISPLAY " + std::string(GF_CLI) + " run " + d.str("w.yaml") + " 2>&1", out);
+  EXPECT_EQ(rc, 0) << out;
+  EXPECT_NE(out.find("OverlayWindow: no display (DISPLAY and WAYLAND_DISPLAY are unset): the window is skipped"),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find("count: 4 frames"), std::string::npos) << out;
+}
+
+TEST(OverlayWindow, ShowsFramesUnderXvfb) {
+  std::string out;
+  if (test::shell("command -v xvfb-run", out) != 0) GTEST_SKIP() << "xvfb-run is not installed: window test skipped";
+  TempDir d("xwindow");
+  std::ofstream(d.str("w.yaml")) << "nodes:\n"
+                                    "  - {id: cam, type: SynthSource, params: {count: 10, width: 96, height: 72}, outputs: {FRAME: f}}\n"
+                                    "  - {id: win, type: OverlayWindow, inputs: {FRAME: f}}\n";
+  int rc = test::shell("xvfb-run -a " + std::string(GF_CLI) + " run " + d.str("w.yaml") + " 2>&1", out);
+  EXPECT_EQ(rc, 0) << out;
+  EXPECT_EQ(out.find("window is skipped"), std::string::npos) << out;
+}

@@ -71,3 +71,25 @@ if(GF_ROS_FOUND)
 else()
   message(STATUS "ROS 1 not found: the RosbagSource tests are not built (tools/install_deps.sh --with-ros)")
 endif()
+
+# The paper pipelines' nodes (linked from their sources, so the tests reach the plain functions too).
+add_executable(pipeline_tests
+  core/test_env.cpp
+  io/io_env.cpp
+  pipelines/p2_test.cpp
+  ${PROJECT_SOURCE_DIR}/plugins/skin/skin_rgb_hsv_node.cpp
+  ${PROJECT_SOURCE_DIR}/plugins/gating/region_gate_p2_node.cpp
+  ${PROJECT_SOURCE_DIR}/plugins/gating/binary_ops.cpp
+  ${PROJECT_SOURCE_DIR}/plugins/features/pixel_transition_count_node.cpp)
+target_include_directories(pipeline_tests PRIVATE core io ${PROJECT_SOURCE_DIR}/plugins/skin
+  ${PROJECT_SOURCE_DIR}/plugins/gating ${PROJECT_SOURCE_DIR}/plugins/features)
+target_link_libraries(pipeline_tests PRIVATE gestureflow_testing GTest::gtest GTest::gtest_main)
+target_compile_definitions(pipeline_tests PRIVATE
+  GF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  GF_PLUGIN_DIR="${GF_PLUGIN_OUTPUT_DIR}"
+  GF_TEST_PLUGIN_DIR="${GF_TEST_PLUGIN_DIR}"
+  GF_BROKEN_DIR="${GF_BROKEN_DIR}"
+  GF_CLI="$<TARGET_FILE:gestureflow>")
+add_dependencies(pipeline_tests gestureflow gf_basic gf_sources gf_synth gf_sinks gf_skin gf_gating gf_features
+  gf_classifiers gf_test_nodes)
+gtest_discover_tests(pipeline_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

@@ -38,7 +38,6 @@ Status OverlayWindowNode::process(ProcessContext& ctx) {
   in.show_truth = show_truth_;
   try {
     cv::imshow(title_, draw_overlay(in));
-    shown_ = true;
     const int key = cv::waitKey(1);
     if (key == 'q' || key == 'Q' || key == 27) ctx.request_stop();
   } catch (const cv::Exception& e) {
@@ -49,13 +48,9 @@ Status OverlayWindowNode::process(ProcessContext& ctx) {
 }
 
 Status OverlayWindowNode::close() {
-  if (shown_) {
-    try {
-      cv::destroyWindow(title_);
-      cv::waitKey(1);
-    } catch (const cv::Exception&) {
-    }
-  }
+  // Nothing GUI-related here: close() runs on the caller's thread, not the I/O thread that owns the window, and
+  // with OpenCV's Qt backend cv::waitKey after cv::destroyWindow from another thread never returns. The window
+  // goes with the process.
   return Status::ok();
 }
 

@@ -23,7 +23,7 @@ class OverlayWindowNode : public Node {
 
  private:
   std::string title_;
-  bool show_truth_ = true, enabled_ = false, shown_ = false;
+  bool show_truth_ = true, enabled_ = false;
   FpsMeter meter_;
 };
 

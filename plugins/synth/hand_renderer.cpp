@@ -216,8 +216,9 @@ void draw_hand(const Scene& s, cv::Mat& img, cv::Mat& mask) {
       both_line(base, F.map(jx, jy), kWidth[f] * 0.8, sk);
       both_line(F.map(jx, jy), F.map(tx, ty), kWidth[f] * 0.8, sk);
     } else {
-      // A curled finger: a knuckle bump on the palm's top edge and a fold down the palm.
-      const int rr = std::max(1, static_cast<int>(std::lround(kWidth[f] * 0.5 * W)));
+      // A curled finger: a knuckle bump on the palm's top edge and a fold down the palm. Curled fingers touch
+      // their neighbours (radius 0.62 of the width overlaps the next bump), as on a real fist.
+      const int rr = std::max(1, static_cast<int>(std::lround(kWidth[f] * 0.62 * W)));
       cv::circle(img, base, rr, crease, cv::FILLED, cv::LINE_8);
       cv::circle(mask, base, rr, cv::Scalar(255), cv::FILLED, cv::LINE_8);
       cv::circle(img, base, std::max(1, rr - 2), sk, cv::FILLED, cv::LINE_8);

@@ -10,3 +10,16 @@ add_executable(synth_bench synth_bench.cpp)
 target_link_libraries(synth_bench PRIVATE gf_synth_render benchmark::benchmark)
 add_test(NAME synth_bench_quick COMMAND synth_bench --quick)
 set_tests_properties(synth_bench_quick PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "render medium")
+
+add_executable(p2_bench p2_bench.cpp
+  ${PROJECT_SOURCE_DIR}/plugins/skin/skin_rgb_hsv_node.cpp
+  ${PROJECT_SOURCE_DIR}/plugins/gating/region_gate_p2_node.cpp
+  ${PROJECT_SOURCE_DIR}/plugins/gating/binary_ops.cpp
+  ${PROJECT_SOURCE_DIR}/plugins/features/pixel_transition_count_node.cpp)
+target_include_directories(p2_bench PRIVATE ${PROJECT_SOURCE_DIR}/plugins/skin ${PROJECT_SOURCE_DIR}/plugins/gating
+  ${PROJECT_SOURCE_DIR}/plugins/features)
+target_link_libraries(p2_bench PRIVATE gestureflow_core gf_synth_render benchmark::benchmark)
+target_compile_definitions(p2_bench PRIVATE GF_PLUGIN_DIR="${GF_PLUGIN_OUTPUT_DIR}")
+add_dependencies(p2_bench gf_skin gf_gating gf_features gf_classifiers)
+add_test(NAME p2_bench_quick COMMAND p2_bench --quick)
+set_tests_properties(p2_bench_quick PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "graph \\(threads: 0\\)")

@@ -183,7 +183,8 @@ TEST(OverlayWindow, ShowsFramesUnderXvfb) {
   std::ofstream(d.str("w.yaml")) << "nodes:\n"
                                     "  - {id: cam, type: SynthSource, params: {count: 10, width: 96, height: 72}, outputs: {FRAME: f}}\n"
                                     "  - {id: win, type: OverlayWindow, inputs: {FRAME: f}}\n";
-  int rc = test::shell("xvfb-run -a " + std::string(GF_CLI) + " run " + d.str("w.yaml") + " 2>&1", out);
+  // timeout: a GUI backend that blocks must fail this test, not hang the suite.
+  int rc = test::shell("timeout 60 xvfb-run -a " + std::string(GF_CLI) + " run " + d.str("w.yaml") + " 2>&1", out);
   EXPECT_EQ(rc, 0) << out;
   EXPECT_EQ(out.find("window is skipped"), std::string::npos) << out;
 }

@@ -1,0 +1,1 @@
+gf_add_plugin(gf_features plugin.cpp pixel_transition_count_node.cpp)

@@ -1,0 +1,67 @@
+#include "binary_ops.hpp"
+
+#include <opencv2/imgproc.hpp>
+
+namespace gf {
+
+void binary_median(const cv::Mat& mask, cv::Mat& out, int k) {
+  CV_Assert(mask.type() == CV_8UC1 && k % 2 == 1);
+  if (k <= 1) {
+    mask.copyTo(out);
+    return;
+  }
+  cv::Mat ones, sum;
+  cv::threshold(mask, ones, 0, 1, cv::THRESH_BINARY);
+  cv::boxFilter(ones, sum, CV_16U, cv::Size(k, k), cv::Point(-1, -1), false, cv::BORDER_REPLICATE);
+  cv::compare(sum, cv::Scalar(k * k / 2), out, cv::CMP_GT);
+}
+
+int largest_component(const cv::Mat& mask, int min_area, cv::Mat& out, int& total, int& kept) {
+  cv::Mat labels;
+  const int n = cv::connectedComponents(mask, labels, 8, CV_32S);
+  std::vector<int> area(static_cast<std::size_t>(n), 0);
+  for (int y = 0; y < labels.rows; ++y) {
+    const int* l = labels.ptr<int>(y);
+    for (int x = 0; x < labels.cols; ++x) ++area[static_cast<std::size_t>(l[x])];
+  }
+  total = 0;
+  kept = 0;
+  int best = 0, best_area = 0;
+  for (int i = 1; i < n; ++i) {
+    total += area[static_cast<std::size_t>(i)];
+    if (area[static_cast<std::size_t>(i)] >= min_area) {
+      ++kept;
+      if (area[static_cast<std::size_t>(i)] > best_area) {
+        best_area = area[static_cast<std::size_t>(i)];
+        best = i;
+      }
+    }
+  }
+  if (best == 0) {
+    out = cv::Mat::zeros(mask.size(), CV_8UC1);
+    return 0;
+  }
+  cv::compare(labels, cv::Scalar(best), out, cv::CMP_EQ);
+  return best_area;
+}
+
+cv::Rect scan_bounds(const cv::Mat& mask) {
+  cv::Mat rows, cols;
+  cv::reduce(mask, rows, 1, cv::REDUCE_MAX);  // one value per row
+  cv::reduce(mask, cols, 0, cv::REDUCE_MAX);  // one value per column
+  int y0 = -1, y1 = -1, x0 = -1, x1 = -1;
+  for (int y = 0; y < rows.rows; ++y)
+    if (rows.at<uchar>(y, 0)) {
+      if (y0 < 0) y0 = y;
+      y1 = y;
+    }
+  for (int x = 0; x < cols.cols; ++x)
+    if (cols.at<uchar>(0, x)) {
+      if (x0 < 0) x0 = x;
+      x1 = x;
+    }
+  if (y0 < 0) return {};
+  return {x0, y0, x1 - x0 + 1, y1 - y0 + 1};
+}
+
+}  // namespace gf

@@ -1,0 +1,19 @@
+#pragma once
+// Fast operations on 0/255 masks, each identical in result to the plain OpenCV call it replaces (tests prove it).
+#include <opencv2/core.hpp>
+
+namespace gf {
+
+/// Median filter of a 0/255 mask with an odd k x k window: a pixel is on when more than half of its window is
+/// on. Same result as cv::medianBlur(mask, out, k) (both replicate the border), computed as a box count.
+void binary_median(const cv::Mat& mask, cv::Mat& out, int k);
+
+/// The largest 8-connected component of `mask` whose area is at least `min_area` pixels: its mask in `out`
+/// (0/255) and its area. Returns 0 (and an empty-of-pixels `out`) when none. `total` gets the on-pixel count.
+/// Labels only (cv::connectedComponents) and one pass over them for the areas.
+int largest_component(const cv::Mat& mask, int min_area, cv::Mat& out, int& total, int& kept);
+
+/// The bounding rectangle of the on pixels by row and column scans (empty when there are none).
+cv::Rect scan_bounds(const cv::Mat& mask);
+
+}  // namespace gf

@@ -236,15 +236,27 @@ struct Figures {
 };
 
 // P2 on the digits 1..5; `sets` are --set style overrides ("p2_skin.h_max=40"). Rejections count as errors.
-Figures p2_on_digits(const std::vector<std::string>& sets) {
+Figures p2_on_digits(const std::vector<std::string>& sets, const std::string& pipeline_file = "") {
   test::load_plugins();
   const std::string ds = gf::test::shared_data() + "/sign-language-digits/Dataset";
-  const std::string yaml = "include: [" + std::string(GF_SOURCE_DIR) + "/pipelines/include/p2_core.yaml]\n"
-                           "threads: 2\nnodes:\n  - {id: data, type: ImageFolderSource, params: {path: '" + ds +
-                           "', classes: ['1','2','3','4','5']}, outputs: {FRAME: frames}}\n";
   Diagnostics d;
-  GraphConfig cfg = parse_graph_string(yaml, "p2_digits.yaml", d);
-  apply_overrides(cfg, sets, d);
+  GraphConfig cfg;
+  if (pipeline_file.empty()) {
+    const std::string yaml = "include: [" + std::string(GF_SOURCE_DIR) + "/pipelines/include/p2_core.yaml]\n"
+                             "threads: 2\nnodes:\n  - {id: data, type: ImageFolderSource, params: {path: '" + ds +
+                             "', classes: ['1','2','3','4','5']}, outputs: {FRAME: frames}}\n";
+    cfg = parse_graph_string(yaml, "p2_digits.yaml", d);
+  } else {
+    cfg = parse_graph_file(std::string(GF_SOURCE_DIR) + "/pipelines/" + pipeline_file, d);
+    std::vector<NodeConfig> kept;  // the figure needs no results file
+    for (auto& n : cfg.nodes)
+      if (n.type != "ResultsWriter") kept.push_back(n);
+    cfg.nodes = kept;
+    std::vector<std::string> s2{"data.path='" + ds + "'"};
+    s2.insert(s2.end(), sets.begin(), sets.end());
+    apply_overrides(cfg, s2, d);
+  }
+  if (pipeline_file.empty()) apply_overrides(cfg, sets, d);
   validate_graph(cfg, Registry::global(), d);
   auto g = d.empty() ? Graph::create(cfg, Registry::global(), d) : nullptr;
   EXPECT_TRUE(g) << d.str();
@@ -256,7 +268,7 @@ Figures p2_on_digits(const std::vector<std::string>& sets) {
     std::lock_guard l(mu);
     truth[p.seq()] = p.get<Frame>().label.value_or("");
   });
-  g->observe("p2.gesture", [&](const Packet& p) {
+  g->observe(pipeline_file.empty() ? "p2.gesture" : "gesture", [&](const Packet& p) {
     std::lock_guard l(mu);
     got[p.seq()] = p.get<Gesture>();
   });
@@ -286,6 +298,11 @@ TEST(RealData, P2OnSignLanguageDigits) {
   EXPECT_GE(faithful.accuracy, 3.3 - 3.0);
   Figures wide = p2_on_digits({"p2_skin.h_max=40", "p2_skin.s_min=25"});
   EXPECT_GE(wide.accuracy, 39.5 - 3.0);
+  // P1's skin step in front of P2's gating and count (pipelines/mix_ycbcr_transitions.yaml): 39.3%, nothing rejected.
+  Figures mix = p2_on_digits({}, "mix_ycbcr_transitions.yaml");
+  EXPECT_EQ(mix.n, 1032u);
+  EXPECT_GE(mix.accuracy, 39.3 - 3.0);
+  std::printf("mix_ycbcr_transitions: %.1f%% (%.1f%% rejected)\n", mix.accuracy, mix.rejected);
   std::printf("P2 on the digits 1-5: paper thresholds %.1f%% (%.1f%% rejected); h_max 40, s_min 25: %.1f%% (%.1f%% rejected)\n",
               faithful.accuracy, faithful.rejected, wide.accuracy, wide.rejected);
 }

@@ -12,6 +12,7 @@
 #include "gf/log.hpp"
 #include "gf/plugin.hpp"
 #include "gf/version.hpp"
+#include "fit_skin_cmd.hpp"
 #include "inspect.hpp"
 #include "synth_cmd.hpp"
 
@@ -113,6 +114,8 @@ int main(int argc, char** argv) {
   // synth
   auto run_synth = gf::cli::add_synth_command(app);
   auto* synth = app.get_subcommand("synth");
+  auto run_fit_skin = gf::cli::add_fit_skin_command(app);
+  auto* fit_skin = app.get_subcommand("fit-skin");
 
   try {
     app.parse(argc, argv);
@@ -124,7 +127,8 @@ int main(int argc, char** argv) {
     std::cerr << "error: --log-level: unknown level '" << log_level << "'\n";
     return kExitInvalid;
   }
-  if (*synth) return run_synth();  // needs no plugins
+  if (*synth) return run_synth();  // these need no plugins
+  if (*fit_skin) return run_fit_skin();
 
   Env env;
   const std::string exe = exe_path(argv[0]);

@@ -78,8 +78,10 @@ add_executable(pipeline_tests
   io/io_env.cpp
   pipelines/p2_test.cpp
   pipelines/p1_skin_test.cpp
+  pipelines/p1_gate_test.cpp
   ${PROJECT_SOURCE_DIR}/plugins/skin/skin_rgb_hsv_node.cpp
   ${PROJECT_SOURCE_DIR}/plugins/gating/region_gate_p2_node.cpp
+  ${PROJECT_SOURCE_DIR}/plugins/gating/region_gate_p1_node.cpp
   ${PROJECT_SOURCE_DIR}/plugins/gating/binary_ops.cpp
   ${PROJECT_SOURCE_DIR}/plugins/features/pixel_transition_count_node.cpp)
 target_include_directories(pipeline_tests PRIVATE core io ${PROJECT_SOURCE_DIR}/plugins/skin

@@ -1,0 +1,86 @@
+#include "region_gate_p1_node.hpp"
+
+#include <opencv2/imgproc.hpp>
+
+namespace gf {
+
+void region_gate_p1(const cv::Mat& skin, const GateP1Params& p, cv::Mat& hand, HandRegions& regions) {
+  regions = HandRegions();
+  regions.image_size = skin.size();
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(skin, labels, stats, centroids, 8, CV_32S);
+  hand = cv::Mat::zeros(skin.size(), CV_8UC1);
+  if (n <= 1) {
+    regions.reject_reason = "no_skin";
+    return;
+  }
+  const double min_area = p.min_area_ratio * static_cast<double>(skin.total());
+  // The gates in order; the reason is the gate after which nothing was left.
+  int best = 0;
+  bool any_big = false, any_shaped = false;
+  for (int i = 1; i < n; ++i) {
+    const int x = stats.at<int>(i, cv::CC_STAT_LEFT), y = stats.at<int>(i, cv::CC_STAT_TOP);
+    const int w = stats.at<int>(i, cv::CC_STAT_WIDTH), h = stats.at<int>(i, cv::CC_STAT_HEIGHT);
+    const int area = stats.at<int>(i, cv::CC_STAT_AREA);
+    if (area < min_area) continue;
+    any_big = true;
+    const double k = static_cast<double>(h) / w;
+    if (k < p.aspect_min || k > p.aspect_max) continue;
+    any_shaped = true;
+    const bool touches = x == 0 || y == 0 || x + w == skin.cols || y + h == skin.rows;
+    if (touches && p.ignore_border) continue;
+    if (!best || area > stats.at<int>(best, cv::CC_STAT_AREA)) best = i;
+  }
+  if (!best) {
+    regions.reject_reason = !any_big ? "too_small" : !any_shaped ? "aspect" : "touches_border";
+    return;
+  }
+  cv::compare(labels, cv::Scalar(best), hand, cv::CMP_EQ);
+  HandRegion r;
+  r.box = cv::Rect(stats.at<int>(best, cv::CC_STAT_LEFT), stats.at<int>(best, cv::CC_STAT_TOP),
+                   stats.at<int>(best, cv::CC_STAT_WIDTH), stats.at<int>(best, cv::CC_STAT_HEIGHT));
+  r.area = stats.at<int>(best, cv::CC_STAT_AREA);
+  r.centroid = cv::Point2d(centroids.at<double>(best, 0), centroids.at<double>(best, 1));
+  std::vector<std::vector<cv::Point>> c;
+  cv::findContours(hand(r.box).clone(), c, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE, r.box.tl());
+  for (auto& x : c)
+    if (x.size() > r.contour.size()) r.contour = std::move(x);
+  regions.regions.push_back(std::move(r));
+}
+
+NodeSpec RegionGateP1Node::spec() {
+  NodeSpec s;
+  s.type = "RegionGateP1";
+  s.summary = "P1 gating: regions >= 2% of the image, height/width in [0.7, 3.0], border regions ignored or kept";
+  s.doc = "Pipeline P1's hand region step. The largest region that passes is the hand; its outer contour is traced. "
+          "Rejects with no_skin, too_small, aspect or touches_border (the gate that removed the last candidates).";
+  s.input("MASK", PortType::Mask, "skin mask");
+  s.output("MASK", PortType::Mask, "the hand region");
+  s.output("REGIONS", PortType::HandRegions, "contour, box, centroid, area; or the rejection");
+  s.param(param_double("min_area_ratio", 0.02, "drop regions smaller than this share of the image").range(0, 1));
+  s.param(param_double("aspect_min", 0.7, "smallest height/width ratio").above(0).at_most(100));
+  s.param(param_double("aspect_max", 3.0, "largest height/width ratio").above(0).at_most(100));
+  s.param(param_enum("border", "ignore", {"ignore", "keep"}, "regions touching the image border: ignore (paper) or keep"));
+  s.example = "- id: gate\n  type: RegionGateP1\n  params: {border: keep}\n  inputs: {MASK: skin}\n  outputs: {MASK: hand, REGIONS: regions}";
+  return s;
+}
+
+Status RegionGateP1Node::open(const Params& p) {
+  p_.min_area_ratio = p.get<double>("min_area_ratio");
+  p_.aspect_min = p.get<double>("aspect_min");
+  p_.aspect_max = p.get<double>("aspect_max");
+  if (p_.aspect_min > p_.aspect_max) return Status::error("aspect_min must not exceed aspect_max");
+  p_.ignore_border = p.get<std::string>("border") == "ignore";
+  return Status::ok();
+}
+
+Status RegionGateP1Node::process(ProcessContext& ctx) {
+  Mask hand;
+  HandRegions regions;
+  region_gate_p1(ctx.in<Mask>("MASK").mask, p_, hand.mask, regions);
+  ctx.emit("MASK", std::move(hand));
+  ctx.emit("REGIONS", std::move(regions));
+  return Status::ok();
+}
+
+}  // namespace gf

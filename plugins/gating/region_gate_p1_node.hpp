@@ -1,0 +1,43 @@
+#pragma once
+// RegionGateP1 — pipeline P1's region gating (NAO paper, hand region step): the 8-connected skin regions; drop
+// those under `min_area_ratio` (2%) of the image; keep those whose height/width ratio K is in
+// [aspect_min, aspect_max] = [0.7, 3.0]; regions touching the image border are ignored (`border: ignore`, as the
+// paper) or kept (`border: keep` — on real photos the wrist or forearm usually enters from the image edge, so
+// `ignore` rejects most of them). Of the regions that pass, the largest is the hand.
+//
+// A rejected frame says why, from the gate that removed the last candidates: `no_skin` (no skin pixel),
+// `too_small`, `aspect`, `touches_border`.
+//
+// Inputs:  MASK (Mask)
+// Outputs: MASK (Mask: the hand region), REGIONS (HandRegions: contour, box, centroid, area)
+// Params:  min_area_ratio double [0, 1] = 0.02, aspect_min double = 0.7, aspect_max double = 3.0,
+//          border ignore|keep = ignore
+//
+//   - id: gate
+//     type: RegionGateP1
+//     params: {border: keep}
+//     inputs: {MASK: skin}
+//     outputs: {MASK: hand, REGIONS: regions}
+#include "gf/node.hpp"
+
+namespace gf {
+
+struct GateP1Params {
+  double min_area_ratio = 0.02, aspect_min = 0.7, aspect_max = 3.0;
+  bool ignore_border = true;
+};
+
+/// The whole step on one mask.
+void region_gate_p1(const cv::Mat& skin, const GateP1Params& p, cv::Mat& hand, HandRegions& regions);
+
+class RegionGateP1Node : public Node {
+ public:
+  static NodeSpec spec();
+  Status open(const Params& p) override;
+  Status process(ProcessContext& ctx) override;
+
+ private:
+  GateP1Params p_;
+};
+
+}  // namespace gf

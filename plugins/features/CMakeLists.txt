@@ -1,1 +1,1 @@
-gf_add_plugin(gf_features plugin.cpp pixel_transition_count_node.cpp)
+gf_add_plugin(gf_features plugin.cpp contour_hu_fingertips_node.cpp pixel_transition_count_node.cpp)

@@ -1,0 +1,144 @@
+#include "contour_hu_fingertips_node.hpp"
+
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+namespace gf {
+
+std::array<double, 7> contour_hu(const std::vector<cv::Point>& c, bool boundary) {
+  cv::Moments m;
+  if (boundary) {
+    // Raw moments of the contour pixels, each of unit mass (line moments, not the enclosed area's).
+    double s[10] = {0};
+    for (const cv::Point& p : c) {
+      const double x = p.x, y = p.y;
+      s[0] += 1;
+      s[1] += x;
+      s[2] += y;
+      s[3] += x * x;
+      s[4] += x * y;
+      s[5] += y * y;
+      s[6] += x * x * x;
+      s[7] += x * x * y;
+      s[8] += x * y * y;
+      s[9] += y * y * y;
+    }
+    m = cv::Moments(s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7], s[8], s[9]);
+  } else {
+    m = cv::moments(c);
+  }
+  std::array<double, 7> hu{};
+  if (m.m00 != 0) cv::HuMoments(m, hu.data());
+  return hu;
+}
+
+std::vector<cv::Point2f> fingertips(const std::vector<cv::Point>& c, const cv::Point2d& centroid,
+                                    const cv::Size& image, const HuTipParams& p) {
+  std::vector<cv::Point2f> tips;
+  const int n = static_cast<int>(c.size());
+  if (n < 12) return tips;
+  const int k = std::max(3, static_cast<int>(std::lround(p.k_ratio * n)));
+  const double cos_min = std::cos(p.angle_max_deg * CV_PI / 180.0);
+  std::vector<double> cosv(static_cast<std::size_t>(n), -2);
+  for (int i = 0; i < n; ++i) {
+    const cv::Point a = c[static_cast<std::size_t>((i - k + n) % n)] - c[static_cast<std::size_t>(i)];
+    const cv::Point b = c[static_cast<std::size_t>((i + k) % n)] - c[static_cast<std::size_t>(i)];
+    const double na = std::hypot(a.x, a.y), nb = std::hypot(b.x, b.y);
+    if (na == 0 || nb == 0) continue;
+    const double cs = (a.x * b.x + a.y * b.y) / (na * nb);
+    if (cs < cos_min) continue;
+    // Convex: the chord's midpoint lies inside the hand (for a gap between fingers it lies outside).
+    const cv::Point2f mid = 0.5f * cv::Point2f(c[static_cast<std::size_t>((i - k + n) % n)] + c[static_cast<std::size_t>((i + k) % n)]);
+    if (cv::pointPolygonTest(c, mid, false) < 0) continue;
+    cosv[static_cast<std::size_t>(i)] = cs;
+  }
+  std::vector<int> hull;
+  cv::convexHull(c, hull, false, false);
+  const cv::Rect box = cv::boundingRect(c);
+  const double tol = p.hull_tolerance * std::hypot(box.width, box.height);
+  // One candidate per run of sharp convex points (the sharpest), runs may wrap around the start.
+  int start = 0;
+  while (start < n && cosv[static_cast<std::size_t>(start)] > -2) ++start;
+  if (start == n) return tips;  // every point sharp: not a hand
+  for (int step = 0; step < n;) {
+    const int i = (start + step) % n;
+    if (cosv[static_cast<std::size_t>(i)] <= -2) {
+      ++step;
+      continue;
+    }
+    int best = i, len = 0;
+    while (step < n && cosv[static_cast<std::size_t>((start + step) % n)] > -2) {
+      const int j = (start + step) % n;
+      if (cosv[static_cast<std::size_t>(j)] > cosv[static_cast<std::size_t>(best)]) best = j;
+      ++step;
+      ++len;
+    }
+    const cv::Point t = c[static_cast<std::size_t>(best)];
+    if (t.y > centroid.y + p.wrist_margin * box.height) continue;  // the wrist side
+    if (t.x <= 0 || t.y <= 0 || t.x >= image.width - 1 || t.y >= image.height - 1) continue;  // cut by the border
+    double d = 1e18;
+    for (int h : hull) d = std::min(d, cv::norm(c[static_cast<std::size_t>(h)] - t));
+    if (d > tol) continue;
+    // A tip whose sharp run was split in two is still one tip.
+    bool dup = false;
+    for (const auto& q : tips) dup = dup || cv::norm(q - cv::Point2f(static_cast<float>(t.x), static_cast<float>(t.y))) < 0.5 * tol;
+    if (!dup) tips.emplace_back(static_cast<float>(t.x), static_cast<float>(t.y));
+  }
+  return tips;
+}
+
+Features contour_hu_fingertips(const HandRegions& regions, const HuTipParams& p) {
+  Features f;
+  f.names = {"hu1", "hu2", "hu3", "hu4", "hu5", "hu6", "hu7", "fingertips"};
+  f.values.assign(8, 0.0);
+  if (!regions.reject_reason.empty() || regions.regions.empty() || regions.regions[0].contour.size() < 12) {
+    f.reject_reason = !regions.reject_reason.empty() ? regions.reject_reason : "no_contour";
+    return f;
+  }
+  const HandRegion& r = regions.regions.front();
+  const auto hu = contour_hu(r.contour, p.boundary);
+  for (int i = 0; i < 7; ++i) {
+    const double h = hu[static_cast<std::size_t>(i)];
+    f.values[static_cast<std::size_t>(i)] = p.log ? (h == 0 ? 0.0 : -std::copysign(1.0, h) * std::log10(std::abs(h))) : h;
+  }
+  f.points = fingertips(r.contour, r.centroid, regions.image_size, p);
+  f.values[7] = static_cast<double>(f.points.size());
+  return f;
+}
+
+NodeSpec ContourHuFingertipsNode::spec() {
+  NodeSpec s;
+  s.type = "ContourHuFingertips";
+  s.summary = "P1 features: 7 Hu moments of the hand contour + fingertip count (k-cosine, hull-confirmed)";
+  s.doc = "Hu moments of the contour's pixels (boundary, as the paper) or of its polygon (region), log-scaled by "
+          "default; fingertips = sharp convex k-cosine peaks confirmed by a hull vertex, above the centroid, off "
+          "the image border. Features: hu1..hu7, fingertips; points = the tips.";
+  s.input("REGIONS", PortType::HandRegions, "the hand region with its contour (RegionGateP1, or RegionGateP2 with contour: true)");
+  s.output("FEATURES", PortType::Features, "hu1..hu7, fingertips");
+  s.param(param_enum("moments", "boundary", {"boundary", "region"}, "moments of the contour pixels or of the enclosed polygon"));
+  s.param(param_bool("log", true, "log-scale the moments: -sign(h) log10|h|"));
+  s.param(param_double("k_ratio", 0.05, "k of the k-cosine, as a share of the contour length").above(0).at_most(0.5));
+  s.param(param_double("angle_max", 60, "a tip's k-cosine angle is below this (degrees)").open_range(0, 180));
+  s.param(param_double("hull_tolerance", 0.04, "a tip lies this close to a hull vertex (share of the box diagonal)").range(0, 1));
+  s.param(param_double("wrist_margin", 0.15, "tips may lie this share of the box height below the centroid").range(0, 1));
+  s.example = "- id: features\n  type: ContourHuFingertips\n  inputs: {REGIONS: regions}\n  outputs: {FEATURES: features}";
+  return s;
+}
+
+Status ContourHuFingertipsNode::open(const Params& p) {
+  p_.boundary = p.get<std::string>("moments") == "boundary";
+  p_.log = p.get<bool>("log");
+  p_.k_ratio = p.get<double>("k_ratio");
+  p_.angle_max_deg = p.get<double>("angle_max");
+  p_.hull_tolerance = p.get<double>("hull_tolerance");
+  p_.wrist_margin = p.get<double>("wrist_margin");
+  return Status::ok();
+}
+
+Status ContourHuFingertipsNode::process(ProcessContext& ctx) {
+  ctx.emit("FEATURES", contour_hu_fingertips(ctx.in<HandRegions>("REGIONS"), p_));
+  return Status::ok();
+}
+
+}  // namespace gf

@@ -1,0 +1,54 @@
+#pragma once
+// ContourHuFingertips — pipeline P1's features (NAO paper, feature extraction): the 7 Hu moments of the hand's
+// outer contour — boundary moments, every contour pixel of unit mass, as the paper — optionally log-scaled
+// (-sign(h) log10|h|), and the number of fingertips: contour points of high k-cosine curvature (the angle between
+// p[i-k] - p[i] and p[i+k] - p[i] below `angle_max`), convex (the chord p[i-k]..p[i+k] has its midpoint inside the
+// hand), one per run of such points, confirmed by a convex-hull vertex within `hull_tolerance`, and not on the
+// wrist side (below the centroid) nor on the image border. A single raised finger is a tip like any other, which
+// convexity-defect counters (that count the gaps between fingers) miss. The wrist side is everything more than
+// `wrist_margin` of the hand's box height below its centroid: a thumb held out sideways has its tip near the
+// centroid's height (the forearm pulls the centroid down), so "below the centroid" alone would drop it.
+//
+// Feature vector: hu1..hu7, fingertips (named); points = the fingertips.
+//
+// Inputs:  REGIONS (HandRegions, with the contour)
+// Outputs: FEATURES (Features)
+// Params:  moments boundary|region = boundary, log bool = true, k_ratio double (0, 0.5] = 0.05 (k as a share
+//          of the contour length), angle_max double (0, 180) = 60 (degrees), hull_tolerance double [0, 1] = 0.04
+//          (share of the box diagonal), wrist_margin double [0, 1] = 0.15
+//
+//   - id: features
+//     type: ContourHuFingertips
+//     inputs: {REGIONS: regions}
+//     outputs: {FEATURES: features}
+#include <array>
+
+#include "gf/node.hpp"
+
+namespace gf {
+
+struct HuTipParams {
+  bool boundary = true, log = true;
+  double k_ratio = 0.05, angle_max_deg = 60, hull_tolerance = 0.04;
+  double wrist_margin = 0.15;  // tips may lie this share of the box height below the centroid, not lower
+};
+
+/// The 7 Hu moments of a contour: of its pixels (boundary) or of the polygon it encloses (region).
+std::array<double, 7> contour_hu(const std::vector<cv::Point>& contour, bool boundary);
+/// The fingertips of a hand contour (image coordinates).
+std::vector<cv::Point2f> fingertips(const std::vector<cv::Point>& contour, const cv::Point2d& centroid,
+                                    const cv::Size& image, const HuTipParams& p);
+/// The whole step.
+Features contour_hu_fingertips(const HandRegions& regions, const HuTipParams& p);
+
+class ContourHuFingertipsNode : public Node {
+ public:
+  static NodeSpec spec();
+  Status open(const Params& p) override;
+  Status process(ProcessContext& ctx) override;
+
+ private:
+  HuTipParams p_;
+};
+
+}  // namespace gf

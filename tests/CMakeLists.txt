@@ -76,6 +76,7 @@ endif()
 add_executable(pipeline_tests
   core/test_env.cpp
   io/io_env.cpp
+  pipelines/digits_eval.cpp
   pipelines/p2_test.cpp
   pipelines/p1_skin_test.cpp
   pipelines/p1_gate_test.cpp

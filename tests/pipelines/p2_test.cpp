@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "binary_ops.hpp"
+#include "digits_eval.hpp"
 #include "io_env.hpp"
 #include "node_runner.hpp"
 #include "pixel_transition_count_node.hpp"
@@ -229,80 +230,29 @@ TEST(P2Pipeline, RunsOnSyntheticScenesWithAGesturePerFrame) {
   EXPECT_EQ(out.size(), 25u) << "rejections are gestures too";
 }
 
-namespace {
-struct Figures {
-  double accuracy = 0, rejected = 0;
-  std::size_t n = 0;
-};
-
-// P2 on the digits 1..5; `sets` are --set style overrides ("p2_skin.h_max=40"). Rejections count as errors.
-Figures p2_on_digits(const std::vector<std::string>& sets, const std::string& pipeline_file = "") {
-  test::load_plugins();
-  const std::string ds = gf::test::shared_data() + "/sign-language-digits/Dataset";
-  Diagnostics d;
-  GraphConfig cfg;
-  if (pipeline_file.empty()) {
-    const std::string yaml = "include: [" + std::string(GF_SOURCE_DIR) + "/pipelines/include/p2_core.yaml]\n"
-                             "threads: 2\nnodes:\n  - {id: data, type: ImageFolderSource, params: {path: '" + ds +
-                             "', classes: ['1','2','3','4','5']}, outputs: {FRAME: frames}}\n";
-    cfg = parse_graph_string(yaml, "p2_digits.yaml", d);
-  } else {
-    cfg = parse_graph_file(std::string(GF_SOURCE_DIR) + "/pipelines/" + pipeline_file, d);
-    std::vector<NodeConfig> kept;  // the figure needs no results file
-    for (auto& n : cfg.nodes)
-      if (n.type != "ResultsWriter") kept.push_back(n);
-    cfg.nodes = kept;
-    std::vector<std::string> s2{"data.path='" + ds + "'"};
-    s2.insert(s2.end(), sets.begin(), sets.end());
-    apply_overrides(cfg, s2, d);
-  }
-  if (pipeline_file.empty()) apply_overrides(cfg, sets, d);
-  validate_graph(cfg, Registry::global(), d);
-  auto g = d.empty() ? Graph::create(cfg, Registry::global(), d) : nullptr;
-  EXPECT_TRUE(g) << d.str();
-  if (!g) return {};
-  std::mutex mu;
-  std::map<std::uint64_t, std::string> truth;
-  std::map<std::uint64_t, Gesture> got;
-  g->observe("frames", [&](const Packet& p) {
-    std::lock_guard l(mu);
-    truth[p.seq()] = p.get<Frame>().label.value_or("");
-  });
-  g->observe(pipeline_file.empty() ? "p2.gesture" : "gesture", [&](const Packet& p) {
-    std::lock_guard l(mu);
-    got[p.seq()] = p.get<Gesture>();
-  });
-  EXPECT_TRUE(g->run().ok);
-  Figures fig;
-  std::size_t correct = 0, rejected = 0;
-  for (auto& [seq, t] : truth) {
-    ++fig.n;
-    const Gesture& ges = got[seq];
-    if (ges.rejected)
-      ++rejected;
-    else if (ges.label == t)
-      ++correct;
-  }
-  fig.accuracy = 100.0 * static_cast<double>(correct) / static_cast<double>(std::max<std::size_t>(1, fig.n));
-  fig.rejected = 100.0 * static_cast<double>(rejected) / static_cast<double>(std::max<std::size_t>(1, fig.n));
-  return fig;
-}
-}  // namespace
-
 TEST(RealData, P2OnSignLanguageDigits) {
   if (gf::test::shared_data().empty()) GTEST_SKIP() << "../shared/data is absent (a user's clone): real-data test skipped";
   // Measured 2026-12-14 (floors = measured - 3 points): the paper's thresholds 3.3% with 89.1% rejected as
   // too_small; hue up to 40 degrees and saturation from 25: 39.5%, nothing rejected.
-  Figures faithful = p2_on_digits({});
+  auto faithful = gf::test::figures_on_digits("p2_rules_digits.yaml", "p2.gesture");
   EXPECT_EQ(faithful.n, 1032u);
   EXPECT_GE(faithful.accuracy, 3.3 - 3.0);
-  Figures wide = p2_on_digits({"p2_skin.h_max=40", "p2_skin.s_min=25"});
+  auto wide = gf::test::figures_on_digits("p2_rules_digits.yaml", "p2.gesture", {"p2_skin.h_max=40", "p2_skin.s_min=25"});
   EXPECT_GE(wide.accuracy, 39.5 - 3.0);
-  // P1's skin step in front of P2's gating and count (pipelines/mix_ycbcr_transitions.yaml): 39.3%, nothing rejected.
-  Figures mix = p2_on_digits({}, "mix_ycbcr_transitions.yaml");
+  // P1's skin step in front of P2's gating and count: 39.3%, nothing rejected.
+  auto mix = gf::test::figures_on_digits("mix_ycbcr_transitions.yaml", "gesture");
   EXPECT_EQ(mix.n, 1032u);
   EXPECT_GE(mix.accuracy, 39.3 - 3.0);
-  std::printf("mix_ycbcr_transitions: %.1f%% (%.1f%% rejected)\n", mix.accuracy, mix.rejected);
-  std::printf("P2 on the digits 1-5: paper thresholds %.1f%% (%.1f%% rejected); h_max 40, s_min 25: %.1f%% (%.1f%% rejected)\n",
-              faithful.accuracy, faithful.rejected, wide.accuracy, wide.rejected);
+  std::printf("P2 on the digits 1-5: paper thresholds %.1f%% (%.1f%% rejected); h_max 40, s_min 25: %.1f%% (%.1f%% "
+              "rejected); mix_ycbcr_transitions %.1f%% (%.1f%% rejected)\n",
+              faithful.accuracy, faithful.rejected, wide.accuracy, wide.rejected, mix.accuracy, mix.rejected);
+}
+
+TEST(RealData, P1TipsRuleOnSignLanguageDigits) {
+  if (gf::test::shared_data().empty()) GTEST_SKIP() << "../shared/data is absent (a user's clone): real-data test skipped";
+  // Measured 2026-12-14: 89.9% on classes 0-5 (1237 images), 0.5% rejected (aspect).
+  auto f = gf::test::figures_on_digits("p1_tips_rule_digits.yaml", "p1t.gesture");
+  EXPECT_EQ(f.n, 1237u);
+  EXPECT_GE(f.accuracy, 89.9 - 3.0);
+  std::printf("p1_tips_rule on the digits 0-5: %.1f%% (%.1f%% rejected)\n", f.accuracy, f.rejected);
 }

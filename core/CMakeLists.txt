@@ -9,6 +9,7 @@ add_library(gestureflow_core SHARED
   src/graph.cpp
   src/results.cpp
   src/dataset.cpp
+  src/label_track.cpp
 )
 target_include_directories(gestureflow_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)

@@ -45,6 +45,15 @@ int largest_component(const cv::Mat& mask, int min_area, cv::Mat& out, int& tota
   return best_area;
 }
 
+std::vector<cv::Point> largest_outer_contour(const cv::Mat& mask, const cv::Rect& roi) {
+  std::vector<std::vector<cv::Point>> c;
+  cv::findContours(mask(roi).clone(), c, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE, roi.tl());
+  std::vector<cv::Point> best;
+  for (auto& x : c)
+    if (x.size() > best.size()) best = std::move(x);
+  return best;
+}
+
 cv::Rect scan_bounds(const cv::Mat& mask) {
   cv::Mat rows, cols;
   cv::reduce(mask, rows, 1, cv::REDUCE_MAX);  // one value per row

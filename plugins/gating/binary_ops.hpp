@@ -13,6 +13,9 @@ void binary_median(const cv::Mat& mask, cv::Mat& out, int k);
 /// Labels only (cv::connectedComponents) and one pass over them for the areas.
 int largest_component(const cv::Mat& mask, int min_area, cv::Mat& out, int& total, int& kept);
 
+/// The longest outer contour of the on pixels inside `roi` (all pixels, image coordinates); empty when none.
+std::vector<cv::Point> largest_outer_contour(const cv::Mat& mask, const cv::Rect& roi);
+
 /// The bounding rectangle of the on pixels by row and column scans (empty when there are none).
 cv::Rect scan_bounds(const cv::Mat& mask);
 

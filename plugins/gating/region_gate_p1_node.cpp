@@ -2,6 +2,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "binary_ops.hpp"
+
 namespace gf {
 
 void region_gate_p1(const cv::Mat& skin, const GateP1Params& p, cv::Mat& hand, HandRegions& regions) {
@@ -41,10 +43,7 @@ void region_gate_p1(const cv::Mat& skin, const GateP1Params& p, cv::Mat& hand, H
                    stats.at<int>(best, cv::CC_STAT_WIDTH), stats.at<int>(best, cv::CC_STAT_HEIGHT));
   r.area = stats.at<int>(best, cv::CC_STAT_AREA);
   r.centroid = cv::Point2d(centroids.at<double>(best, 0), centroids.at<double>(best, 1));
-  std::vector<std::vector<cv::Point>> c;
-  cv::findContours(hand(r.box).clone(), c, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE, r.box.tl());
-  for (auto& x : c)
-    if (x.size() > r.contour.size()) r.contour = std::move(x);
+  r.contour = largest_outer_contour(hand, r.box);
   regions.regions.push_back(std::move(r));
 }
 

@@ -30,12 +30,7 @@ void region_gate_p2(const cv::Mat& skin, const GateP2Params& p, cv::Mat& hand, H
   const cv::Moments m = cv::moments(hand, true);
   r.area = m.m00;
   r.centroid = m.m00 > 0 ? cv::Point2d(m.m10 / m.m00, m.m01 / m.m00) : cv::Point2d(tight.x, tight.y);
-  if (p.contour) {
-    std::vector<std::vector<cv::Point>> c;
-    cv::findContours(hand.clone(), c, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
-    for (auto& x : c)
-      if (x.size() > r.contour.size()) r.contour = std::move(x);
-  }
+  if (p.contour) r.contour = largest_outer_contour(hand, tight);
   regions.regions.push_back(std::move(r));
 }
 

@@ -1,8 +1,6 @@
 #include "rosbag_source_node.hpp"
 
 #include <filesystem>
-#include <fstream>
-#include <map>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -11,6 +9,7 @@
 #include <sensor_msgs/CompressedImage.h>
 #include <sensor_msgs/Image.h>
 
+#include "gf/label_track.hpp"
 #include "gf/log.hpp"
 
 namespace gf {
@@ -20,7 +19,7 @@ struct RosbagSourceNode::State {
   std::unique_ptr<rosbag::View> view;
   rosbag::View::iterator it;
   std::string path, topic;
-  std::map<long long, std::string> labels;
+  LabelTrack labels;
   long long index = 0, limit = 0, skipped = 0;
   double t0 = -1;
 };
@@ -74,17 +73,10 @@ Status RosbagSourceNode::open(const Params& p) {
   std::string lp = p.get<std::string>("labels");
   if (lp.empty() && std::filesystem::exists(S.path + ".labels.csv")) lp = S.path + ".labels.csv";
   if (!lp.empty() && lp != "none") {
-    std::ifstream in(lp);
-    if (!in) return Status::error(lp + ": cannot open label track");
-    std::string line;
-    bool header = true;
-    while (std::getline(in, line)) {
-      if (header) {
-        header = false;
-        continue;
-      }
-      auto c = line.find(',');
-      if (c != std::string::npos) S.labels[std::stoll(line.substr(0, c))] = line.substr(c + 1);
+    try {
+      S.labels = LabelTrack::load(lp);
+    } catch (const std::exception& e) {
+      return Status::error(e.what());
     }
   }
   log().info("bag {}: topic {} ({} messages)", S.path, S.topic, S.view->size());
@@ -157,7 +149,7 @@ Status RosbagSourceNode::process(ProcessContext& ctx) {
     Frame f;
     f.bgr = std::move(img);
     f.source = S.path;
-    if (auto l = S.labels.upper_bound(index); l != S.labels.begin()) f.label = std::prev(l)->second;
+    f.label = S.labels.at(index);
     ctx.set_clock(static_cast<std::uint64_t>(index), stamp - S.t0);
     ctx.emit("FRAME", std::move(f));
     return Status::ok();

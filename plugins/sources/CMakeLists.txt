@@ -2,5 +2,4 @@ gf_add_plugin(gf_sources
   plugin.cpp
   image_folder_source_node.cpp
   video_file_source_node.cpp
-  camera_source_node.cpp
-  label_track.cpp)
+  camera_source_node.cpp)

@@ -14,7 +14,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "gf/node.hpp"
-#include "label_track.hpp"
+#include "gf/label_track.hpp"
 
 namespace gf {
 

@@ -5,6 +5,8 @@
 // Targets: graph <= 1.15 x the straight-line reference, and <= 2.5 ms per frame.
 #include <benchmark/benchmark.h>
 
+#include "bench_util.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cstring>
@@ -137,21 +139,12 @@ void BM_Naive(benchmark::State& state) {
   g_ms["naive"].push_back(1000 * secs / (static_cast<double>(state.iterations()) * g_count));
 }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0 : v[v.size() / 2];
-}
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool quick = false;
-  std::vector<char*> args{argv[0]};
-  for (int i = 1; i < argc; ++i)
-    if (!std::strcmp(argv[i], "--quick"))
-      quick = true;
-    else
-      args.push_back(argv[i]);
+  std::vector<char*> args;
+  const bool quick = gf::bench::take_quick(argc, argv, args);
   cv::setNumThreads(1);
   gf::set_log_level("warn");
   auto rep = gf::load_plugins(gf::Registry::global(), {GF_PLUGIN_DIR});
@@ -174,7 +167,7 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&n, args.data());
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
-  const double ref = median(g_ms["reference"]), graph = median(g_ms["graph"]), naive = median(g_ms["naive"]);
+  const double ref = gf::bench::median(g_ms["reference"]), graph = gf::bench::median(g_ms["graph"]), naive = gf::bench::median(g_ms["naive"]);
   std::printf("\nP2 per frame, 640x480 synthetic scenes, one thread, %d frames x %d repetitions (medians)\n", g_count, reps);
   std::printf("  straight-line reference: %.3f ms\n", ref);
   std::printf("  graph (threads: 0):      %.3f ms  ratio %.3f  target <= 1.15: %s;  <= 2.5 ms: %s\n", graph,

@@ -7,6 +7,8 @@
 //   runtime_bench --check    exit 1 when a target is missed (<= 5 us/hop with threads 0, <= 20 us with threads 2)
 #include <benchmark/benchmark.h>
 
+#include "bench_util.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cstring>
@@ -96,10 +98,6 @@ void BM_Graph(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * g_frames);
 }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0 : v[v.size() / 2];
-}
 
 }  // namespace
 
@@ -139,7 +137,7 @@ int main(int argc, char** argv) {
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
 
-  const double ref = median(g_per_frame_us["reference"]);
+  const double ref = gf::bench::median(g_per_frame_us["reference"]);
   auto spread = [](std::vector<double> v) {
     std::sort(v.begin(), v.end());
     return v.empty() ? std::string("-") : std::to_string(v.front()).substr(0, 6) + ".." + std::to_string(v.back()).substr(0, 6);
@@ -149,7 +147,7 @@ int main(int argc, char** argv) {
   std::printf("  straight-line reference: %8.2f us/frame  (spread %s)\n", ref, spread(g_per_frame_us["reference"]).c_str());
   bool ok = true;
   for (auto [name, target] : {std::pair<std::string, double>{"threads:0", 5.0}, {"threads:2", 20.0}}) {
-    const double g = median(g_per_frame_us[name]);
+    const double g = gf::bench::median(g_per_frame_us[name]);
     const double hop = (g - ref) / kHops;
     std::printf("  graph %-9s          %8.2f us/frame  (spread %s), ratio %.1fx\n", name.c_str(), g,
                 spread(g_per_frame_us[name]).c_str(), ref > 0 ? g / ref : 0.0);

@@ -5,6 +5,8 @@
 //   synth_bench --quick    what CI runs (a smoke run; figures are printed, not asserted)
 #include <benchmark/benchmark.h>
 
+#include "bench_util.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cstring>
@@ -52,20 +54,11 @@ void BM_Reference(benchmark::State& state) {
   g_fps["reference"].push_back(static_cast<double>(g_scenes) * state.iterations() / secs);
 }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0 : v[v.size() / 2];
-}
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool quick = false;
-  std::vector<char*> args{argv[0]};
-  for (int i = 1; i < argc; ++i)
-    if (!std::strcmp(argv[i], "--quick"))
-      quick = true;
-    else
-      args.push_back(argv[i]);
+  std::vector<char*> args;
+  const bool quick = gf::bench::take_quick(argc, argv, args);
   cv::setNumThreads(1);  // one core
   g_scenes = quick ? 60 : 300;
   const int reps = quick ? 2 : 7;
@@ -78,11 +71,11 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&n, args.data());
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
-  const double ref = median(g_fps["reference"]);
+  const double ref = gf::bench::median(g_fps["reference"]);
   std::printf("\nsynthetic 640x480 scenes on one core, %d scenes x %d repetitions (medians)\n", g_scenes, reps);
   std::printf("  reference (5x5 Gaussian blur of a frame): %8.0f frames/s\n", ref);
   for (const char* d : {"easy", "medium", "hard"}) {
-    const double f = median(g_fps[d]);
+    const double f = gf::bench::median(g_fps[d]);
     std::printf("  render %-6s %8.0f frames/s  (%.1f reference passes per scene)  target >= 200: %s\n", d, f,
                 f > 0 ? ref / f : 0.0, f >= 200 ? "met" : "MISSED");
   }

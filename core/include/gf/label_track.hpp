@@ -1,13 +1,17 @@
 #pragma once
-// A per-frame label track for a video: CSV `frame,label` (header required), one row per frame or per change —
-// a row holds until the next one. `gestureflow synth --video` writes `<video>.labels.csv` beside the video.
+/// @file label_track.hpp
+/// A per-frame label track for a recording (video, bag): CSV `frame,label` (header required), one row per frame or
+/// per change — a row holds until the next one; an empty label means unlabeled. `gestureflow synth --video` writes
+/// `<video>.labels.csv` beside the video.
 #include <map>
 #include <optional>
 #include <string>
 
+#include "gf/types.hpp"
+
 namespace gf {
 
-class LabelTrack {
+class GF_API LabelTrack {
  public:
   /// Throws std::runtime_error naming the file and line.
   static LabelTrack load(const std::string& path);

@@ -1,4 +1,4 @@
-#include "label_track.hpp"
+#include "gf/label_track.hpp"
 
 #include <fstream>
 #include <stdexcept>

@@ -509,6 +509,13 @@ void validate_graph(const GraphConfig& cfg, const Registry& registry, Diagnostic
       for (auto& port : spec->inputs)
         if (!port.optional && !bound_inputs.count(port.tag))
           diag.error(n.loc, who + ": required input '" + port.tag + "' (" + port_type_name(port.type) + ") is not connected");
+      // A node with inputs, all optional, none connected, would have nothing to wait for.
+      if (!spec->inputs.empty() && bound_inputs.empty() &&
+          std::all_of(spec->inputs.begin(), spec->inputs.end(), [](const PortSpec& p) { return p.optional; })) {
+        std::string tags;
+        for (auto& port : spec->inputs) tags += (tags.empty() ? "'" : ", '") + port.tag + "'";
+        diag.error(n.loc, who + ": no input is connected; connect at least one of " + tags);
+      }
       for (auto& b : n.outputs)
         if (spec->output_index(b.tag) < 0) {
           std::string hint = hint_or_list(b.tag, onames);

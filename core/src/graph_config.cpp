@@ -84,7 +84,7 @@ class Parser {
     }
     for (auto it = root.begin(); it != root.end(); ++it) {
       std::string key = it->first.Scalar();
-      const YAML::Node& v = it->second;
+      const YAML::Node v = it->second;  // a copy: the iterator yields a temporary proxy
       SourceLoc kl = loc_of(file, it->first);
       if (key == "name") {
         if (top) cfg_.name = v.IsScalar() ? v.Scalar() : "";
@@ -163,14 +163,14 @@ class Parser {
         diag_.error(s.loc, "stream '" + s.name + "' is configured twice (first at " + prev->loc.str() + ")");
         continue;
       }
-      const YAML::Node& body = it->second;
+      const YAML::Node body = it->second;
       if (!body.IsMap()) {
         diag_.error(loc_of(file, body), "stream '" + s.name + "': expected a map with 'policy' and/or 'capacity', got " + kind_of(body));
         continue;
       }
       for (auto jt = body.begin(); jt != body.end(); ++jt) {
         std::string k = jt->first.Scalar();
-        const YAML::Node& x = jt->second;
+        const YAML::Node x = jt->second;
         if (k == "policy") {
           auto p = x.IsScalar() ? parse_queue_policy(x.Scalar()) : std::nullopt;
           if (!p)
@@ -259,7 +259,7 @@ class Parser {
       }
       for (auto it = item.begin(); it != item.end(); ++it) {
         std::string k = it->first.Scalar();
-        const YAML::Node& x = it->second;
+        const YAML::Node x = it->second;
         if (k == "id" || k == "type") continue;
         if (k == "params") {
           if (x.IsNull()) continue;

@@ -69,7 +69,7 @@ struct RtNode {
   std::vector<std::vector<std::function<void(const Packet&)>>> observers;  // per output port
   std::unique_ptr<ProcessContext> ctx;
   bool source = false, io = false;
-  bool opened = false, running = false, finished = false, hung = false;
+  bool opened = false, running = false, finished = false;
   std::uint64_t running_seq = 0;
   Clock::time_point started;
   int topo = 0;
@@ -470,7 +470,6 @@ struct Graph::Impl : std::enable_shared_from_this<Graph::Impl> {
               double t = std::chrono::duration<double>(Clock::now() - n.started).count();
               who += fmt::format("{}{} has been in process() for {:.1f} s on frame {}", who.empty() ? "" : ", ",
                                  n.who(), t, n.running_seq);
-              n.hung = true;
             }
           report_stall(fmt::format("graph made no progress for {:.1f} s (stall_timeout {} s): {}", idle,
                                    stall_timeout, who));

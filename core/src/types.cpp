@@ -1,6 +1,7 @@
 #include "gf/types.hpp"
 
 #include <chrono>
+#include <thread>
 
 #include "gf/version.hpp"
 
@@ -28,6 +29,11 @@ const std::vector<TraceEntry>& Packet::trace() const {
 
 double steady_seconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+void sleep_until_steady(double t) {
+  const double now = steady_seconds();
+  if (now < t) std::this_thread::sleep_for(std::chrono::duration<double>(t - now));
 }
 
 void Packet::bad_get(PortType wanted) const {

@@ -1,8 +1,6 @@
 #include "synthetic_source_node.hpp"
 
-#include <chrono>
 #include <cmath>
-#include <thread>
 
 #include <opencv2/imgproc.hpp>
 
@@ -44,17 +42,14 @@ Status SyntheticSourceNode::open(const Params& p) {
   }
   if (pattern_ == "blank") background_.setTo(cv::Scalar(128, 128, 128));
   shared_ = background_.clone();
-  t0_ = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  t0_ = steady_seconds();
   return Status::ok();
 }
 
 Status SyntheticSourceNode::process(ProcessContext& ctx) {
   if (count_ > 0 && n_ >= count_) return Status::end_of_stream();
   const double ts = static_cast<double>(n_) / fps_;
-  if (live_) {
-    double now = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-    if (now - t0_ < ts) std::this_thread::sleep_for(std::chrono::duration<double>(ts - (now - t0_)));
-  }
+  if (live_) sleep_until_steady(t0_ + ts);
   Frame f;
   f.source = "synthetic";
   if (share_) {

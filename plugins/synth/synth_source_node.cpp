@@ -1,7 +1,5 @@
 #include "synth_source_node.hpp"
 
-#include <chrono>
-#include <thread>
 
 namespace gf {
 
@@ -57,17 +55,14 @@ Status SynthSourceNode::open(const Params& p) {
   } catch (const std::invalid_argument& e) {
     return Status::error(e.what());
   }
-  t0_ = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  t0_ = steady_seconds();
   return Status::ok();
 }
 
 Status SynthSourceNode::process(ProcessContext& ctx) {
   if (count_ > 0 && n_ >= count_) return Status::end_of_stream();
   const double ts = static_cast<double>(n_) / fps_;
-  if (live_) {
-    const double now = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-    if (now - t0_ < ts) std::this_thread::sleep_for(std::chrono::duration<double>(ts - (now - t0_)));
-  }
+  if (live_) sleep_until_steady(t0_ + ts);
   int fingers = 0;
   synth::Rendered r;
   if (sequence_) {

@@ -157,5 +157,7 @@ class Packet {
 
 /// Seconds on the steady clock, the time base of Packet::origin().
 GF_API double steady_seconds();
+/// Sleeps until steady_seconds() reaches `t` (returns at once if it has): live sources pace frames with it.
+GF_API void sleep_until_steady(double t);
 
 }  // namespace gf

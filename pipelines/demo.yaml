@@ -28,9 +28,9 @@ nodes:
   - id: p1t_overlay
     type: OverlayWriter
     params: {path: out/demo/p1t_overlay.avi}
-    inputs: {FRAME: frames, MASK: p1t.hand, REGIONS: p1t.regions, FEATURES: p1t.features, GESTURE: p1t.gesture}
+    inputs: {FRAME: frames, MASK: p1.hand, REGIONS: p1.regions, FEATURES: p1.features, GESTURE: p1t.gesture}
 
   - id: p1t_results
     type: ResultsWriter
     params: {path: out/demo/p1t_results.jsonl, pipeline: p1t}
-    inputs: {FRAME: frames, GESTURE: p1t.gesture, MASK: p1t.skin}
+    inputs: {FRAME: frames, GESTURE: p1t.gesture, MASK: p1.skin}

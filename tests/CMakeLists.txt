@@ -81,6 +81,7 @@ add_executable(pipeline_tests
   pipelines/p1_skin_test.cpp
   pipelines/p1_gate_test.cpp
   pipelines/p1_features_test.cpp
+  pipelines/p1_classifier_test.cpp
   ${PROJECT_SOURCE_DIR}/plugins/skin/skin_rgb_hsv_node.cpp
   ${PROJECT_SOURCE_DIR}/plugins/gating/region_gate_p2_node.cpp
   ${PROJECT_SOURCE_DIR}/plugins/gating/region_gate_p1_node.cpp
@@ -88,8 +89,10 @@ add_executable(pipeline_tests
   ${PROJECT_SOURCE_DIR}/plugins/features/pixel_transition_count_node.cpp
   ${PROJECT_SOURCE_DIR}/plugins/features/contour_hu_fingertips_node.cpp)
 target_include_directories(pipeline_tests PRIVATE core io ${PROJECT_SOURCE_DIR}/plugins/skin
-  ${PROJECT_SOURCE_DIR}/plugins/gating ${PROJECT_SOURCE_DIR}/plugins/features)
-target_link_libraries(pipeline_tests PRIVATE gestureflow_testing gf_skin_model gf_synth_render GTest::gtest GTest::gtest_main)
+  ${PROJECT_SOURCE_DIR}/plugins/gating ${PROJECT_SOURCE_DIR}/plugins/features
+  ${PROJECT_SOURCE_DIR}/plugins/classifiers)
+target_link_libraries(pipeline_tests PRIVATE gestureflow_testing gf_skin_model gf_synth_render gf_learn
+  nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
 target_compile_definitions(pipeline_tests PRIVATE
   GF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GF_PLUGIN_DIR="${GF_PLUGIN_OUTPUT_DIR}"

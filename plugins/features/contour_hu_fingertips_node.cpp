@@ -25,6 +25,18 @@ std::array<double, 7> contour_hu(const std::vector<cv::Point>& c, bool boundary)
       s[9] += y * y * y;
     }
     m = cv::Moments(s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7], s[8], s[9]);
+    // A curve's mass grows with its length, not its area: the scale-invariant normalisation of boundary moments
+    // (Chen 1993) is eta_pq = mu_pq / mu00^(p+q+1), where OpenCV's nu (for regions) divides by m00^((p+q)/2+1).
+    if (m.m00 > 0) {
+      const double m2 = std::pow(m.m00, 3), m3 = std::pow(m.m00, 4);
+      m.nu20 = m.mu20 / m2;
+      m.nu11 = m.mu11 / m2;
+      m.nu02 = m.mu02 / m2;
+      m.nu30 = m.mu30 / m3;
+      m.nu21 = m.mu21 / m3;
+      m.nu12 = m.mu12 / m3;
+      m.nu03 = m.mu03 / m3;
+    }
   } else {
     m = cv::moments(c);
   }
@@ -111,7 +123,7 @@ NodeSpec ContourHuFingertipsNode::spec() {
   NodeSpec s;
   s.type = "ContourHuFingertips";
   s.summary = "P1 features: 7 Hu moments of the hand contour + fingertip count (k-cosine, hull-confirmed)";
-  s.doc = "Hu moments of the contour's pixels (boundary, as the paper) or of its polygon (region), log-scaled by "
+  s.doc = "Hu moments of the contour's pixels (boundary, as the paper, normalised by mu00^(p+q+1) so they are scale invariant) or of its polygon (region), log-scaled by "
           "default; fingertips = sharp convex k-cosine peaks confirmed by a hull vertex, above the centroid, off "
           "the image border. Features: hu1..hu7, fingertips; points = the tips.";
   s.input("REGIONS", PortType::HandRegions, "the hand region with its contour (RegionGateP1, or RegionGateP2 with contour: true)");

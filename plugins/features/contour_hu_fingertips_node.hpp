@@ -1,6 +1,7 @@
 #pragma once
 // ContourHuFingertips — pipeline P1's features (NAO paper, feature extraction): the 7 Hu moments of the hand's
-// outer contour — boundary moments, every contour pixel of unit mass, as the paper — optionally log-scaled
+// outer contour — boundary moments, every contour pixel of unit mass, as the paper, normalised for a curve
+// (eta_pq = mu_pq / mu00^(p+q+1), so they do not change with the hand's size) — optionally log-scaled
 // (-sign(h) log10|h|), and the number of fingertips: contour points of high k-cosine curvature (the angle between
 // p[i-k] - p[i] and p[i+k] - p[i] below `angle_max`), convex (the chord p[i-k]..p[i+k] has its midpoint inside the
 // hand), one per run of such points, confirmed by a convex-hull vertex within `hull_tolerance`, and not on the

@@ -2,7 +2,10 @@
 // rotations) against their labels.
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cmath>
 #include <map>
+#include <tuple>
 
 #include <opencv2/imgproc.hpp>
 
@@ -23,12 +26,34 @@ TEST(ContourHu, BoundaryMomentsAreCvHuMomentsOfTheContourPixelsRegionMomentsOfTh
   cv::Mat boundary = cv::Mat::zeros(m.size(), CV_8UC1);
   for (auto& p : cs[0]) boundary.at<uchar>(p) = 255;
   double want[7];
-  cv::HuMoments(cv::moments(boundary, true), want);
+  // OpenCV's moments of that image, with the curve normalisation eta_pq = mu_pq / mu00^(p+q+1).
+  cv::Moments bm = cv::moments(boundary, true);
+  for (auto [nu, mu, e] : {std::tuple{&bm.nu20, bm.mu20, 3}, {&bm.nu11, bm.mu11, 3}, {&bm.nu02, bm.mu02, 3},
+                           {&bm.nu30, bm.mu30, 4}, {&bm.nu21, bm.mu21, 4}, {&bm.nu12, bm.mu12, 4}, {&bm.nu03, bm.mu03, 4}})
+    *nu = mu / std::pow(bm.m00, e);
+  cv::HuMoments(bm, want);
   auto got = contour_hu(cs[0], true);
   for (int i = 0; i < 7; ++i) EXPECT_NEAR(got[i], want[i], 1e-9 * std::abs(want[i]) + 1e-15) << "hu" << i + 1;
   cv::HuMoments(cv::moments(cs[0]), want);
   got = contour_hu(cs[0], false);
   for (int i = 0; i < 7; ++i) EXPECT_NEAR(got[i], want[i], 1e-12 * std::abs(want[i]) + 1e-18) << "hu" << i + 1;
+}
+
+TEST(ContourHu, BoundaryMomentsDoNotChangeWithTheShapesSize) {
+  // The same hand-like shape drawn at 1x and 3x: boundary Hu moments agree to discretisation (OpenCV's area
+  // normalisation applied to the contour pixels would scale hu1 by about 3).
+  std::array<double, 7> hu[2];
+  for (int k = 0; k < 2; ++k) {
+    const int s = k == 0 ? 1 : 3;
+    cv::Mat m = cv::Mat::zeros(220 * s, 220 * s, CV_8UC1);
+    cv::ellipse(m, cv::Point(100, 90) * s, cv::Size(50, 70) * s, 20, 0, 360, cv::Scalar(255), cv::FILLED);
+    cv::rectangle(m, cv::Rect(80 * s, 140 * s, 40 * s, 50 * s), cv::Scalar(255), cv::FILLED);
+    std::vector<std::vector<cv::Point>> cs;
+    cv::findContours(m, cs, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+    hu[k] = contour_hu(cs[0], true);
+  }
+  EXPECT_NEAR(hu[1][0] / hu[0][0], 1.0, 0.03);
+  EXPECT_NEAR(hu[1][1] / hu[0][1], 1.0, 0.06);
 }
 
 TEST(Fingertips, CountsOnRenderedHandsAtManyRotations) {

@@ -15,6 +15,7 @@
 #include "fit_skin_cmd.hpp"
 #include "inspect.hpp"
 #include "synth_cmd.hpp"
+#include "train_cmd.hpp"
 
 namespace {
 
@@ -116,6 +117,10 @@ int main(int argc, char** argv) {
   auto* synth = app.get_subcommand("synth");
   auto run_fit_skin = gf::cli::add_fit_skin_command(app);
   auto* fit_skin = app.get_subcommand("fit-skin");
+  Env env;
+  const std::string exe = exe_path(argv[0]);
+  auto run_train = gf::cli::add_train_command(app, [&] { return load(env, exe, extra_dirs); });
+  auto* train = app.get_subcommand("train");
 
   try {
     app.parse(argc, argv);
@@ -129,9 +134,7 @@ int main(int argc, char** argv) {
   }
   if (*synth) return run_synth();  // these need no plugins
   if (*fit_skin) return run_fit_skin();
-
-  Env env;
-  const std::string exe = exe_path(argv[0]);
+  if (*train) return run_train();  // loads the plugins itself
 
   if (*plugins) {
     bool ok = load(env, exe, extra_dirs);

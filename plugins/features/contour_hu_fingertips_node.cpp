@@ -53,6 +53,12 @@ std::vector<cv::Point2f> fingertips(const std::vector<cv::Point>& c, const cv::P
   const int k = std::max(3, static_cast<int>(std::lround(p.k_ratio * n)));
   const double cos_min = std::cos(p.angle_max_deg * CV_PI / 180.0);
   std::vector<double> cosv(static_cast<std::size_t>(n), -2);
+  // The filled contour, rasterised once over its box: the "chord midpoint inside" test is a pixel lookup instead
+  // of a pointPolygonTest over every contour point (O(n) per sharp point).
+  const cv::Rect box = cv::boundingRect(c);
+  cv::Mat inside = cv::Mat::zeros(box.size(), CV_8UC1);
+  cv::drawContours(inside, std::vector<std::vector<cv::Point>>{c}, 0, cv::Scalar(255), cv::FILLED, cv::LINE_8,
+                   cv::noArray(), 0, -box.tl());
   for (int i = 0; i < n; ++i) {
     const cv::Point a = c[static_cast<std::size_t>((i - k + n) % n)] - c[static_cast<std::size_t>(i)];
     const cv::Point b = c[static_cast<std::size_t>((i + k) % n)] - c[static_cast<std::size_t>(i)];
@@ -62,12 +68,12 @@ std::vector<cv::Point2f> fingertips(const std::vector<cv::Point>& c, const cv::P
     if (cs < cos_min) continue;
     // Convex: the chord's midpoint lies inside the hand (for a gap between fingers it lies outside).
     const cv::Point2f mid = 0.5f * cv::Point2f(c[static_cast<std::size_t>((i - k + n) % n)] + c[static_cast<std::size_t>((i + k) % n)]);
-    if (cv::pointPolygonTest(c, mid, false) < 0) continue;
+    const cv::Point mp(static_cast<int>(std::lround(mid.x)) - box.x, static_cast<int>(std::lround(mid.y)) - box.y);
+    if (mp.x < 0 || mp.y < 0 || mp.x >= box.width || mp.y >= box.height || !inside.at<uchar>(mp)) continue;
     cosv[static_cast<std::size_t>(i)] = cs;
   }
   std::vector<int> hull;
   cv::convexHull(c, hull, false, false);
-  const cv::Rect box = cv::boundingRect(c);
   const double tol = p.hull_tolerance * std::hypot(box.width, box.height);
   // One candidate per run of sharp convex points (the sharpest), runs may wrap around the start.
   int start = 0;

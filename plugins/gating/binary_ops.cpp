@@ -45,6 +45,40 @@ int largest_component(const cv::Mat& mask, int min_area, cv::Mat& out, int& tota
   return best_area;
 }
 
+int components_with_stats(const cv::Mat& mask, cv::Mat& labels, cv::Mat& stats, cv::Mat& centroids) {
+  const int n = cv::connectedComponents(mask, labels, 8, CV_32S);
+  std::vector<int> x0(static_cast<std::size_t>(n), labels.cols), y0(static_cast<std::size_t>(n), labels.rows),
+      x1(static_cast<std::size_t>(n), -1), y1(static_cast<std::size_t>(n), -1), area(static_cast<std::size_t>(n), 0);
+  std::vector<double> sx(static_cast<std::size_t>(n), 0), sy(static_cast<std::size_t>(n), 0);
+  for (int y = 0; y < labels.rows; ++y) {
+    const int* l = labels.ptr<int>(y);
+    for (int x = 0; x < labels.cols; ++x) {
+      const auto k = static_cast<std::size_t>(l[x]);
+      if (x < x0[k]) x0[k] = x;
+      if (x > x1[k]) x1[k] = x;
+      if (y < y0[k]) y0[k] = y;
+      y1[k] = y;
+      ++area[k];
+      sx[k] += x;
+      sy[k] += y;
+    }
+  }
+  stats.create(n, 5, CV_32S);
+  centroids.create(n, 2, CV_64F);
+  for (int i = 0; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    int* s = stats.ptr<int>(i);
+    s[cv::CC_STAT_LEFT] = x0[k];
+    s[cv::CC_STAT_TOP] = y0[k];
+    s[cv::CC_STAT_WIDTH] = x1[k] - x0[k] + 1;
+    s[cv::CC_STAT_HEIGHT] = y1[k] - y0[k] + 1;
+    s[cv::CC_STAT_AREA] = area[k];
+    centroids.at<double>(i, 0) = area[k] ? sx[k] / area[k] : 0;
+    centroids.at<double>(i, 1) = area[k] ? sy[k] / area[k] : 0;
+  }
+  return n;
+}
+
 std::vector<cv::Point> largest_outer_contour(const cv::Mat& mask, const cv::Rect& roi) {
   std::vector<std::vector<cv::Point>> c;
   cv::findContours(mask(roi).clone(), c, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE, roi.tl());

@@ -13,6 +13,11 @@ void binary_median(const cv::Mat& mask, cv::Mat& out, int k);
 /// Labels only (cv::connectedComponents) and one pass over them for the areas.
 int largest_component(const cv::Mat& mask, int min_area, cv::Mat& out, int& total, int& kept);
 
+/// Same labels, stats (CC_STAT_LEFT/TOP/WIDTH/HEIGHT/AREA, CV_32S) and centroids (CV_64F) as
+/// cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S), about twice as fast on noisy masks:
+/// labels only (cv::connectedComponents), then one pass over them for the stats.
+int components_with_stats(const cv::Mat& mask, cv::Mat& labels, cv::Mat& stats, cv::Mat& centroids);
+
 /// The longest outer contour of the on pixels inside `roi` (all pixels, image coordinates); empty when none.
 std::vector<cv::Point> largest_outer_contour(const cv::Mat& mask, const cv::Rect& roi);
 

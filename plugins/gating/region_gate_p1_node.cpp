@@ -10,7 +10,7 @@ void region_gate_p1(const cv::Mat& skin, const GateP1Params& p, cv::Mat& hand, H
   regions = HandRegions();
   regions.image_size = skin.size();
   cv::Mat labels, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(skin, labels, stats, centroids, 8, CV_32S);
+  const int n = components_with_stats(skin, labels, stats, centroids);  // = cv::connectedComponentsWithStats
   hand = cv::Mat::zeros(skin.size(), CV_8UC1);
   if (n <= 1) {
     regions.reject_reason = "no_skin";

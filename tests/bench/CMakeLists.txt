@@ -23,3 +23,14 @@ target_compile_definitions(p2_bench PRIVATE GF_PLUGIN_DIR="${GF_PLUGIN_OUTPUT_DI
 add_dependencies(p2_bench gf_skin gf_gating gf_features gf_classifiers)
 add_test(NAME p2_bench_quick COMMAND p2_bench --quick)
 set_tests_properties(p2_bench_quick PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "graph \\(threads: 0\\)")
+
+add_executable(p1_bench p1_bench.cpp
+  ${PROJECT_SOURCE_DIR}/plugins/gating/region_gate_p1_node.cpp
+  ${PROJECT_SOURCE_DIR}/plugins/gating/binary_ops.cpp
+  ${PROJECT_SOURCE_DIR}/plugins/features/contour_hu_fingertips_node.cpp)
+target_include_directories(p1_bench PRIVATE ${PROJECT_SOURCE_DIR}/plugins/gating ${PROJECT_SOURCE_DIR}/plugins/features)
+target_link_libraries(p1_bench PRIVATE gestureflow_core gf_synth_render gf_skin_model gf_learn benchmark::benchmark)
+target_compile_definitions(p1_bench PRIVATE GF_PLUGIN_DIR="${GF_PLUGIN_OUTPUT_DIR}")
+add_dependencies(p1_bench gf_skin gf_gating gf_features gf_classifiers)
+add_test(NAME p1_bench_quick COMMAND p1_bench --quick)
+set_tests_properties(p1_bench_quick PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "P1 training")

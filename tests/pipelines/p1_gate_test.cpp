@@ -3,6 +3,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "binary_ops.hpp"
 #include "region_gate_p1_node.hpp"
 
 using namespace gf;
@@ -55,4 +56,21 @@ TEST(RegionGateP1, LargestOfSeveralAndAspectBounds) {
   GateP1Params narrow;
   narrow.aspect_min = 1.8;  // both ellipses are about 1.7 tall
   EXPECT_EQ(gate(m, narrow).reject_reason, "aspect");
+}
+
+TEST(BinaryOps, ComponentsWithStatsAreOpenCvsOnNoisyMasks) {
+  cv::RNG rng(5);
+  for (int t = 0; t < 4; ++t) {
+    cv::Mat noise(240, 320, CV_8UC1);
+    rng.fill(noise, cv::RNG::UNIFORM, 0, 256);
+    cv::Mat m = noise > 200 - 40 * t;  // speckle of every density, blobs merging as it grows
+    cv::circle(m, {80 + 30 * t, 80}, 40, cv::Scalar(255), cv::FILLED);
+    cv::Mat l1, s1, c1, l2, s2, c2;
+    const int n1 = cv::connectedComponentsWithStats(m, l1, s1, c1, 8, CV_32S);
+    const int n2 = components_with_stats(m, l2, s2, c2);
+    ASSERT_EQ(n1, n2);
+    EXPECT_EQ(cv::countNonZero(l1 != l2), 0);
+    EXPECT_EQ(cv::countNonZero(s1 != s2), 0);
+    EXPECT_LE(cv::norm(c1, c2, cv::NORM_INF), 1e-9);
+  }
 }

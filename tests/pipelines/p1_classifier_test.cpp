@@ -458,3 +458,27 @@ TEST(RealData, P1SvmAndTemplateOnSignLanguageDigitsPersonSplit) {
   EXPECT_GE(double(tmpl["test"]["accuracy"]), 0.758 - 0.03);
   EXPECT_LT(double(tmpl["test"]["accuracy"]), double(svm["test"]["accuracy"])) << "the paper: template matching is lower";
 }
+
+TEST(RealData, MixRgbHsvSvmOnSignLanguageDigits1to5) {
+  if (test::shared_data().empty()) GTEST_SKIP() << "../shared/data is absent (a user's clone): real-data test skipped";
+  test::TempDir d("mix_digits");
+  std::string out;
+  auto train = [&](const std::string& tag, const std::string& extra) {
+    EXPECT_EQ(test::shell(std::string(GF_CLI) + " train " + GF_SOURCE_DIR + "/pipelines/mix_rgbhsv_svm.yaml --dataset " +
+                              test::shared_data() + "/sign-language-digits/Dataset --out " + d.str(tag + ".model") +
+                              " --report " + d.str(tag + ".json") + " " + extra + " 2>&1",
+                          out),
+              0)
+        << out;
+    std::printf("%s", out.c_str());
+    return read_json(d.str(tag + ".json"));
+  };
+  // Measured 2026-12-14 on the 335 images of 69 held-out persons (classes 1-5); floors = measured - 3 points.
+  // P2's published skin thresholds lose most hands on these photos: 7.2%, 65.4% rejected (too_small 212, aspect 7).
+  const auto faithful = train("faithful", "");
+  EXPECT_EQ(faithful["test"]["images"], 335);
+  EXPECT_GE(double(faithful["test"]["accuracy"]), 0.072 - 0.03);
+  // Hue up to 40 degrees and saturation from 25 (as for P2): 93.4%, nothing rejected.
+  const auto wide = train("wide", "--set skin.h_max=40 --set skin.s_min=25");
+  EXPECT_GE(double(wide["test"]["accuracy"]), 0.934 - 0.03);
+}

@@ -1,1 +1,2 @@
-# Robot backends (nao_bullet, turtlebot_bullet, ros_bridge) are added here as plugins.
+# Robot backends as plugins: turtlebot (TurtlebotBullet); ros (RosTwistPublisher, where ROS 1 is installed).
+add_subdirectory(turtlebot)

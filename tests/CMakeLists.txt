@@ -104,14 +104,14 @@ add_dependencies(pipeline_tests gestureflow gf_basic gf_sources gf_synth gf_sink
 gtest_discover_tests(pipeline_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # Gestures to commands, and the robot backends.
-add_executable(robot_tests core/test_env.cpp robots/policy_test.cpp)
-target_include_directories(robot_tests PRIVATE core)
-target_link_libraries(robot_tests PRIVATE gestureflow_testing GTest::gtest GTest::gtest_main)
+add_executable(robot_tests core/test_env.cpp io/io_env.cpp robots/policy_test.cpp robots/turtlebot_test.cpp)
+target_include_directories(robot_tests PRIVATE core io)
+target_link_libraries(robot_tests PRIVATE gestureflow_testing gf_diff_drive GTest::gtest GTest::gtest_main)
 target_compile_definitions(robot_tests PRIVATE
   GF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GF_PLUGIN_DIR="${GF_PLUGIN_OUTPUT_DIR}"
   GF_TEST_PLUGIN_DIR="${GF_TEST_PLUGIN_DIR}"
   GF_BROKEN_DIR="${GF_BROKEN_DIR}"
   GF_CLI="$<TARGET_FILE:gestureflow>")
-add_dependencies(robot_tests gestureflow gf_basic gf_policy gf_test_nodes)
+add_dependencies(robot_tests gestureflow gf_basic gf_policy gf_turtlebot gf_test_nodes)
 gtest_discover_tests(robot_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

@@ -43,24 +43,35 @@ class TestGestureSource : public gf::Node {
   static gf::NodeSpec spec() {
     gf::NodeSpec s;
     s.type = "TestGestureSource";
-    s.summary = "Emits `count` gestures labelled by seq % 6";
+    s.summary = "Emits `count` gestures labelled by seq % 6, or one per character of `script` ('_' = rejected)";
     s.output("GESTURE", gf::PortType::Gesture, "gesture");
     s.param(gf::param_int("count", 10, "how many").range(0, 1e9));
+    s.param(gf::param_string("script", "", "labels, one character per frame (overrides count)"));
+    s.param(gf::param_double("fps", 10, "frame rate of the timestamps").above(0));
     return s;
   }
   gf::Status open(const gf::Params& p) override {
-    count_ = p.get<long long>("count");
+    script_ = p.get<std::string>("script");
+    count_ = script_.empty() ? p.get<long long>("count") : static_cast<long long>(script_.size());
+    fps_ = p.get<double>("fps");
     return gf::Status::ok();
   }
   gf::Status process(gf::ProcessContext& ctx) override {
     if (n_ >= count_) return gf::Status::end_of_stream();
-    ctx.set_clock(static_cast<std::uint64_t>(n_), static_cast<double>(n_) * 0.1);
-    ctx.emit("GESTURE", gf::Gesture{std::to_string(n_ % 6), 1.0, false, ""});
+    ctx.set_clock(static_cast<std::uint64_t>(n_), static_cast<double>(n_) / fps_);
+    if (script_.empty()) {
+      ctx.emit("GESTURE", gf::Gesture{std::to_string(n_ % 6), 1.0, false, ""});
+    } else {
+      const char c = script_[static_cast<std::size_t>(n_)];
+      ctx.emit("GESTURE", c == '_' ? gf::Gesture{"", 0, true, "no_skin"} : gf::Gesture{std::string(1, c), 1.0, false, ""});
+    }
     ++n_;
     return gf::Status::ok();
   }
 
  private:
+  std::string script_;
+  double fps_ = 10;
   long long count_ = 0, n_ = 0;
 };
 

@@ -1,0 +1,84 @@
+#pragma once
+// A Kobuki-sized differential-drive robot (TurtleBot 2) in Bullet: a cylindrical chassis, two motorised wheels on
+// hinges, two frictionless casters, on a ground plane with friction; headless, at a fixed step. Commands are
+// Twist-style (v, w) through a velocity smoother (speed and acceleration limits, and a command timeout: no fresh
+// command for `command_timeout` s -> decelerate to a stop). Odometry integrates the wheels' spin (encoders) and is
+// reported beside the ground-truth pose. Figures from the Kobuki datasheet (docs/robots.md).
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace gf::robots {
+
+struct DiffDriveParams {
+  double wheel_separation = 0.230, wheel_radius = 0.035, wheel_mass = 0.1;
+  double body_radius = 0.176, body_height = 0.109, body_mass = 2.4, clearance = 0.02;
+  double caster_front = 0.115, caster_back = -0.135, caster_radius = 0.0175;
+  double friction = 1.0;
+  double max_linear = 0.7, max_angular = 3.14159265358979;  // m/s, rad/s
+  double accel_linear = 0.3, accel_angular = 3.5;             // m/s^2, rad/s^2
+  double command_timeout = 0.5;                               // s
+  double wheel_torque = 5.0;                                  // N m, the motors' limit
+  int rate = 240;                                             // simulation steps per second
+};
+
+/// Acceleration- and speed-limited tracking of the commanded (v, w), zero after the command timeout.
+class VelocitySmoother {
+ public:
+  explicit VelocitySmoother(const DiffDriveParams& p) : p_(p) {}
+  void command(double v, double w, double t);
+  /// Advances by dt at time `now` (the end of the step); returns the smoothed (v, w) through the outputs.
+  void step(double dt, double now, double& v, double& w);
+  bool timed_out(double now) const { return now - last_ > p_.command_timeout + 1e-9; }
+
+ private:
+  DiffDriveParams p_;
+  double tv_ = 0, tw_ = 0, v_ = 0, w_ = 0, last_ = -1e300;
+};
+
+struct Pose2 {
+  double t = 0, x = 0, y = 0, theta = 0;
+};
+
+class DiffDriveSim {
+ public:
+  explicit DiffDriveSim(const DiffDriveParams& p = {});
+  ~DiffDriveSim();
+  DiffDriveSim(const DiffDriveSim&) = delete;
+  DiffDriveSim& operator=(const DiffDriveSim&) = delete;
+
+  /// A fresh (v, w) command at time t (s); speeds are clamped to the limits.
+  void command(double v, double w, double t);
+  /// Steps the simulation until its clock reaches t (whole steps).
+  void advance_to(double t);
+  double time() const { return t_; }
+
+  Pose2 truth() const;       ///< ground truth: chassis pose
+  Pose2 odometry() const;    ///< from the wheel encoders
+  double speed() const;      ///< forward speed of the chassis (m/s)
+  double turn_rate() const;  ///< yaw rate (rad/s)
+  double commanded_v() const { return sv_; }  ///< the smoother's output
+  double commanded_w() const { return sw_; }
+  double distance() const { return dist_; }  ///< path length travelled (ground truth)
+  /// Poses every 50 ms, for plots.
+  const std::vector<Pose2>& truth_track() const { return track_truth_; }
+  const std::vector<Pose2>& odom_track() const { return track_odom_; }
+
+ private:
+  struct World;
+  void step();
+  DiffDriveParams p_;
+  VelocitySmoother smoother_;
+  std::unique_ptr<World> w_;
+  double t_ = 0, sv_ = 0, sw_ = 0, dist_ = 0;
+  long long steps_ = 0;
+  Pose2 odom_;
+  std::vector<Pose2> track_truth_, track_odom_;
+};
+
+/// A top-down plot of a run: ground truth and odometry, start and end, a metre grid. Writes PNG (or any format
+/// cv::imwrite knows from the extension). Returns false when the file cannot be written.
+bool write_trajectory_plot(const std::string& path, const std::vector<Pose2>& truth, const std::vector<Pose2>& odom,
+                           const std::string& title);
+
+}  // namespace gf::robots

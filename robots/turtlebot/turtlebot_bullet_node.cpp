@@ -1,0 +1,119 @@
+#include "turtlebot_bullet_node.hpp"
+
+#include <cmath>
+
+#include "gf/log.hpp"
+
+namespace gf {
+
+NodeSpec TurtlebotBulletNode::spec() {
+  NodeSpec s;
+  s.type = "TurtlebotBullet";
+  s.summary = "Robot backend: a TurtleBot 2 (Kobuki) diff-drive robot simulated in Bullet, driven by commands";
+  s.doc = "Chassis, two motorised wheels, two casters, on a ground plane; (v, w) through a velocity smoother with "
+          "speed/acceleration limits and a command timeout. forward/backward = +-linear_speed, turn_left/right = "
+          "+-angular_speed, turn_back = a half turn, anything else stops. The simulation follows the stream's "
+          "timestamps. Publishes ground truth and wheel odometry; writes a trajectory plot at the end.";
+  s.input("COMMAND", PortType::Command, "the active command (CommandPolicy)");
+  s.output("STATE", PortType::RobotState, "pose, velocities, odometry");
+  s.param(param_double("linear_speed", 0.2, "m/s for forward/backward").range(0, 0.7));
+  s.param(param_double("angular_speed", 1.0, "rad/s for the turns").range(0, 3.1416));
+  s.param(param_double("max_linear", 0.7, "smoother speed limit, m/s").above(0).at_most(5));
+  s.param(param_double("max_angular", 3.1416, "smoother turn-rate limit, rad/s").above(0).at_most(20));
+  s.param(param_double("accel_linear", 0.3, "smoother acceleration limit, m/s^2").above(0).at_most(50));
+  s.param(param_double("accel_angular", 3.5, "smoother angular acceleration limit, rad/s^2").above(0).at_most(200));
+  s.param(param_double("command_timeout", 0.5, "no fresh command for this long: decelerate to a stop (s)").above(0).at_most(60));
+  s.param(param_double("friction", 1.0, "wheel-ground friction coefficient").above(0).at_most(5));
+  s.param(param_int("rate", 240, "simulation steps per second").range(60, 10000));
+  s.param(param_string("trajectory", "", "top-down plot of the run, written at the end (.png; empty = none)"));
+  s.blocking_io = true;
+  s.example =
+      "- id: robot\n  type: TurtlebotBullet\n  params: {trajectory: out/p2_turtlebot/trajectory.png}\n"
+      "  inputs: {COMMAND: command}\n  outputs: {STATE: robot_state}";
+  return s;
+}
+
+Status TurtlebotBulletNode::open(const Params& p) {
+  v_ = p.get<double>("linear_speed");
+  w_ = p.get<double>("angular_speed");
+  dp_.max_linear = p.get<double>("max_linear");
+  dp_.max_angular = p.get<double>("max_angular");
+  dp_.accel_linear = p.get<double>("accel_linear");
+  dp_.accel_angular = p.get<double>("accel_angular");
+  dp_.command_timeout = p.get<double>("command_timeout");
+  dp_.friction = p.get<double>("friction");
+  dp_.rate = p.get<int>("rate");
+  trajectory_ = p.get<std::string>("trajectory");
+  sim_ = std::make_unique<robots::DiffDriveSim>(dp_);
+  return Status::ok();
+}
+
+Status TurtlebotBulletNode::process(ProcessContext& ctx) {
+  const Command& c = ctx.in<Command>("COMMAND");
+  if (!started_) {
+    t0_ = ctx.timestamp();  // the simulation clock starts at the first command
+    started_ = true;
+  }
+  const double t = ctx.timestamp() - t0_;
+  sim_->advance_to(t);
+  const double heading = sim_->truth().theta;
+  if (c.action != action_) {
+    if (!action_.empty() || c.action != "stop") log().info("turtlebot: t {:.2f} s: {} ({})", t, c.action, c.reason);
+    action_ = c.action;
+    turn_back_from_.reset();
+    if (c.action == "turn_back") {
+      turn_back_from_ = heading;
+      turned_ = 0;
+      last_heading_ = heading;
+    }
+  }
+  double v = 0, w = 0;
+  if (c.action == "forward") v = c.linear != 0 ? c.linear : v_;
+  else if (c.action == "backward") v = c.linear != 0 ? -std::abs(c.linear) : -v_;
+  else if (c.action == "turn_left") w = c.angular != 0 ? c.angular : w_;
+  else if (c.action == "turn_right") w = c.angular != 0 ? -std::abs(c.angular) : -w_;
+  else if (c.action == "turn_back" && turn_back_from_) {
+    turned_ += std::remainder(heading - last_heading_, 2 * M_PI);
+    last_heading_ = heading;
+    // Braking from w takes w^2 / (2 a) radians: start it early so the half turn ends at pi.
+    const double brake = w_ * w_ / (2 * dp_.accel_angular);
+    if (turned_ < M_PI - brake) w = c.angular != 0 ? c.angular : w_;
+  }
+  sim_->command(v, w, t);
+  RobotState s;
+  const auto tr = sim_->truth();
+  const auto od = sim_->odometry();
+  s.x = tr.x;
+  s.y = tr.y;
+  s.theta = tr.theta;
+  s.v = sim_->speed();
+  s.w = sim_->turn_rate();
+  s.odom_x = od.x;
+  s.odom_y = od.y;
+  s.odom_theta = od.theta;
+  s.mode = c.action;
+  ctx.emit("STATE", std::move(s));
+  return Status::ok();
+}
+
+Status TurtlebotBulletNode::close() {
+  if (!sim_) return Status::ok();
+  // Let the robot brake to a stop (the command timeout), then report.
+  const double end = sim_->time() + dp_.command_timeout + dp_.max_linear / dp_.accel_linear + 1.0;
+  sim_->advance_to(end);
+  const auto tr = sim_->truth();
+  const auto od = sim_->odometry();
+  const double err = std::hypot(tr.x - od.x, tr.y - od.y);
+  log().info("turtlebot: {:.1f} s simulated, {:.2f} m travelled, final pose ({:.3f}, {:.3f}, {:.1f} deg), odometry error {:.3f} m",
+             sim_->time(), sim_->distance(), tr.x, tr.y, tr.theta * 180 / M_PI, err);
+  if (!trajectory_.empty()) {
+    const std::string title = "TurtlebotBullet: " + std::to_string(static_cast<int>(std::lround(sim_->time()))) + " s, " +
+                              cv::format("%.2f m", sim_->distance());
+    if (!robots::write_trajectory_plot(trajectory_, sim_->truth_track(), sim_->odom_track(), title))
+      return Status::error("trajectory: cannot write " + trajectory_);
+    log().info("turtlebot: trajectory plot {}", trajectory_);
+  }
+  return Status::ok();
+}
+
+}  // namespace gf

@@ -1,0 +1,44 @@
+#pragma once
+// TurtlebotBullet — robot backend: P2's TurtleBot 2 (Kobuki base) simulated in Bullet (diff_drive_sim.hpp).
+// Each COMMAND advances the simulation to the command's timestamp, then sets the smoother's target:
+// forward +linear_speed, backward -linear_speed, turn_left +angular_speed, turn_right -angular_speed,
+// turn_back = turn_left until the heading has turned by pi, stop/sit_down/stand_up = 0 (a command's own non-zero
+// linear/angular override the speeds). The simulation follows the stream's clock: faster than real time when
+// replaying recorded data, paced to the wall clock by a live camera's timestamps. At the end it lets the robot brake
+// to a stop, logs distance and odometry error, and writes a top-down trajectory plot (`trajectory`).
+//
+// Inputs:  COMMAND (Command)
+// Outputs: STATE (RobotState): ground-truth pose, velocities, odometry; mode = the action being executed
+//
+//   - id: robot
+//     type: TurtlebotBullet
+//     params: {linear_speed: 0.2, angular_speed: 1.0, trajectory: out/p2_turtlebot/trajectory.png}
+//     inputs: {COMMAND: command}
+//     outputs: {STATE: robot_state}
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "diff_drive_sim.hpp"
+#include "gf/node.hpp"
+
+namespace gf {
+
+class TurtlebotBulletNode : public Node {
+ public:
+  static NodeSpec spec();
+  Status open(const Params& p) override;
+  Status process(ProcessContext& ctx) override;
+  Status close() override;
+
+ private:
+  robots::DiffDriveParams dp_;
+  std::unique_ptr<robots::DiffDriveSim> sim_;
+  double v_ = 0.2, w_ = 1.0, t0_ = 0;
+  bool started_ = false;
+  std::string trajectory_, action_;
+  std::optional<double> turn_back_from_;  ///< heading when turn_back began
+  double turned_ = 0, last_heading_ = 0;
+};
+
+}  // namespace gf

@@ -34,3 +34,10 @@ target_compile_definitions(p1_bench PRIVATE GF_PLUGIN_DIR="${GF_PLUGIN_OUTPUT_DI
 add_dependencies(p1_bench gf_skin gf_gating gf_features gf_classifiers)
 add_test(NAME p1_bench_quick COMMAND p1_bench --quick)
 set_tests_properties(p1_bench_quick PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "P1 training")
+
+add_executable(robot_bench robot_bench.cpp)
+target_link_libraries(robot_bench PRIVATE gestureflow_core gf_diff_drive)
+target_compile_definitions(robot_bench PRIVATE GF_PLUGIN_DIR="${GF_PLUGIN_OUTPUT_DIR}")
+add_dependencies(robot_bench gf_policy gf_turtlebot)
+add_test(NAME robot_bench_quick COMMAND robot_bench --quick)
+set_tests_properties(robot_bench_quick PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "frame -> command")

@@ -72,6 +72,17 @@ else()
   message(STATUS "ROS 1 not found: the RosbagSource tests are not built (tools/install_deps.sh --with-ros)")
 endif()
 
+# RosTwistPublisher against a roscore the test starts on a free loopback port.
+if(GF_ROSCPP_FOUND)
+  add_executable(ros_twist_tests ros/twist_publisher_test.cpp)
+  set_target_properties(ros_twist_tests PROPERTIES CXX_STANDARD 17)
+  target_link_libraries(ros_twist_tests PRIVATE gf_roscpp_deps GTest::gtest GTest::gtest_main)
+  target_compile_definitions(ros_twist_tests PRIVATE GF_CLI="$<TARGET_FILE:gestureflow>"
+    GF_TEST_PLUGIN_DIR="${GF_TEST_PLUGIN_DIR}" GF_BUILD_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+  add_dependencies(ros_twist_tests gestureflow gf_ros gf_policy gf_test_nodes)
+  gtest_discover_tests(ros_twist_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
+endif()
+
 # The paper pipelines' nodes (linked from their sources, so the tests reach the plain functions too).
 add_executable(pipeline_tests
   core/test_env.cpp

@@ -48,16 +48,22 @@ class TestGestureSource : public gf::Node {
     s.param(gf::param_int("count", 10, "how many").range(0, 1e9));
     s.param(gf::param_string("script", "", "labels, one character per frame (overrides count)"));
     s.param(gf::param_double("fps", 10, "frame rate of the timestamps").above(0));
+    s.param(gf::param_bool("live", false, "pace to the wall clock at fps"));
     return s;
   }
   gf::Status open(const gf::Params& p) override {
     script_ = p.get<std::string>("script");
     count_ = script_.empty() ? p.get<long long>("count") : static_cast<long long>(script_.size());
     fps_ = p.get<double>("fps");
+    live_ = p.get<bool>("live");
     return gf::Status::ok();
   }
   gf::Status process(gf::ProcessContext& ctx) override {
     if (n_ >= count_) return gf::Status::end_of_stream();
+    if (live_) {
+      if (n_ == 0) t0_ = gf::steady_seconds();
+      gf::sleep_until_steady(t0_ + static_cast<double>(n_) / fps_);
+    }
     ctx.set_clock(static_cast<std::uint64_t>(n_), static_cast<double>(n_) / fps_);
     if (script_.empty()) {
       ctx.emit("GESTURE", gf::Gesture{std::to_string(n_ % 6), 1.0, false, ""});
@@ -71,7 +77,8 @@ class TestGestureSource : public gf::Node {
 
  private:
   std::string script_;
-  double fps_ = 10;
+  double fps_ = 10, t0_ = 0;
+  bool live_ = false;
   long long count_ = 0, n_ = 0;
 };
 

@@ -1,0 +1,155 @@
+#include "ros_twist_publisher_node.hpp"
+
+#include <chrono>
+
+#include <geometry_msgs/Twist.h>
+#include <ros/ros.h>
+
+#include "gf/log.hpp"
+
+namespace gf {
+
+struct RosTwistPublisherNode::Ros {
+  std::unique_ptr<ros::NodeHandle> nh;
+  ros::Publisher pub;
+};
+
+namespace {
+double now_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+}  // namespace
+
+NodeSpec RosTwistPublisherNode::spec() {
+  NodeSpec s;
+  s.type = "RosTwistPublisher";
+  s.summary = "Robot backend: geometry_msgs/Twist to a real robot over ROS 1 (10 Hz while moving, zero on stop/exit)";
+  s.doc = "Publishes on `topic` through roscpp at `rate` Hz while a motion command is active; a zero Twist on stop, "
+          "on command timeout and on shutdown (Ctrl-C too). forward/backward = +-linear_speed, turn_left/right = "
+          "+-angular_speed. Needs a ROS master at ROS_MASTER_URI (clear error if none); a lost master is retried "
+          "from the publishing thread without blocking the pipeline.";
+  s.input("COMMAND", PortType::Command, "the active command (CommandPolicy)");
+  s.param(param_string("topic", "/cmd_vel", "Twist topic (a real Kobuki: /mobile_base/commands/velocity)"));
+  s.param(param_double("rate", 10, "publishing rate while a command is active (Hz)").above(0).at_most(1000));
+  s.param(param_double("linear_speed", 0.2, "m/s for forward/backward").range(0, 0.7));
+  s.param(param_double("angular_speed", 1.0, "rad/s for the turns").range(0, 3.1416));
+  s.param(param_double("command_timeout", 0.5, "no fresh command for this long: publish zero and stop (s)").above(0).at_most(60));
+  s.param(param_string("node_name", "gestureflow", "ROS node name"));
+  s.param(param_double("master_timeout", 3, "seconds to wait for the ROS master at open()").above(0).at_most(600));
+  s.example = "- id: ros\n  type: RosTwistPublisher\n  params: {topic: /cmd_vel}\n  inputs: {COMMAND: command}";
+  return s;
+}
+
+Status RosTwistPublisherNode::open(const Params& p) {
+  topic_ = p.get<std::string>("topic");
+  rate_ = p.get<double>("rate");
+  v_ = p.get<double>("linear_speed");
+  w_ = p.get<double>("angular_speed");
+  timeout_ = p.get<double>("command_timeout");
+  if (!ros::isInitialized()) {
+    ros::M_string remap;
+    ros::init(remap, p.get<std::string>("node_name"), ros::init_options::NoSigintHandler | ros::init_options::NoRosout);
+  }
+  const double wait = p.get<double>("master_timeout");
+  const double t0 = now_s();
+  while (!ros::master::check()) {
+    if (now_s() - t0 > wait)
+      return Status::error("no ROS master at " + ros::master::getURI() +
+                           " (start roscore, or set ROS_MASTER_URI to where it runs)");
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  ros_ = std::make_unique<Ros>();
+  ros_->nh = std::make_unique<ros::NodeHandle>();
+  ros_->pub = ros_->nh->advertise<geometry_msgs::Twist>(topic_, 10);
+  log().info("ros: publishing geometry_msgs/Twist on {} at {} Hz (master {})", topic_, rate_, ros::master::getURI());
+  thread_ = std::thread([this] { loop(); });
+  return Status::ok();
+}
+
+Status RosTwistPublisherNode::process(ProcessContext& ctx) {
+  const Command& c = ctx.in<Command>("COMMAND");
+  double v = 0, w = 0;
+  if (c.action == "forward") v = c.linear != 0 ? c.linear : v_;
+  else if (c.action == "backward") v = c.linear != 0 ? -std::abs(c.linear) : -v_;
+  else if (c.action == "turn_left") w = c.angular != 0 ? c.angular : w_;
+  else if (c.action == "turn_right") w = c.angular != 0 ? -std::abs(c.angular) : -w_;
+  {
+    std::lock_guard<std::mutex> lk(mu_);
+    const bool was_moving = cmd_v_ != 0 || cmd_w_ != 0;
+    if (was_moving && v == 0 && w == 0) stop_pending_ = true;
+    cmd_v_ = v;
+    cmd_w_ = w;
+    cmd_at_ = now_s();
+  }
+  cv_.notify_one();
+  return Status::ok();
+}
+
+void RosTwistPublisherNode::loop() {
+  const auto period = std::chrono::duration<double>(1.0 / rate_);
+  auto next = std::chrono::steady_clock::now();
+  bool master_ok = true, moving = false;
+  double last_check = now_s();
+  for (;;) {
+    double v, w;
+    bool stop_now;
+    {
+      std::unique_lock<std::mutex> lk(mu_);
+      cv_.wait_until(lk, next, [this] { return quit_ || stop_pending_; });
+      if (quit_) break;
+      const bool fresh = now_s() - cmd_at_ <= timeout_;
+      v = fresh ? cmd_v_ : 0;
+      w = fresh ? cmd_w_ : 0;
+      stop_now = stop_pending_ || (moving && !fresh);
+      stop_pending_ = false;
+    }
+    if (now_s() - last_check >= 1.0) {  // the master: lost, back
+      last_check = now_s();
+      const bool ok = ros::master::check();
+      if (!ok && master_ok) log().warn("ros: the master at {} is gone; retrying every second", ros::master::getURI());
+      if (ok && !master_ok) {
+        log().info("ros: the master is back; advertising {} again", topic_);
+        ros_->pub = ros_->nh->advertise<geometry_msgs::Twist>(topic_, 10);
+      }
+      master_ok = ok;
+    }
+    geometry_msgs::Twist t;
+    if (v != 0 || w != 0) {
+      t.linear.x = v;
+      t.angular.z = w;
+      ros_->pub.publish(t);
+      ++sent_;
+      moving = true;
+    } else if (stop_now || moving) {
+      ros_->pub.publish(t);  // zero: stop
+      ++sent_;
+      moving = false;
+    }
+    next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
+    if (next < std::chrono::steady_clock::now()) next = std::chrono::steady_clock::now();
+  }
+}
+
+Status RosTwistPublisherNode::close() {
+  if (thread_.joinable()) {
+    {
+      std::lock_guard<std::mutex> lk(mu_);
+      quit_ = true;
+    }
+    cv_.notify_one();
+    thread_.join();
+  }
+  if (ros_) {
+    ros_->pub.publish(geometry_msgs::Twist());  // zero on shutdown
+    ++sent_;
+    // Give the transport a moment to flush to the subscribers before the publisher goes away.
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    log().info("ros: {} Twist messages published on {}; zero sent at shutdown", sent_.load(), topic_);
+    ros_->pub.shutdown();
+    ros_.reset();
+  }
+  return Status::ok();
+}
+
+RosTwistPublisherNode::RosTwistPublisherNode() = default;
+RosTwistPublisherNode::~RosTwistPublisherNode() { close(); }
+
+}  // namespace gf

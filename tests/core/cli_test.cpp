@@ -156,7 +156,7 @@ TEST(Docs, NodeReferenceMatchesTheSpecs) {
   ASSERT_GT(built.size(), 5u);
   for (auto& [type, text] : built) EXPECT_EQ(documented[type], text) << type << ": " << fix;
   // Optional plugins (built only where their packages are) may be documented without being built here.
-  const std::set<std::string> optional = {"RosbagSource"};
+  const std::set<std::string> optional = {"RosbagSource", "RosTwistPublisher"};
   for (auto& [type, text] : documented)
     EXPECT_TRUE(built.count(type) || optional.count(type)) << type << " is documented but no plugin has it: " << fix;
 }

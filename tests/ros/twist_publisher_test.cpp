@@ -156,6 +156,32 @@ TEST_F(RosTwist, PublishesTheCommandAtTenHertzAndZeroOnStopAndExit) {
   EXPECT_NE(out.find("zero sent at shutdown"), std::string::npos) << out;
 }
 
+TEST_F(RosTwist, CtrlCSendsAZeroTwist) {
+  ASSERT_TRUE(up_) << "roscore did not come up on port " << port_;
+  std::mutex mu;
+  std::vector<Msg> got;
+  ros::NodeHandle nh;
+  ros::Subscriber sub = nh.subscribe<geometry_msgs::Twist>("/gf_test/cmd_vel_int", 100, [&](const geometry_msgs::Twist::ConstPtr& m) {
+    std::lock_guard<std::mutex> lk(mu);
+    got.push_back({0, m->linear.x, m->angular.z});
+  });
+  ros::AsyncSpinner spinner(1);
+  spinner.start();
+  // Ten seconds of "forward", interrupted (one SIGINT, as Ctrl-C; --foreground: without it timeout signals the
+  // process twice, and a second Ctrl-C kills) after 2 s while the robot is moving.
+  std::string out;
+  const int rc = shell("timeout --foreground --preserve-status -s INT 2 " + std::string(GF_CLI) + " --plugin-dir " + GF_TEST_PLUGIN_DIR +
+                           " run " + pipeline(std::string(GF_BUILD_DIR), std::string(300, 'F'), "/gf_test/cmd_vel_int"),
+                       out);
+  EXPECT_EQ(rc, 0) << "a Ctrl-C stops the graph cleanly\n" << out;
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  spinner.stop();
+  std::lock_guard<std::mutex> lk(mu);
+  ASSERT_GE(got.size(), 5u) << out;
+  EXPECT_GT(got[got.size() - 2].v, 0) << "moving until the interrupt";
+  EXPECT_TRUE(got.back().v == 0 && got.back().w == 0) << "the last Twist is zero";
+}
+
 TEST_F(RosTwist, NoMasterIsAClearError) {
   const int port = free_port();  // nothing listens there
   std::string out;

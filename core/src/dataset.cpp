@@ -224,6 +224,21 @@ std::map<std::string, std::string> parse_aliases(const std::string& spec) {
   return out;
 }
 
+DatasetOptions dataset_options(const Params& p) {
+  DatasetOptions o;
+  o.classes = p.get<std::vector<std::string>>("classes");
+  for (auto& a : p.get<std::vector<std::string>>("aliases"))
+    for (auto& [k, v] : parse_aliases(a)) o.aliases[k] = v;
+  o.split = p.get<std::string>("split");
+  o.split_by = p.get<std::string>("split_by");
+  o.test_fraction = p.get<double>("test_fraction");
+  o.seed = static_cast<std::uint64_t>(p.get<long long>("seed"));
+  o.group_regex = p.get<std::string>("group_regex");
+  o.group_size = p.get<long long>("group_size");
+  o.group_origin = p.get<long long>("group_origin");
+  return o;
+}
+
 Dataset load_dataset(const std::string& path, const DatasetOptions& opt) {
   if (opt.split != "all" && opt.split != "train" && opt.split != "test")
     throw DatasetError("split '" + opt.split + "' is not one of all, train, test");

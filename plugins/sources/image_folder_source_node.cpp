@@ -35,19 +35,8 @@ NodeSpec ImageFolderSourceNode::spec() {
 }
 
 Status ImageFolderSourceNode::open(const Params& p) {
-  DatasetOptions o;
-  o.classes = p.get<std::vector<std::string>>("classes");
   try {
-    for (auto& a : p.get<std::vector<std::string>>("aliases"))
-      for (auto& [k, v] : parse_aliases(a)) o.aliases[k] = v;
-    o.split = p.get<std::string>("split");
-    o.split_by = p.get<std::string>("split_by");
-    o.test_fraction = p.get<double>("test_fraction");
-    o.seed = static_cast<std::uint64_t>(p.get<long long>("seed"));
-    o.group_regex = p.get<std::string>("group_regex");
-    o.group_size = p.get<long long>("group_size");
-    o.group_origin = p.get<long long>("group_origin");
-    ds_ = load_dataset(p.get<std::string>("path"), o);
+    ds_ = load_dataset(p.get<std::string>("path"), dataset_options(p));
   } catch (const DatasetError& e) {
     return Status::error(e.what());
   }

@@ -5,6 +5,7 @@
 #include <geometry_msgs/Twist.h>
 #include <ros/ros.h>
 
+#include "gf/command.hpp"
 #include "gf/log.hpp"
 
 namespace gf {
@@ -66,11 +67,8 @@ Status RosTwistPublisherNode::open(const Params& p) {
 
 Status RosTwistPublisherNode::process(ProcessContext& ctx) {
   const Command& c = ctx.in<Command>("COMMAND");
-  double v = 0, w = 0;
-  if (c.action == "forward") v = c.linear != 0 ? c.linear : v_;
-  else if (c.action == "backward") v = c.linear != 0 ? -std::abs(c.linear) : -v_;
-  else if (c.action == "turn_left") w = c.angular != 0 ? c.angular : w_;
-  else if (c.action == "turn_right") w = c.angular != 0 ? -std::abs(c.angular) : -w_;
+  const Twist2 tw = twist_of(c, v_, w_);
+  const double v = tw.v, w = tw.w;
   {
     std::lock_guard<std::mutex> lk(mu_);
     const bool was_moving = cmd_v_ != 0 || cmd_w_ != 0;

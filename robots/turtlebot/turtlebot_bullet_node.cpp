@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "gf/command.hpp"
 #include "gf/log.hpp"
 
 namespace gf {
@@ -67,12 +68,8 @@ Status TurtlebotBulletNode::process(ProcessContext& ctx) {
       last_heading_ = heading;
     }
   }
-  double v = 0, w = 0;
-  if (c.action == "forward") v = c.linear != 0 ? c.linear : v_;
-  else if (c.action == "backward") v = c.linear != 0 ? -std::abs(c.linear) : -v_;
-  else if (c.action == "turn_left") w = c.angular != 0 ? c.angular : w_;
-  else if (c.action == "turn_right") w = c.angular != 0 ? -std::abs(c.angular) : -w_;
-  else if (c.action == "turn_back" && turn_back_from_) {
+  auto [v, w] = twist_of(c, v_, w_);
+  if (c.action == "turn_back" && turn_back_from_) {
     turned_ += std::remainder(heading - last_heading_, 2 * M_PI);
     last_heading_ = heading;
     // Braking from w takes w^2 / (2 a) radians: start it early so the half turn ends at pi.

@@ -16,6 +16,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "bench_replay.hpp"
 #include "bench_util.hpp"
 #include "contour_hu_fingertips_node.hpp"
 #include "gf/graph.hpp"
@@ -28,38 +29,11 @@
 
 namespace {
 
-std::vector<cv::Mat> g_frames;
+std::vector<cv::Mat>& g_frames = gf::bench::replay_frames();
 int g_count = 600;
 std::string g_model;
 std::map<std::string, std::vector<double>> g_ms;
 
-class ReplaySource : public gf::Node {
- public:
-  static gf::NodeSpec spec() {
-    gf::NodeSpec s;
-    s.type = "BenchReplaySource";
-    s.summary = "replays pre-rendered frames";
-    s.output("FRAME", gf::PortType::Frame);
-    s.param(gf::param_int("count", 600).range(0, 1e9));
-    return s;
-  }
-  gf::Status open(const gf::Params& p) override {
-    count_ = p.get<long long>("count");
-    return gf::Status::ok();
-  }
-  gf::Status process(gf::ProcessContext& ctx) override {
-    if (n_ >= count_) return gf::Status::end_of_stream();
-    gf::Frame f;
-    f.bgr = g_frames[static_cast<std::size_t>(n_) % g_frames.size()];
-    ctx.set_clock(static_cast<std::uint64_t>(n_), static_cast<double>(n_) / 30);
-    ctx.emit("FRAME", std::move(f));
-    ++n_;
-    return gf::Status::ok();
-  }
-
- private:
-  long long count_ = 0, n_ = 0;
-};
 
 gf::GateP1Params gate_params() {
   gf::GateP1Params gp;
@@ -166,7 +140,7 @@ int main(int argc, char** argv) {
   gf::set_log_level("warn");
   auto rep = gf::load_plugins(gf::Registry::global(), {GF_PLUGIN_DIR});
   for (auto& e : rep.errors) std::fprintf(stderr, "%s\n", e.c_str());
-  gf::Registry::global().add(ReplaySource::spec(), [] { return std::make_unique<ReplaySource>(); }, "<p1_bench>");
+  gf::Registry::global().add(gf::bench::ReplaySource::spec(), [] { return std::make_unique<gf::bench::ReplaySource>(); }, "<p1_bench>");
   g_model = (std::filesystem::temp_directory_path() / ("p1_bench_" + std::to_string(::getpid()) + ".model")).string();
 
   const int train_images = quick ? 300 : 1000;

@@ -5,6 +5,7 @@
 // Targets: graph <= 1.15 x the straight-line reference, and <= 2.5 ms per frame.
 #include <benchmark/benchmark.h>
 
+#include "bench_replay.hpp"
 #include "bench_util.hpp"
 
 #include <algorithm>
@@ -25,37 +26,10 @@
 
 namespace {
 
-std::vector<cv::Mat> g_frames;
+std::vector<cv::Mat>& g_frames = gf::bench::replay_frames();
 int g_count = 600;
 std::map<std::string, std::vector<double>> g_ms;  // per-frame ms, per repetition
 
-class ReplaySource : public gf::Node {
- public:
-  static gf::NodeSpec spec() {
-    gf::NodeSpec s;
-    s.type = "BenchReplaySource";
-    s.summary = "replays pre-rendered frames";
-    s.output("FRAME", gf::PortType::Frame);
-    s.param(gf::param_int("count", 600).range(0, 1e9));
-    return s;
-  }
-  gf::Status open(const gf::Params& p) override {
-    count_ = p.get<long long>("count");
-    return gf::Status::ok();
-  }
-  gf::Status process(gf::ProcessContext& ctx) override {
-    if (n_ >= count_) return gf::Status::end_of_stream();
-    gf::Frame f;
-    f.bgr = g_frames[static_cast<std::size_t>(n_) % g_frames.size()];
-    ctx.set_clock(static_cast<std::uint64_t>(n_), static_cast<double>(n_) / 30);
-    ctx.emit("FRAME", std::move(f));
-    ++n_;
-    return gf::Status::ok();
-  }
-
- private:
-  long long count_ = 0, n_ = 0;
-};
 
 const char* kGraph = R"(
 threads: 0
@@ -149,7 +123,7 @@ int main(int argc, char** argv) {
   gf::set_log_level("warn");
   auto rep = gf::load_plugins(gf::Registry::global(), {GF_PLUGIN_DIR});
   for (auto& e : rep.errors) std::fprintf(stderr, "%s\n", e.c_str());
-  gf::Registry::global().add(ReplaySource::spec(), [] { return std::make_unique<ReplaySource>(); }, "<p2_bench>");
+  gf::Registry::global().add(gf::bench::ReplaySource::spec(), [] { return std::make_unique<gf::bench::ReplaySource>(); }, "<p2_bench>");
   gf::synth::Renderer r(11);
   gf::synth::Options o;
   o.difficulty = gf::synth::Difficulty::Medium;

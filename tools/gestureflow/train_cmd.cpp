@@ -121,21 +121,6 @@ void set_param(NodeConfig& n, const std::string& name, YAML::Node v) {
   n.params[name] = pv;
 }
 
-DatasetOptions dataset_options(const Params& p) {
-  DatasetOptions o;
-  o.classes = p.get<std::vector<std::string>>("classes");
-  for (auto& a : p.get<std::vector<std::string>>("aliases"))
-    for (auto& [k, v] : parse_aliases(a)) o.aliases[k] = v;
-  o.split = p.get<std::string>("split");
-  o.split_by = p.get<std::string>("split_by");
-  o.test_fraction = p.get<double>("test_fraction");
-  o.seed = static_cast<std::uint64_t>(p.get<long long>("seed"));
-  o.group_regex = p.get<std::string>("group_regex");
-  o.group_size = p.get<long long>("group_size");
-  o.group_origin = p.get<long long>("group_origin");
-  return o;
-}
-
 // One frame's outcome: its label, and the features (train) or gesture (evaluate) the pipeline produced.
 struct Row {
   std::string source;

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "gf/node.hpp"
 #include "gf/types.hpp"
 
 namespace gf {
@@ -45,6 +46,10 @@ struct Dataset {
 struct DatasetError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+
+/// The options an ImageFolderSource's params describe (classes, aliases, split, split_by, test_fraction, seed,
+/// group_regex, group_size, group_origin). Throws DatasetError on a malformed alias.
+GF_API DatasetOptions dataset_options(const Params& p);
 
 /// Reads a dataset folder or manifest. Throws DatasetError with a sentence naming the file (and line).
 GF_API Dataset load_dataset(const std::string& path, const DatasetOptions& opt);

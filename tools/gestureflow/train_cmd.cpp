@@ -22,6 +22,7 @@
 #include "gf/dataset.hpp"
 #include "gf/graph.hpp"
 #include "gf/log.hpp"
+#include "prepare.hpp"
 #include "progress.hpp"
 #include "svm_model.hpp"
 #include "template_model.hpp"
@@ -184,16 +185,8 @@ int run_train(const TrainArgs& a, const std::function<bool()>& load_plugins) {
     return kInvalid;
   }
   // Parse, override, validate: the same checks as `gestureflow run`.
-  Diagnostics diag;
-  GraphConfig cfg = parse_graph_file(a.pipeline, diag);
-  const bool readable = !cfg.nodes.empty() || diag.empty();
-  apply_overrides(cfg, a.sets, diag);
-  if (readable) validate_graph(cfg, Registry::global(), diag);
-  if (!diag.empty()) {
-    diag.sort();
-    std::cerr << diag.str() << a.pipeline << ": " << diag.size() << (diag.size() == 1 ? " error" : " errors") << "\n";
-    return kInvalid;
-  }
+  GraphConfig cfg;
+  if (!prepare(a.pipeline, a.sets, cfg)) return kInvalid;
 
   // The classifier to train.
   int ci = -1;

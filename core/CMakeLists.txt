@@ -8,6 +8,7 @@ add_library(gestureflow_core SHARED
   src/graph_config.cpp
   src/graph.cpp
   src/results.cpp
+  src/metrics.cpp
   src/dataset.cpp
   src/label_track.cpp
 )

@@ -29,7 +29,8 @@ add_executable(core_tests
   core/graph_config_test.cpp
   core/scheduler_test.cpp
   core/basic_nodes_test.cpp
-  core/cli_test.cpp)
+  core/cli_test.cpp
+  core/metrics_test.cpp)
 target_link_libraries(core_tests PRIVATE gestureflow_testing GTest::gtest GTest::gtest_main)
 target_compile_definitions(core_tests PRIVATE
   GF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -286,6 +286,7 @@ struct Graph::Impl : std::enable_shared_from_this<Graph::Impl> {
       const std::uint64_t frame = n.source ? (n.emitted_any ? n.last_emitted + 1 : 0) : ctx.seq();
       std::string msg = n.who() + " failed on frame " + std::to_string(frame) + ": " + st.message();
       result.errors.push_back(msg);
+      result.node_errors.push_back({n.cfg->id, frame, st.message(), n.cfg->on_error == ErrorPolicy::Skip});
       if (n.cfg->on_error == ErrorPolicy::Skip) {
         log().warn("{} (on_error: skip, frame dropped)", msg);
       } else {

@@ -41,10 +41,19 @@ struct GraphStats {
   GF_API std::string table() const;  ///< the `--stats` text
 };
 
+/// One failed process() call: which node, on which frame, and whether the frame was skipped (on_error: skip).
+struct NodeError {
+  std::string node;
+  std::uint64_t frame = 0;
+  std::string message;
+  bool skipped = false;
+};
+
 struct RunResult {
   bool ok = true;
   bool stalled = false;
   std::vector<std::string> errors;  ///< node errors as reported (also the skipped ones)
+  std::vector<NodeError> node_errors;  ///< the same failures of process(), structured
   std::string stop_reason;          ///< why the graph stopped early, if it did
 };
 

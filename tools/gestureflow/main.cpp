@@ -12,6 +12,7 @@
 #include "gf/log.hpp"
 #include "gf/plugin.hpp"
 #include "gf/version.hpp"
+#include "compare_cmd.hpp"
 #include "fit_skin_cmd.hpp"
 #include "inspect.hpp"
 #include "prepare.hpp"
@@ -109,6 +110,8 @@ int main(int argc, char** argv) {
   const std::string exe = exe_path(argv[0]);
   auto run_train = gf::cli::add_train_command(app, [&] { return load(env, exe, extra_dirs); });
   auto* train = app.get_subcommand("train");
+  auto run_compare = gf::cli::add_compare_command(app, [&] { return load(env, exe, extra_dirs); });
+  auto* compare = app.get_subcommand("compare");
 
   try {
     app.parse(argc, argv);
@@ -123,6 +126,7 @@ int main(int argc, char** argv) {
   if (*synth) return run_synth();  // these need no plugins
   if (*fit_skin) return run_fit_skin();
   if (*train) return run_train();  // loads the plugins itself
+  if (*compare) return run_compare();  // likewise
 
   if (*plugins) {
     bool ok = load(env, exe, extra_dirs);

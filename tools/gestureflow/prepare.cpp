@@ -7,6 +7,8 @@
 
 namespace gf::cli {
 
+using gf::GraphConfig, gf::NodeConfig, gf::PortBinding, gf::ParamValue;
+
 // `run --source KIND`: swaps the pipeline's one frame source (same id and outputs) for another kind of source.
 bool swap_source(gf::GraphConfig& cfg, const std::string& kind) {
   gf::NodeConfig* src = nullptr;
@@ -68,6 +70,64 @@ bool prepare(const std::string& file, const std::vector<std::string>& sets, gf::
     return false;
   }
   return true;
+}
+
+// Where a stream comes from.
+std::map<std::string, int> producers(const GraphConfig& cfg) {
+  std::map<std::string, int> p;
+  for (std::size_t i = 0; i < cfg.nodes.size(); ++i)
+    for (auto& b : cfg.nodes[i].outputs) p[b.stream] = static_cast<int>(i);
+  return p;
+}
+
+const PortBinding* binding(const std::vector<PortBinding>& v, const std::string& tag) {
+  for (auto& b : v)
+    if (b.tag == tag) return &b;
+  return nullptr;
+}
+
+std::set<int> upstream(const GraphConfig& cfg, int start) {
+  const auto prod = producers(cfg);
+  std::set<int> seen;
+  std::vector<int> todo{start};
+  while (!todo.empty()) {
+    const int i = todo.back();
+    todo.pop_back();
+    if (!seen.insert(i).second) continue;
+    for (auto& b : cfg.nodes[static_cast<std::size_t>(i)].inputs)
+      if (auto it = prod.find(b.stream); it != prod.end()) todo.push_back(it->second);
+  }
+  return seen;
+}
+
+GraphConfig subgraph(const GraphConfig& cfg, const std::set<int>& keep) {
+  GraphConfig sub;
+  sub.name = cfg.name;
+  sub.file = cfg.file;
+  sub.threads = cfg.threads;
+  sub.stall_timeout_s = cfg.stall_timeout_s;
+  std::set<std::string> used;
+  for (int i : keep) {
+    const auto& n = cfg.nodes[static_cast<std::size_t>(i)];
+    sub.nodes.push_back(n);
+    for (auto& b : n.inputs) used.insert(b.stream);
+    for (auto& b : n.outputs) used.insert(b.stream);
+  }
+  for (auto& s : cfg.streams)
+    if (used.count(s.name)) sub.streams.push_back(s);
+  return sub;
+}
+
+NodeConfig* find(GraphConfig& cfg, const std::string& id) {
+  for (auto& n : cfg.nodes)
+    if (n.id == id) return &n;
+  return nullptr;
+}
+
+void set_param(NodeConfig& n, const std::string& name, YAML::Node v) {
+  ParamValue pv;
+  pv.value = std::move(v);
+  n.params[name] = pv;
 }
 
 }  // namespace gf::cli

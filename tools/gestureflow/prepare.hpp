@@ -1,4 +1,6 @@
 #pragma once
+#include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -12,4 +14,16 @@ bool swap_source(gf::GraphConfig& cfg, const std::string& kind);
 /// registry. Prints every error with a count line; returns false on any.
 bool prepare(const std::string& file, const std::vector<std::string>& sets, gf::GraphConfig& cfg,
              const std::string& source = {});
+
+// Graph surgery shared by train and compare.
+/// Stream name -> index of the node that produces it.
+std::map<std::string, int> producers(const gf::GraphConfig& cfg);
+/// The binding of port `tag`, or null.
+const gf::PortBinding* binding(const std::vector<gf::PortBinding>& v, const std::string& tag);
+/// Node `start` and every node upstream of it (indices).
+std::set<int> upstream(const gf::GraphConfig& cfg, int start);
+/// The nodes `keep` with the streams they use.
+gf::GraphConfig subgraph(const gf::GraphConfig& cfg, const std::set<int>& keep);
+gf::NodeConfig* find(gf::GraphConfig& cfg, const std::string& id);
+void set_param(gf::NodeConfig& n, const std::string& name, YAML::Node v);
 }  // namespace gf::cli

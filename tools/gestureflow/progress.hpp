@@ -16,7 +16,7 @@ class Progress {
   void update(long long n) {
     if (!tty_) return;
     auto now = Clock::now();
-    if (n < total_ && now - last_ < std::chrono::milliseconds(100)) return;
+    if ((total_ <= 0 || n < total_) && now - last_ < std::chrono::milliseconds(100)) return;
     last_ = now;
     const double el = std::chrono::duration<double>(now - t0_).count();
     const double rate = el > 0 ? static_cast<double>(n) / el : 0;
@@ -24,6 +24,12 @@ class Progress {
     const int width = 30, fill = static_cast<int>(frac * width);
     std::string bar(static_cast<std::size_t>(fill), '#');
     bar.resize(width, '.');
+    if (total_ <= 0) {  // unknown length (a bag, a camera): count and rate only
+      std::fprintf(stderr, "\r%s %lld  %.0f/s ", what_.c_str(), n, rate);
+      std::fflush(stderr);
+      drawn_ = true;
+      return;
+    }
     const double eta = rate > 0 ? static_cast<double>(total_ - n) / rate : 0;
     std::fprintf(stderr, "\r%s [%s] %lld/%lld  %.0f/s  ETA %.0f s ", what_.c_str(), bar.c_str(), n, total_, rate, eta);
     std::fflush(stderr);

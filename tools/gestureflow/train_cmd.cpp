@@ -33,15 +33,6 @@ namespace {
 
 constexpr int kOk = 0, kRuntime = 1, kInvalid = 2;
 
-struct TrainArgs {
-  std::string pipeline, dataset, classes, split, out, node, export_dir, report, grid = "full", metric = "i1";
-  std::string template_features = "hu1,hu2,hu3,hu4,hu5,hu6,hu7";
-  std::vector<std::string> sets;
-  int folds = 5, jobs = 0, templates_per_class = 1;
-  unsigned seed = 1;
-  bool no_evaluate = false;
-};
-
 struct Failure {
   int code;
   std::string message;
@@ -61,65 +52,6 @@ std::string join(const std::vector<std::string>& v, const char* sep = ", ") {
   std::string r;
   for (auto& s : v) r += (r.empty() ? "" : sep) + s;
   return r;
-}
-
-// Where a stream comes from.
-std::map<std::string, int> producers(const GraphConfig& cfg) {
-  std::map<std::string, int> p;
-  for (std::size_t i = 0; i < cfg.nodes.size(); ++i)
-    for (auto& b : cfg.nodes[i].outputs) p[b.stream] = static_cast<int>(i);
-  return p;
-}
-
-const PortBinding* binding(const std::vector<PortBinding>& v, const std::string& tag) {
-  for (auto& b : v)
-    if (b.tag == tag) return &b;
-  return nullptr;
-}
-
-// Node `start` and everything upstream of it.
-std::set<int> upstream(const GraphConfig& cfg, int start) {
-  const auto prod = producers(cfg);
-  std::set<int> seen;
-  std::vector<int> todo{start};
-  while (!todo.empty()) {
-    const int i = todo.back();
-    todo.pop_back();
-    if (!seen.insert(i).second) continue;
-    for (auto& b : cfg.nodes[static_cast<std::size_t>(i)].inputs)
-      if (auto it = prod.find(b.stream); it != prod.end()) todo.push_back(it->second);
-  }
-  return seen;
-}
-
-GraphConfig subgraph(const GraphConfig& cfg, const std::set<int>& keep) {
-  GraphConfig sub;
-  sub.name = cfg.name;
-  sub.file = cfg.file;
-  sub.threads = cfg.threads;
-  sub.stall_timeout_s = cfg.stall_timeout_s;
-  std::set<std::string> used;
-  for (int i : keep) {
-    const auto& n = cfg.nodes[static_cast<std::size_t>(i)];
-    sub.nodes.push_back(n);
-    for (auto& b : n.inputs) used.insert(b.stream);
-    for (auto& b : n.outputs) used.insert(b.stream);
-  }
-  for (auto& s : cfg.streams)
-    if (used.count(s.name)) sub.streams.push_back(s);
-  return sub;
-}
-
-NodeConfig* find(GraphConfig& cfg, const std::string& id) {
-  for (auto& n : cfg.nodes)
-    if (n.id == id) return &n;
-  return nullptr;
-}
-
-void set_param(NodeConfig& n, const std::string& name, YAML::Node v) {
-  ParamValue pv;
-  pv.value = std::move(v);
-  n.params[name] = pv;
 }
 
 // One frame's outcome: its label, and the features (train) or gesture (evaluate) the pipeline produced.
@@ -178,15 +110,11 @@ void write_text(const std::filesystem::path& p, const std::string& s) {
   if (!f.flush()) throw Failure{kRuntime, p.string() + ": cannot write"};
 }
 
-int run_train(const TrainArgs& a, const std::function<bool()>& load_plugins) {
+int run_train(const TrainArgs& a) {
   const auto t_start = std::chrono::steady_clock::now();
-  if (!load_plugins()) {
-    std::cerr << "error: plugins were rejected (above); nothing was started\n";
-    return kInvalid;
-  }
   // Parse, override, validate: the same checks as `gestureflow run`.
   GraphConfig cfg;
-  if (!prepare(a.pipeline, a.sets, cfg)) return kInvalid;
+  if (!prepare(a.pipeline, a.sets, cfg, a.source)) return kInvalid;
 
   // The classifier to train.
   int ci = -1;
@@ -574,6 +502,18 @@ int run_train(const TrainArgs& a, const std::function<bool()>& load_plugins) {
 
 }  // namespace
 
+int train(const TrainArgs& a) {
+  try {
+    return run_train(a);
+  } catch (const Failure& f) {
+    std::cerr << "error: " << f.message << "\n";
+    return f.code;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kRuntime;
+  }
+}
+
 std::function<int()> add_train_command(CLI::App& app, std::function<bool()> load_plugins) {
   auto a = std::make_shared<TrainArgs>();
   auto* c = app.add_subcommand("train", "Train a pipeline's SvmClassifier or TemplateClassifier on a labeled dataset");
@@ -610,15 +550,11 @@ std::function<int()> add_train_command(CLI::App& app, std::function<bool()> load
   c->add_option("--template-features", a->template_features, "templates: features to match, comma-separated")
       ->default_val("hu1,hu2,hu3,hu4,hu5,hu6,hu7");
   return [a, load_plugins]() -> int {
-    try {
-      return run_train(*a, load_plugins);
-    } catch (const Failure& f) {
-      std::cerr << "error: " << f.message << "\n";
-      return f.code;
-    } catch (const std::exception& e) {
-      std::cerr << "error: " << e.what() << "\n";
-      return kRuntime;
+    if (!load_plugins()) {
+      std::cerr << "error: plugins were rejected (above); nothing was started\n";
+      return kInvalid;
     }
+    return train(*a);
   };
 }
 

@@ -1,0 +1,1086 @@
+// gestureflow compare — several pipelines on one recorded dataset, in one process, from one source (fan-out):
+// accuracy, rejections, per-class figures, confusion, macro-F1 with a bootstrap interval, latency, segmentation
+// and McNemar's test between every pair; a terminal table, --json, --html, --results. See docs/compare.md.
+#include "compare_cmd.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <csignal>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <set>
+#include <thread>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "gf/dataset.hpp"
+#include "gf/graph.hpp"
+#include "gf/log.hpp"
+#include "gf/metrics.hpp"
+#include "gf/results.hpp"
+#include "learn.hpp"
+#include "overlay_draw.hpp"
+#include "prepare.hpp"
+#include "progress.hpp"
+#include "train_cmd.hpp"
+
+namespace gf::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::ordered_json;
+constexpr int kOk = 0, kRuntime = 1, kInvalid = 2;
+const char* const kSourceId = "source";
+const char* const kFrames = "frames";
+
+struct CompareArgs {
+  std::vector<std::string> inputs, sets;
+  std::string dataset, classes, labels_map, train_split, json_out, html_out, overlays, results_out;
+  std::string models = "out/compare/models", grid = "full";
+  int bootstrap = 1000, gallery = 6, threads = -1, in_flight = 1;
+  unsigned seed = 1;
+  bool retrain = false;
+};
+
+struct Failure {
+  int code;
+  std::string message;
+};
+
+struct FailedFrame {
+  std::uint64_t frame = 0;
+  std::string source, node, message;
+};
+
+struct Worst {
+  ResultRecord rec;
+  double rank = 0;
+  std::string png, file;
+};
+
+struct Model {
+  std::string node, type, path, provenance, trained_on;
+};
+
+// One pipeline being compared: from a YAML file (run here) or from a results file (records only).
+struct Entry {
+  std::string name, file;
+  bool live = false;
+  std::vector<std::string> sets;  // the --set overrides that apply to it
+  GraphConfig cfg;
+  int src = -1, clf = -1;
+  std::string frame_stream, gesture_stream, mask_stream, regions_stream, features_stream;
+  std::set<int> nodes;
+  std::vector<Model> models;
+  std::vector<ResultRecord> records;
+  std::vector<FailedFrame> failed;
+  std::vector<Worst> worst;
+};
+
+std::string join(const std::vector<std::string>& v, const char* sep = ", ") {
+  std::string r;
+  for (auto& s : v) r += (r.empty() ? "" : sep) + s;
+  return r;
+}
+
+std::string lower_ext(const std::string& p) {
+  std::string e = fs::path(p).extension().string();
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return e;
+}
+
+bool is_results_file(const std::string& p) {
+  const std::string e = lower_ext(p);
+  if (e == ".jsonl" || e == ".json") return true;
+  if (e == ".yaml" || e == ".yml") return false;
+  std::ifstream in(p);
+  char c = 0;
+  while (in.get(c) && std::isspace(static_cast<unsigned char>(c))) {
+  }
+  return c == '{';
+}
+
+std::string flow(const YAML::Node& v) {
+  YAML::Emitter e;
+  e << YAML::Flow << v;
+  return e.c_str();
+}
+
+PortType out_type(const NodeConfig& n, const std::string& tag) {
+  const NodeSpec& s = Registry::global().find(n.type)->spec;
+  return s.outputs[static_cast<std::size_t>(s.output_index(tag))].type;
+}
+
+// The streams and nodes of a pipeline that compare runs: everything upstream of its gesture (and mask).
+void analyse(Entry& e) {
+  const GraphConfig& cfg = e.cfg;
+  const std::string& f = e.file;
+  const NodeConfig* writer = nullptr;
+  for (auto& n : cfg.nodes)
+    if (n.type == "ResultsWriter" && binding(n.inputs, "GESTURE")) writer = writer ? writer : &n;
+  std::vector<std::string> gestures;
+  for (auto& n : cfg.nodes)
+    for (auto& b : n.outputs)
+      if (out_type(n, b.tag) == PortType::Gesture) gestures.push_back(b.stream);
+  if (writer) {
+    e.gesture_stream = binding(writer->inputs, "GESTURE")->stream;
+    if (auto* m = binding(writer->inputs, "MASK")) e.mask_stream = m->stream;
+  } else if (gestures.size() == 1) {
+    e.gesture_stream = gestures[0];
+  } else {
+    throw Failure{kInvalid, f + ": " + (gestures.empty() ? std::string("no node produces a gesture")
+                                                         : "several gesture streams (" + join(gestures) +
+                                                               "); add a ResultsWriter on the one to compare")};
+  }
+  const auto prod = producers(cfg);
+  e.clf = prod.at(e.gesture_stream);
+  std::set<int> up = upstream(cfg, e.clf);
+  const auto order = topological_order(cfg);
+  if (e.mask_stream.empty())
+    for (int i : order) {
+      if (!up.count(i)) continue;
+      for (auto& b : cfg.nodes[static_cast<std::size_t>(i)].outputs)
+        if (e.mask_stream.empty() && out_type(cfg.nodes[static_cast<std::size_t>(i)], b.tag) == PortType::Mask)
+          e.mask_stream = b.stream;
+    }
+  if (!e.mask_stream.empty())
+    for (int i : upstream(cfg, prod.at(e.mask_stream))) up.insert(i);
+  for (int i : order) {
+    if (!up.count(i)) continue;
+    for (auto& b : cfg.nodes[static_cast<std::size_t>(i)].outputs)
+      if (e.regions_stream.empty() && out_type(cfg.nodes[static_cast<std::size_t>(i)], b.tag) == PortType::HandRegions)
+        e.regions_stream = b.stream;
+  }
+  const NodeConfig& clf = cfg.nodes[static_cast<std::size_t>(e.clf)];
+  const NodeSpec& cs = Registry::global().find(clf.type)->spec;
+  for (auto& b : clf.inputs)
+    for (auto& p : cs.inputs)
+      if (p.tag == b.tag && p.type == PortType::Features && e.features_stream.empty()) e.features_stream = b.stream;
+  std::vector<int> sources;
+  for (int i : up)
+    if (Registry::global().find(cfg.nodes[static_cast<std::size_t>(i)].type)->spec.is_source()) sources.push_back(i);
+  if (sources.size() != 1)
+    throw Failure{kInvalid, f + ": the gesture '" + e.gesture_stream + "' must come from exactly one frame source, it has " +
+                                std::to_string(sources.size())};
+  e.src = sources[0];
+  const PortBinding* fb = binding(cfg.nodes[static_cast<std::size_t>(e.src)].outputs, "FRAME");
+  if (!fb) throw Failure{kInvalid, f + ": source '" + cfg.nodes[static_cast<std::size_t>(e.src)].id + "' has no FRAME output"};
+  e.frame_stream = fb->stream;
+  up.erase(e.src);
+  e.nodes = up;
+}
+
+// The one source every pipeline reads: --dataset (a folder or manifest, a video, a bag) or the first pipeline's.
+struct SourcePlan {
+  NodeConfig node;
+  std::string path, kind, part = "all";
+  Dataset ds;  // folder datasets: what the source will read
+  bool folder = false;
+  std::map<std::string, std::string> post_aliases;  // videos and bags: --labels-map applied here
+  std::vector<std::string> post_classes;
+};
+
+SourcePlan plan_source(const CompareArgs& a, const Entry* first) {
+  SourcePlan s;
+  std::string kind;
+  if (!a.dataset.empty()) {
+    std::error_code ec;
+    if (!fs::exists(a.dataset, ec)) throw Failure{kInvalid, "--dataset " + a.dataset + ": no such file or folder"};
+    const std::string ext = lower_ext(a.dataset);
+    if (fs::is_directory(a.dataset, ec) || ext == ".csv" || ext == ".yaml" || ext == ".yml") kind = "ImageFolderSource";
+    else if (ext == ".bag") kind = "RosbagSource";
+    else kind = "VideoFileSource";
+    if (!Registry::global().find(kind))
+      throw Failure{kInvalid, "--dataset " + a.dataset + ": reading it needs the " + kind + " node, which no plugin provides here"};
+  }
+  if (first && (kind.empty() || first->cfg.nodes[static_cast<std::size_t>(first->src)].type == kind)) {
+    s.node = first->cfg.nodes[static_cast<std::size_t>(first->src)];
+  } else if (!kind.empty()) {
+    s.node.type = kind;
+  } else {
+    throw Failure{kInvalid, "give --dataset, or a pipeline whose source compare can use"};
+  }
+  s.node.id = kSourceId;
+  s.node.inputs.clear();
+  s.node.outputs = {PortBinding{"FRAME", kFrames, {}, {}}};
+  s.node.on_error = ErrorPolicy::Stop;
+  s.folder = s.node.type == "ImageFolderSource";
+  if (!a.dataset.empty()) set_param(s.node, "path", YAML::Node(a.dataset));
+  if (s.folder) {
+    if (!a.classes.empty()) set_param(s.node, "classes", YAML::Node(split_list(a.classes)));
+    if (!a.labels_map.empty()) set_param(s.node, "aliases", YAML::Node(split_list(a.labels_map)));
+    if (a.train_split == "person" || a.train_split == "seed") {
+      set_param(s.node, "split_by", YAML::Node(a.train_split == "person" ? "group" : "seed"));
+      set_param(s.node, "split", YAML::Node("test"));
+    } else if (a.train_split == "all") {
+      set_param(s.node, "split", YAML::Node("all"));
+    }
+  } else {
+    if (!a.train_split.empty() && a.train_split != "all")
+      throw Failure{kInvalid, "--train-split " + a.train_split + ": only a dataset folder or manifest can be split (the source is a " +
+                                  s.node.type + ")"};
+    if (!a.classes.empty()) s.post_classes = split_list(a.classes);
+    try {
+      if (!a.labels_map.empty()) s.post_aliases = parse_aliases(a.labels_map);
+    } catch (const DatasetError& e) {
+      throw Failure{kInvalid, std::string("--labels-map: ") + e.what()};
+    }
+  }
+  const NodeSpec& spec = Registry::global().find(s.node.type)->spec;
+  Diagnostics diag;
+  check_node_params(s.node, spec, diag);
+  if (!diag.empty()) throw Failure{kInvalid, "the compare source (" + s.node.type + "): " + diag.str()};
+  const Params p = resolve_params(s.node, spec);
+  s.path = p.has("path") ? p.get<std::string>("path") : s.node.type;
+  s.kind = s.node.type;
+  if (s.folder) {
+    try {
+      DatasetOptions o = dataset_options(p);
+      s.ds = load_dataset(s.path, o);
+      if (o.split != "all") {
+        char b[200];
+        std::snprintf(b, sizeof b, "%s part, %s (test_fraction %.2f, seed %llu)", o.split.c_str(),
+                      o.split_by == "group" ? "person-disjoint" : "seeded per image", o.test_fraction,
+                      static_cast<unsigned long long>(o.seed));
+        s.part = b;
+      }
+    } catch (const DatasetError& e) {
+      throw Failure{kInvalid, std::string(e.what())};
+    }
+    if (s.ds.items.empty()) throw Failure{kInvalid, s.path + ": no images in the " + s.part + " part"};
+    for (auto& l : s.ds.labels)
+      if (!s.ds.per_label.count(l) || s.ds.per_label.at(l) == 0)
+        throw Failure{kInvalid, s.path + ": class '" + l + "' has no images in the " + s.part + " part"};
+  } else if (p.has("path")) {
+    std::error_code ec;
+    if (!fs::exists(s.path, ec)) throw Failure{kInvalid, s.path + ": no such file (the compare source's path)"};
+  }
+  return s;
+}
+
+// Trains (or finds) the model of every trainable classifier of a pipeline.
+void provide_models(Entry& e, const CompareArgs& a, const SourcePlan& sp) {
+  for (int i : e.nodes) {
+    NodeConfig& n = e.cfg.nodes[static_cast<std::size_t>(i)];
+    if (n.type != "SvmClassifier" && n.type != "TemplateClassifier") continue;
+    Model m{n.id, n.type, resolve_params(n, Registry::global().find(n.type)->spec).get<std::string>("model"), "given", ""};
+    std::error_code ec;
+    if (!a.retrain && fs::exists(m.path, ec)) {
+      try {
+        learn::ModelHeader h;
+        learn::read_model_file(m.path, "", h);
+        if (h.training && h.training.IsMap()) {
+          auto str = [&](const char* k) { return h.training[k] ? h.training[k].as<std::string>() : std::string("?"); };
+          m.trained_on = str("dataset") + ", split " + str("split");
+        }
+      } catch (const std::exception& ex) {
+        throw Failure{kInvalid, e.file + ": node '" + n.id + "': " + ex.what()};
+      }
+      e.models.push_back(m);
+      continue;
+    }
+    const Params p = resolve_params(sp.node, Registry::global().find(sp.node.type)->spec);
+    if (!sp.folder || p.get<std::string>("split") != "test")
+      throw Failure{kInvalid, e.file + ": node '" + n.id + "' needs a model and " +
+                                  (a.retrain ? std::string("--retrain was given") : m.path + " does not exist") +
+                                  "; give one (--set " + e.name + ":" + n.id + ".model=FILE) or compare on a dataset "
+                                  "folder or manifest with --train-split person|seed to train it on the train part"};
+    TrainArgs t;
+    t.pipeline = e.file;
+    t.node = n.id;
+    fs::create_directories(a.models, ec);
+    t.out = (fs::path(a.models) / (e.name + "." + n.id + ".model")).string();
+    t.no_evaluate = true;
+    t.grid = a.grid;
+    t.split = p.get<std::string>("split_by") == "group" ? "person" : "seed";
+    const NodeConfig& own = e.cfg.nodes[static_cast<std::size_t>(e.src)];
+    if (own.type != "ImageFolderSource") t.source = "dataset:" + sp.path;
+    t.sets = e.sets;
+    for (auto& [k, v] : sp.node.params)  // the compare source's dataset, classes, aliases and split parameters
+      if (k != "split" && k != "split_by") t.sets.push_back(own.id + "." + k + "=" + flow(v.value));
+    std::cout << "compare: training " << e.name << ":" << n.id << " (" << n.type << ") on the train part -> " << t.out << "\n";
+    const int rc = train(t);
+    if (rc != 0) throw Failure{rc, e.file + ": training node '" + n.id + "' failed (above)"};
+    std::cout << "\n";
+    m.path = t.out;
+    m.provenance = "trained";
+    m.trained_on = sp.path + ", train part of the same split";
+    set_param(n, "model", YAML::Node(m.path));
+    e.models.push_back(m);
+  }
+}
+
+// Everyone's nodes behind one source.
+GraphConfig merge(const std::vector<Entry*>& live, int threads) {
+  GraphConfig g;
+  g.name = "compare";
+  g.file = "compare";
+  g.threads = threads;
+  NodeConfig src;
+  src.id = kSourceId;
+  src.type = "CompareSource";
+  src.outputs = {PortBinding{"FRAME", kFrames, {}, {}}};
+  g.nodes.push_back(src);
+  auto block = [&](const std::string& s) {
+    StreamConfig sc;
+    sc.name = s;
+    sc.policy = QueuePolicy::Block;
+    g.streams.push_back(sc);
+  };
+  block(kFrames);
+  for (Entry* e : live) {
+    std::set<std::string> streams;
+    for (int i : e->nodes) {
+      NodeConfig n = e->cfg.nodes[static_cast<std::size_t>(i)];
+      n.id = e->name + "/" + n.id;
+      n.on_error = ErrorPolicy::Skip;  // a failing frame of one pipeline costs the others nothing
+      for (auto* v : {&n.inputs, &n.outputs})
+        for (auto& b : *v) {
+          b.stream = b.stream == e->frame_stream ? std::string(kFrames) : e->name + "/" + b.stream;
+          if (b.stream != kFrames) streams.insert(b.stream);
+        }
+      g.nodes.push_back(n);
+    }
+    for (auto& s : streams) block(s);
+  }
+  return g;
+}
+
+// Lockstep: compare's source wraps the real one and lets at most `window` frames be in flight (emitted, and not
+// yet answered by every pipeline), so a frame's end-to-end time is its own, not the wait behind a backlog of
+// frames read ahead. window 0: free-running.
+struct Lockstep {
+  std::string type;
+  Params params;
+  std::size_t pipelines = 1;
+  int window = 1;
+  double timeout_s = 2;
+  std::mutex mu;
+  std::condition_variable cv;
+  std::uint64_t in_flight = 0, timeouts = 0;
+  std::map<std::uint64_t, std::size_t> answered;
+  std::map<std::uint64_t, double> emitted_at, read_ms;
+  std::vector<float> read_us;  // every read, for the source's latency
+
+  void answer(std::uint64_t seq) {
+    std::lock_guard<std::mutex> lk(mu);
+    if (++answered[seq] == pipelines) {
+      answered.erase(seq);
+      read_ms.erase(seq);
+      if (emitted_at.erase(seq) && in_flight > 0) --in_flight;
+      cv.notify_all();
+    }
+  }
+};
+Lockstep* g_lockstep = nullptr;
+
+class CompareSourceNode : public Node {
+ public:
+  static NodeSpec spec() {
+    NodeSpec s;
+    s.type = "CompareSource";
+    s.summary = "gestureflow compare's source: the dataset's source, paced so every pipeline sees one frame at a time";
+    s.output("FRAME", PortType::Frame, "the frame");
+    return s;
+  }
+  Status open(const Params&) override {
+    L_ = g_lockstep;
+    const NodeTypeInfo* info = Registry::global().find(L_->type);
+    inner_ = info->factory();
+    spec_ = info->spec;
+    ctx_ = std::make_unique<ProcessContext>(spec_, kSourceId);
+    return inner_->open(L_->params);
+  }
+  Status process(ProcessContext& ctx) override {
+    for (;;) {
+      for (auto& o : ctx_->outputs()) o = Packet();
+      const auto t0 = std::chrono::steady_clock::now();
+      Status st = inner_->process(*ctx_);
+      const double read = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      if (!st.is_ok()) return st;
+      const Packet& p = ctx_->outputs()[0];
+      if (p.empty()) continue;
+      std::unique_lock<std::mutex> lk(L_->mu);
+      if (L_->window > 0 &&
+          !L_->cv.wait_for(lk, std::chrono::duration<double>(L_->timeout_s),
+                           [&] { return L_->in_flight < static_cast<std::uint64_t>(L_->window); })) {
+        ++L_->timeouts;  // some pipeline dropped a frame: stop waiting for it
+        L_->in_flight = 0;
+        L_->emitted_at.clear();
+        L_->answered.clear();
+      }
+      ++L_->in_flight;
+      L_->emitted_at[p.seq()] = steady_seconds();
+      L_->read_ms[p.seq()] = read;
+      L_->read_us.push_back(static_cast<float>(read * 1000));
+      lk.unlock();
+      ctx.emit_packet(0, p);
+      return st;
+    }
+  }
+  Status close() override { return inner_ ? inner_->close() : Status::ok(); }
+
+ private:
+  Lockstep* L_ = nullptr;
+  std::unique_ptr<Node> inner_;
+  NodeSpec spec_;
+  std::unique_ptr<ProcessContext> ctx_;
+};
+
+Graph* g_compare = nullptr;
+void on_signal(int) {
+  if (g_compare) g_compare->stop();
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+}
+
+double rank_of(const ResultRecord& r) { return r.rejected ? 0.5 * r.score : 1.0 + r.score; }
+bool worse(const Worst& x, const Worst& y) { return x.rank != y.rank ? x.rank > y.rank : x.rec.frame < y.rec.frame; }
+
+std::string truth_of(const ResultRecord& r) { return r.truth.value_or(""); }
+bool correct(const ResultRecord& r) { return r.truth && !r.rejected && r.gesture && *r.gesture == *r.truth; }
+
+struct RunOutcome {
+  std::size_t frames = 0;
+  double wall_s = 0;
+  LatencySummary source_ms;
+  std::vector<std::string> unreadable, errors;
+  std::uint64_t timeouts = 0;
+  bool stopped = false;
+};
+
+// Runs the merged graph, turning every pipeline's gesture into a ResultRecord (the ResultsWriter's fields).
+RunOutcome run_live(const SourcePlan& sp, std::vector<Entry*>& live, const CompareArgs& a) {
+  RunOutcome out;
+  if (!Registry::global().find("CompareSource"))
+    Registry::global().add(CompareSourceNode::spec(), [] { return std::unique_ptr<Node>(new CompareSourceNode()); }, "<builtin>");
+  Lockstep L;
+  L.type = sp.node.type;
+  L.params = resolve_params(sp.node, Registry::global().find(sp.node.type)->spec);
+  L.pipelines = live.size();
+  L.window = a.threads == 0 ? 0 : a.in_flight;  // one thread runs each frame through every node anyway
+  g_lockstep = &L;
+  const int threads = a.threads >= 0 ? a.threads
+                                     : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())) + (L.window > 0 ? 1 : 0);
+  GraphConfig g = merge(live, threads);
+  Diagnostics diag;
+  validate_graph(g, Registry::global(), diag);
+  if (!diag.empty()) throw Failure{kRuntime, "the combined graph is invalid (a bug in compare):\n" + diag.str()};
+  auto graph = Graph::create(g, Registry::global(), diag);
+  if (!graph) throw Failure{kRuntime, diag.str()};
+
+  struct FrameInfo {
+    std::string source;
+    std::optional<std::string> label;
+    cv::Mat bgr, truth;
+    std::size_t pending = 0;
+  };
+  struct Partial {
+    Packet mask, regions, features;
+  };
+  std::mutex mu;
+  std::map<std::uint64_t, FrameInfo> frames;
+  std::map<std::uint64_t, std::string> sources;
+  std::vector<std::map<std::uint64_t, Partial>> partial(live.size());
+  std::size_t records = 0;
+  const long long total = sp.folder ? static_cast<long long>(sp.ds.items.size()) : [&]() -> long long {
+    if (sp.kind != "VideoFileSource") return 0;
+    cv::VideoCapture cap(sp.path);
+    return cap.isOpened() ? static_cast<long long>(cap.get(cv::CAP_PROP_FRAME_COUNT)) : 0;
+  }();
+  Progress bar("compare", total);
+  const bool want_images = a.gallery > 0 || !a.overlays.empty();
+
+  graph->observe(kFrames, [&](const Packet& p) {
+    const Frame& f = p.get<Frame>();
+    std::lock_guard<std::mutex> lk(mu);
+    FrameInfo& fi = frames[p.seq()];
+    fi.source = f.source;
+    fi.label = f.label;
+    if (fi.label && !sp.post_aliases.empty())
+      if (auto it = sp.post_aliases.find(*fi.label); it != sp.post_aliases.end()) fi.label = it->second;
+    fi.truth = f.truth_mask;
+    if (want_images) fi.bgr = f.bgr;
+    fi.pending = live.size();
+    sources[p.seq()] = f.source;
+    ++out.frames;
+  });
+  for (std::size_t k = 0; k < live.size(); ++k) {
+    Entry& e = *live[k];
+    const std::string pre = e.name + "/";
+    auto keep = [&, k](const std::string& stream, Packet Partial::*slot) {
+      if (stream.empty()) return;
+      graph->observe(pre + stream, [&, k, slot](const Packet& p) {
+        std::lock_guard<std::mutex> lk(mu);
+        partial[k][p.seq()].*slot = p;
+      });
+    };
+    keep(e.mask_stream, &Partial::mask);
+    if (want_images) {
+      keep(e.regions_stream, &Partial::regions);
+      keep(e.features_stream, &Partial::features);
+    }
+    graph->observe(pre + e.gesture_stream, [&, k, pre](const Packet& p) {
+      Entry& en = *live[k];
+      const Gesture& gs = p.get<Gesture>();
+      ResultRecord r;
+      r.frame = p.seq();
+      r.t = p.timestamp();
+      r.pipeline = en.name;
+      const double now = steady_seconds();
+      for (const auto& t : p.trace())
+        r.node_ms[t.node.rfind(pre, 0) == 0 ? t.node.substr(pre.size()) : t.node] = t.process_us / 1000.0;
+      {
+        std::lock_guard<std::mutex> lk(L.mu);
+        auto at = L.emitted_at.find(p.seq());
+        r.e2e_ms = at != L.emitted_at.end() ? (now - at->second) * 1000.0 : p.origin() > 0 ? (now - p.origin()) * 1000.0 : 0;
+        if (auto rd = L.read_ms.find(p.seq()); rd != L.read_ms.end()) r.node_ms[kSourceId] = rd->second;
+      }
+      L.answer(p.seq());
+      if (!gs.label.empty()) r.gesture = gs.label;
+      r.score = gs.score;
+      r.rejected = gs.rejected;
+      r.reason = gs.reason;
+      Frame frame;
+      Partial part;
+      {
+        std::lock_guard<std::mutex> lk(mu);
+        auto pit = partial[k].find(p.seq());
+        if (pit != partial[k].end()) {
+          part = std::move(pit->second);
+          partial[k].erase(pit);
+        }
+        auto fit = frames.find(p.seq());
+        if (fit != frames.end()) {
+          FrameInfo& fi = fit->second;
+          r.source = fi.source;
+          r.truth = fi.label;
+          frame.bgr = fi.bgr;
+          frame.truth_mask = fi.truth;
+          frame.source = fi.source;
+          frame.label = fi.label;
+          if (--fi.pending == 0) frames.erase(fit);
+        }
+      }
+      if (!part.mask.empty() && !frame.truth_mask.empty()) {
+        const Mask& m = part.mask.get<Mask>();
+        if (m.mask.size() == frame.truth_mask.size()) {
+          const MaskScores s = score_mask(m.mask, frame.truth_mask);
+          r.iou = s.iou, r.pixel_precision = s.precision, r.pixel_recall = s.recall;
+        }
+      }
+      const bool wrong = r.truth && !correct(r);
+      Worst w{r, rank_of(r), "", ""};
+      bool draw = false;
+      if (wrong && !frame.bgr.empty()) {
+        std::lock_guard<std::mutex> lk(mu);
+        draw = !a.overlays.empty() || static_cast<int>(en.worst.size()) < a.gallery ||
+               (a.gallery > 0 && worse(w, en.worst.back()));
+      }
+      if (draw) {
+        OverlayInputs oi;
+        oi.frame = &frame;
+        oi.gesture = &gs;
+        if (!part.mask.empty()) oi.mask = &part.mask.get<Mask>();
+        if (!part.regions.empty()) oi.regions = &part.regions.get<HandRegions>();
+        if (!part.features.empty()) oi.features = &part.features.get<Features>();
+        cv::Mat img = draw_overlay(oi);
+        std::vector<uchar> png;
+        cv::imencode(".png", img, png);
+        w.png.assign(png.begin(), png.end());
+        if (!a.overlays.empty()) {
+          char name[96];
+          std::snprintf(name, sizeof name, "%06llu_%s_as_%s.png", static_cast<unsigned long long>(r.frame),
+                        truth_of(r).c_str(), r.rejected ? ("rejected-" + r.reason).c_str() : r.gesture.value_or("none").c_str());
+          const fs::path file = fs::path(a.overlays) / en.name / name;
+          std::ofstream o(file, std::ios::binary);
+          o.write(w.png.data(), static_cast<std::streamsize>(w.png.size()));
+          if (o.flush()) w.file = file.string();
+          else log().warn("{}: cannot write the overlay", file.string());
+        }
+      }
+      std::lock_guard<std::mutex> lk(mu);
+      if (draw && a.gallery > 0) {
+        auto& v = en.worst;
+        v.insert(std::upper_bound(v.begin(), v.end(), w, worse), std::move(w));
+        if (static_cast<int>(v.size()) > a.gallery) v.pop_back();
+      }
+      en.records.push_back(std::move(r));
+      bar.update(static_cast<long long>(++records / live.size()));
+    });
+  }
+  if (!a.overlays.empty()) {
+    std::error_code ec;
+    for (Entry* e : live) fs::create_directories(fs::path(a.overlays) / e->name, ec);
+  }
+  g_compare = graph.get();
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  RunResult rr = graph->run();
+  g_compare = nullptr;
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  bar.done();
+  const GraphStats st = graph->stats();
+  out.wall_s = st.wall_s;
+  out.source_ms = summarize_latency(L.read_us);
+  out.timeouts = L.timeouts;
+  g_lockstep = nullptr;
+  for (auto& ne : rr.node_errors) {
+    const auto slash = ne.node.find('/');
+    if (slash == std::string::npos) {
+      out.errors.push_back("source (" + sp.kind + ") failed on frame " + std::to_string(ne.frame) + ": " + ne.message);
+      continue;
+    }
+    for (Entry* e : live)
+      if (e->name == ne.node.substr(0, slash)) {
+        auto it = sources.find(ne.frame);
+        e->failed.push_back({ne.frame, it == sources.end() ? "" : it->second, ne.node.substr(slash + 1), ne.message});
+      }
+  }
+  if (rr.stalled || (!rr.ok && out.errors.empty())) out.errors.push_back(rr.stop_reason);
+  out.stopped = !rr.ok;
+  if (sp.folder)
+    for (std::size_t i = 0; i < sp.ds.items.size(); ++i)
+      if (!sources.count(i) && !out.stopped) out.unreadable.push_back(sp.ds.items[i].path);
+  for (Entry* e : live) {
+    std::sort(e->records.begin(), e->records.end(), [](auto& x, auto& y) { return x.frame < y.frame; });
+    std::sort(e->failed.begin(), e->failed.end(), [](auto& x, auto& y) { return x.frame < y.frame; });
+  }
+  return out;
+}
+
+json latency_json(const LatencySummary& s) {
+  return {{"count", s.count}, {"median", s.median_us / 1000}, {"p95", s.p95_us / 1000}, {"p99", s.p99_us / 1000},
+          {"max", s.max_us / 1000}, {"mean", s.mean_us / 1000}};
+}
+
+LatencySummary summary_ms(const std::vector<double>& ms) {
+  std::vector<float> us;
+  us.reserve(ms.size());
+  for (double v : ms) us.push_back(static_cast<float>(v * 1000));
+  return summarize_latency(std::move(us));
+}
+
+// Every figure of one pipeline, from its records.
+json figures(const Entry& e, const std::vector<std::string>& classes, const CompareArgs& a, const SourcePlan* sp,
+             std::size_t frames_seen) {
+  json j;
+  j["name"] = e.name;
+  j["file"] = e.file.empty() ? json(nullptr) : json(e.file);
+  j["from"] = e.live ? "run" : "results file";
+  json models = json::array();
+  for (auto& m : e.models)
+    models.push_back({{"node", m.node}, {"type", m.type}, {"model", m.path}, {"provenance", m.provenance},
+                      {"trained_on", m.trained_on}});
+  j["models"] = models;
+  std::vector<metrics::Prediction> preds;
+  std::map<std::string, std::size_t> reasons;
+  std::size_t unlabeled = 0, outside = 0;
+  std::vector<double> e2e, pipe_ms;
+  std::map<std::string, std::vector<double>> node_ms;
+  double iou = 0, pp = 0, pr = 0;
+  std::size_t masks = 0;
+  std::set<std::string> keep(classes.begin(), classes.end());
+  for (auto& r : e.records) {
+    e2e.push_back(r.e2e_ms);
+    double sum = 0;
+    for (auto& [n, v] : r.node_ms) {
+      node_ms[n].push_back(v);
+      if (!e.live || n != kSourceId) sum += v;
+    }
+    pipe_ms.push_back(sum);
+    if (r.iou) iou += *r.iou, pp += *r.pixel_precision, pr += *r.pixel_recall, ++masks;
+    if (!r.truth) {
+      ++unlabeled;
+      continue;
+    }
+    if (sp && !sp->post_classes.empty() && !keep.count(*r.truth)) {
+      ++outside;
+      continue;
+    }
+    const bool rej = r.rejected || !r.gesture;
+    if (rej) ++reasons[r.reason.empty() ? "no_gesture" : r.reason];
+    preds.push_back({*r.truth, rej ? std::nullopt : r.gesture});
+  }
+  const metrics::Confusion c = metrics::make_confusion(classes, preds);
+  const std::size_t n = c.total(), ok = c.correct(), rej = c.rejected();
+  j["frames"] = e.records.size();
+  j["labeled"] = n;
+  j["unlabeled"] = unlabeled;
+  if (outside) j["outside_classes"] = outside;
+  j["missing"] = e.live && frames_seen > e.records.size() ? frames_seen - e.records.size() : 0;
+  j["correct"] = ok;
+  j["accuracy"] = n ? double(ok) / double(n) : 0.0;
+  j["accepted_accuracy"] = n > rej ? double(ok) / double(n - rej) : 0.0;
+  j["rejection_rate"] = n ? double(rej) / double(n) : 0.0;
+  json jr = json::object();
+  for (auto& [k, v] : reasons) jr[k] = {{"count", v}, {"rate", n ? double(v) / double(n) : 0.0}};
+  j["rejected_by_reason"] = jr;
+  j["macro_f1"] = metrics::macro_f1(c);
+  const metrics::Interval ci = metrics::bootstrap_macro_f1(classes, preds, a.bootstrap, a.seed);
+  j["macro_f1_ci95"] = {ci.lo, ci.hi};
+  json pc = json::array();
+  for (auto& s : metrics::class_scores(c))
+    pc.push_back({{"label", s.label}, {"support", s.support}, {"predicted", s.predicted}, {"precision", s.precision},
+                  {"recall", s.recall}, {"f1", s.f1}});
+  j["per_class"] = pc;
+  std::vector<std::string> cols = c.columns;
+  cols.push_back("rejected");
+  j["confusion"] = {{"rows", c.rows}, {"columns", cols}, {"counts", c.counts}};
+  json lat;
+  lat["e2e"] = latency_json(summary_ms(e2e));
+  lat["pipeline"] = latency_json(summary_ms(pipe_ms));
+  json nodes = json::object();
+  for (auto& [nn, v] : node_ms) nodes[nn] = latency_json(summary_ms(v));
+  lat["nodes"] = nodes;
+  j["latency_ms"] = lat;
+  double mean_pipe = 0;
+  for (double v : pipe_ms) mean_pipe += v;
+  mean_pipe = pipe_ms.empty() ? 0 : mean_pipe / double(pipe_ms.size());
+  j["fps"] = mean_pipe > 0 ? 1000.0 / mean_pipe : 0.0;
+  j["fps_includes_source"] = !e.live;
+  if (masks)
+    j["segmentation"] = {{"frames", masks}, {"iou", iou / double(masks)}, {"pixel_precision", pp / double(masks)},
+                         {"pixel_recall", pr / double(masks)}};
+  else
+    j["segmentation"] = nullptr;
+  json failed = json::array();
+  for (auto& f : e.failed) failed.push_back({{"frame", f.frame}, {"source", f.source}, {"node", f.node}, {"message", f.message}});
+  j["failed_frames"] = failed;
+  json worst = json::array();
+  std::vector<Worst> w = e.worst;
+  if (!e.live) {  // from a results file: the most confident mistakes, without overlays
+    for (auto& r : e.records)
+      if (r.truth && !correct(r)) w.push_back({r, rank_of(r), "", ""});
+    std::sort(w.begin(), w.end(), worse);
+    if (static_cast<int>(w.size()) > a.gallery) w.resize(static_cast<std::size_t>(std::max(0, a.gallery)));
+  }
+  for (auto& x : w)
+    worst.push_back({{"frame", x.rec.frame}, {"source", x.rec.source}, {"truth", truth_of(x.rec)},
+                     {"gesture", x.rec.gesture ? json(*x.rec.gesture) : json(nullptr)}, {"score", x.rec.score},
+                     {"rejected", x.rec.rejected}, {"reason", x.rec.reason},
+                     {"overlay", x.file.empty() ? json(nullptr) : json(x.file)}});
+  j["worst"] = worst;
+  // For the histogram (bins added once every pipeline is known).
+  j["_e2e"] = e2e;
+  return j;
+}
+
+// Frames two pipelines both scored, matched by source file (or by frame number when sources repeat).
+json mcnemar_pair(const Entry& x, const Entry& y) {
+  auto unique_sources = [](const Entry& e) {
+    std::set<std::string> s;
+    for (auto& r : e.records)
+      if (r.source.empty() || !s.insert(r.source).second) return false;
+    return true;
+  };
+  const bool by_source = unique_sources(x) && unique_sources(y);
+  auto key = [&](const ResultRecord& r) { return by_source ? r.source : r.source + "#" + std::to_string(r.frame); };
+  std::map<std::string, bool> xs;
+  for (auto& r : x.records)
+    if (r.truth) xs[key(r)] = correct(r);
+  std::vector<bool> a, b;
+  for (auto& r : y.records)
+    if (r.truth)
+      if (auto it = xs.find(key(r)); it != xs.end()) a.push_back(it->second), b.push_back(correct(r));
+  const metrics::McNemar m = metrics::mcnemar(a, b);
+  return {{"a", x.name}, {"b", y.name}, {"frames", m.frames}, {"only_a_correct", m.b}, {"only_b_correct", m.c},
+          {"statistic", m.statistic}, {"p_value", m.p_value}, {"method", m.method},
+          {"matched_by", by_source ? "source" : "source and frame"}};
+}
+
+void write_file(const std::string& path, const std::string& text, const char* what) {
+  std::error_code ec;
+  if (fs::path(path).has_parent_path()) fs::create_directories(fs::path(path).parent_path(), ec);
+  std::ofstream f(path, std::ios::binary);
+  f << text;
+  if (!f.flush()) throw Failure{kRuntime, path + ": cannot write the " + what};
+}
+
+std::string now_iso() {
+  std::time_t t = std::time(nullptr);
+  char b[32];
+  std::strftime(b, sizeof b, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return b;
+}
+
+int run_compare(const CompareArgs& a) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<Entry> entries;
+  entries.reserve(a.inputs.size() * 2);
+  std::vector<std::string> warnings;
+  int bad = 0;
+  std::set<std::string> names;
+  std::set<std::size_t> set_used;
+  auto unique_name = [&](std::string n) {
+    if (n.empty()) n = "pipeline";
+    std::string u = n;
+    for (int k = 2; names.count(u); ++k) u = n + "-" + std::to_string(k);
+    names.insert(u);
+    return u;
+  };
+  // Pipelines first (validated, every error listed), then results files.
+  for (auto& in : a.inputs) {
+    std::error_code ec;
+    if (!fs::exists(in, ec)) {
+      std::cerr << "error: " << in << ": no such pipeline or results file\n";
+      ++bad;
+      continue;
+    }
+    if (is_results_file(in)) continue;
+    Entry e;
+    e.file = in;
+    e.live = true;
+    GraphConfig probe;
+    {
+      Diagnostics d;
+      probe = parse_graph_file(in, d);
+    }
+    e.name = unique_name(probe.name.empty() ? fs::path(in).stem().string() : probe.name);
+    // --set node.param=value goes to every pipeline with that node; NAME:node.param=value to one.
+    std::vector<std::string> own;
+    for (std::size_t k = 0; k < a.sets.size(); ++k) {
+      const std::string& s = a.sets[k];
+      const auto colon = s.find(':'), eq = s.find('='), dot = s.find('.');
+      if (colon != std::string::npos && colon < eq && colon < dot) {
+        if (s.substr(0, colon) == e.name) own.push_back(s.substr(colon + 1)), set_used.insert(k);
+      } else if (dot != std::string::npos && probe.find_node(s.substr(0, dot))) {
+        own.push_back(s);
+        set_used.insert(k);
+      }
+    }
+    e.sets = own;
+    if (!prepare(in, own, e.cfg)) {
+      ++bad;
+      continue;
+    }
+    try {
+      analyse(e);
+    } catch (const Failure& f) {
+      std::cerr << "error: " << f.message << "\n";
+      ++bad;
+      continue;
+    }
+    entries.push_back(std::move(e));
+  }
+  for (std::size_t k = 0; k < a.sets.size() && !bad; ++k)
+    if (!set_used.count(k)) {
+      std::cerr << "error: --set " << a.sets[k] << ": no pipeline has that node (or that NAME:)\n";
+      ++bad;
+    }
+  if (bad) {
+    std::cerr << "compare: " << bad << " input(s) rejected (above); nothing was run\n";
+    return kInvalid;
+  }
+  for (auto& in : a.inputs) {
+    if (!is_results_file(in)) continue;
+    ResultsFile rf;
+    try {
+      rf = read_results(in);
+    } catch (const std::exception& ex) {
+      std::cerr << "error: " << ex.what() << "\n";
+      return kInvalid;
+    }
+    for (auto& w : rf.warnings) warnings.push_back(w);
+    std::map<std::string, std::vector<ResultRecord>> by;
+    for (auto& r : rf.records) by[r.pipeline].push_back(r);
+    if (by.empty()) {
+      std::cerr << "error: " << in << ": no records\n";
+      return kInvalid;
+    }
+    for (auto& [p, recs] : by) {
+      Entry e;
+      e.name = unique_name(p);
+      e.file = in;
+      e.records = std::move(recs);
+      entries.push_back(std::move(e));
+    }
+  }
+  if (entries.empty()) {
+    std::cerr << "error: nothing to compare: give pipeline YAML files and/or results files\n";
+    return kInvalid;
+  }
+  std::vector<Entry*> live;
+  for (auto& e : entries)
+    if (e.live) live.push_back(&e);
+  std::optional<SourcePlan> sp;
+  RunOutcome ro;
+  if (!live.empty()) {
+    sp = plan_source(a, live[0]);
+    for (Entry* e : live) provide_models(*e, a, *sp);
+    std::cout << "compare: " << live.size() << " pipeline(s) on " << sp->path << " (" << sp->kind
+              << (sp->folder ? ", " + std::to_string(sp->ds.items.size()) + " images, " + sp->part : std::string()) << ")\n";
+    if (!a.overlays.empty()) {
+      std::error_code ec;
+      fs::create_directories(a.overlays, ec);
+    }
+    ro = run_live(*sp, live, a);
+  } else if (!a.dataset.empty()) {
+    warnings.push_back("--dataset is ignored: every input is a results file");
+  }
+
+  // Classes: the dataset's, else every truth label seen.
+  std::vector<std::string> classes;
+  if (sp && sp->folder) classes = sp->ds.labels;
+  else if (sp && !sp->post_classes.empty()) classes = sp->post_classes;
+  else if (!a.classes.empty()) classes = split_list(a.classes);
+  else {
+    std::set<std::string> seen;
+    for (auto& e : entries)
+      for (auto& r : e.records)
+        if (r.truth) seen.insert(*r.truth);
+    classes.assign(seen.begin(), seen.end());
+  }
+
+  json rep;
+  rep["gestureflow_compare"] = 1;
+  rep["created"] = now_iso();
+  json ds;
+  ds["path"] = sp ? json(sp->path) : json(nullptr);
+  ds["source"] = sp ? json(sp->kind) : json("results file");
+  ds["part"] = sp ? json(sp->part) : json(nullptr);
+  ds["frames"] = sp ? ro.frames : 0;
+  ds["classes"] = classes;
+  ds["labels_map"] = a.labels_map.empty() ? json(nullptr) : json(a.labels_map);
+  ds["unreadable"] = ro.unreadable;
+  rep["dataset"] = ds;
+  rep["run"] = {{"wall_s", ro.wall_s},
+                {"fps", ro.wall_s > 0 ? double(ro.frames) / ro.wall_s : 0.0},
+                {"source_ms", latency_json(ro.source_ms)},
+                {"in_flight", a.threads == 0 ? 0 : a.in_flight},
+                {"threads", a.threads},
+                {"lockstep_timeouts", ro.timeouts},
+                {"bootstrap_resamples", a.bootstrap},
+                {"seed", a.seed},
+                {"errors", ro.errors}};
+  json pj = json::array();
+  for (auto& e : entries) pj.push_back(figures(e, classes, a, sp ? &*sp : nullptr, ro.frames));
+  // One latency histogram range for everyone, so the charts compare.
+  double hi = 0;
+  for (auto& p : pj) hi = std::max(hi, p["latency_ms"]["e2e"]["p99"].get<double>());
+  hi = hi > 0 ? hi * 1.25 : 1;
+  for (auto& p : pj) {
+    const std::vector<double> v = p["_e2e"].get<std::vector<double>>();
+    p.erase("_e2e");
+    p["latency_ms"]["e2e_histogram"] = {{"lo", 0.0}, {"hi", hi}, {"counts", metrics::histogram(v, 0, hi, 30)}};
+  }
+  rep["pipelines"] = pj;
+  json mc = json::array();
+  for (std::size_t i = 0; i < entries.size(); ++i)
+    for (std::size_t k = i + 1; k < entries.size(); ++k) mc.push_back(mcnemar_pair(entries[i], entries[k]));
+  rep["mcnemar"] = mc;
+  rep["warnings"] = warnings;
+  rep["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  std::cout << render_compare_table(rep);
+  if (!a.results_out.empty()) {
+    std::string text;
+    for (auto& e : entries)
+      for (auto& r : e.records) text += to_json_line(r) + "\n";
+    write_file(a.results_out, text, "results file");
+    std::cout << "results: " << a.results_out << "\n";
+  }
+  if (!a.json_out.empty()) {
+    write_file(a.json_out, rep.dump(2) + "\n", "JSON report");
+    std::cout << "json: " << a.json_out << "\n";
+  }
+  if (!a.html_out.empty()) {
+    std::map<std::string, std::vector<std::string>> images;
+    for (auto& e : entries)
+      for (auto& w : e.worst) images[e.name].push_back(w.png);
+    write_file(a.html_out, render_compare_html(rep, images), "HTML report");
+    std::cout << "html: " << a.html_out << "\n";
+  }
+  if (!a.overlays.empty() && !live.empty()) std::cout << "overlays: " << a.overlays << "/<pipeline>/\n";
+  for (auto& w : warnings) std::cerr << "warning: " << w << "\n";
+  int rc = kOk;
+  for (auto& e : entries)
+    if (!e.failed.empty()) {
+      std::cerr << "error: " << e.name << " failed on " << e.failed.size() << " frame(s); its figures leave them out:\n";
+      for (std::size_t i = 0; i < e.failed.size() && i < 10; ++i)
+        std::cerr << "  frame " << e.failed[i].frame << " (" << e.failed[i].source << "): node '" << e.failed[i].node
+                  << "': " << e.failed[i].message << "\n";
+      if (e.failed.size() > 10) std::cerr << "  ... (every one in the JSON report)\n";
+      rc = kRuntime;
+    }
+  if (!ro.unreadable.empty()) {
+    std::cerr << "error: " << ro.unreadable.size() << " image(s) could not be read and were left out:\n";
+    for (std::size_t i = 0; i < ro.unreadable.size() && i < 10; ++i) std::cerr << "  " << ro.unreadable[i] << "\n";
+    rc = kRuntime;
+  }
+  for (auto& m : ro.errors) {
+    std::cerr << "error: " << m << "\n";
+    rc = kRuntime;
+  }
+  if (ro.stopped) std::cerr << "compare: the run stopped early; the reports hold the frames done so far\n";
+  return rc;
+}
+
+}  // namespace
+
+std::function<int()> add_compare_command(CLI::App& app, std::function<bool()> load_plugins) {
+  auto a = std::make_shared<CompareArgs>();
+  auto* c = app.add_subcommand("compare", "Run pipelines side by side on one dataset and report every figure");
+  c->footer(
+      "Every pipeline sees the same frames from one source, in one process. Inputs are pipeline YAML files and/or\n"
+      "results files written earlier by ResultsWriter or by --results (re-reported without re-running).\n"
+      "A pipeline's SvmClassifier/TemplateClassifier uses its model file when it exists; otherwise (or with\n"
+      "--retrain) it is trained on the train part of --train-split first, and the report says which.\n"
+      "Example:\n"
+      "  gestureflow compare --dataset ../shared/data/sign-language-digits/Dataset --train-split person \\\n"
+      "      pipelines/p1_svm.yaml pipelines/p1_template.yaml pipelines/p2_rules_digits.yaml \\\n"
+      "      --json out/compare/report.json --html out/compare/report.html\n"
+      "See docs/compare.md for the figures and the JSON schema.");
+  c->add_option("inputs", a->inputs, "pipeline YAML files and/or results files (.jsonl)")->required();
+  c->add_option("--dataset", a->dataset,
+                "DIR|MANIFEST (ImageFolderSource), VIDEO (VideoFileSource) or BAG (RosbagSource); default: the first "
+                "pipeline's source");
+  c->add_option("--classes", a->classes, "dataset labels to use, comma-separated");
+  c->add_option("--labels-map", a->labels_map, "rename dataset labels to the pipelines' names: 'a=b,c=d'");
+  c->add_option("--train-split", a->train_split,
+                "person (person-disjoint) or seed (per image): evaluate on the test part, train missing models on the "
+                "train part; all: every frame; default: the source's split")
+      ->check(CLI::IsMember({"person", "seed", "all"}));
+  c->add_option("--json", a->json_out, "write every figure here (schema: docs/compare.md)");
+  c->add_option("--html", a->html_out, "write a self-contained HTML report here");
+  c->add_option("--overlays", a->overlays, "write the overlay of every misclassified or rejected frame to DIR/<pipeline>/");
+  c->add_option("--results", a->results_out, "write every pipeline's per-frame records (results-file format) here");
+  c->add_option("--models", a->models, "where models trained by compare go")->default_val("out/compare/models");
+  c->add_flag("--retrain", a->retrain, "train every trainable classifier even when its model file exists");
+  c->add_option("--grid", a->grid, "SVM training grid: full or coarse")->default_val("full")->check(CLI::IsMember({"full", "coarse"}));
+  c->add_option("--set", a->sets, "override a param of every pipeline: node.param=value, or of one: NAME:node.param=value");
+  c->add_option("--bootstrap", a->bootstrap, "bootstrap resamples for the macro-F1 interval")->default_val(1000)->check(CLI::Range(1, 1000000));
+  c->add_option("--seed", a->seed, "bootstrap seed")->default_val(1);
+  c->add_option("--gallery", a->gallery, "worst misclassified frames shown per pipeline")->default_val(6)->check(CLI::Range(0, 1000));
+  c->add_option("--in-flight", a->in_flight,
+                "frames in the pipelines at once: 1 times each frame alone (end-to-end = response time); 0 = free-running")
+      ->default_val(1)
+      ->check(CLI::Range(0, 1000));
+  c->add_option("--threads", a->threads, "worker threads (-1 = one per core, 0 = the calling thread)")->default_val(-1)->check(CLI::Range(-1, 256));
+  return [a, load_plugins]() -> int {
+    if (!load_plugins()) {
+      std::cerr << "error: plugins were rejected (above); nothing was started\n";
+      return kInvalid;
+    }
+    try {
+      return run_compare(*a);
+    } catch (const Failure& f) {
+      std::cerr << "error: " << f.message << "\n";
+      return f.code;
+    } catch (const std::exception& e) {
+      std::cerr << "error: " << e.what() << "\n";
+      return kRuntime;
+    }
+  };
+}
+
+}  // namespace gf::cli

@@ -115,6 +115,20 @@ add_dependencies(pipeline_tests gestureflow gf_basic gf_sources gf_synth gf_sink
   gf_classifiers gf_test_nodes)
 gtest_discover_tests(pipeline_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
+# gestureflow compare end to end (and its HTML page in headless Chromium, where installed).
+add_executable(compare_tests core/test_env.cpp io/io_env.cpp compare/compare_test.cpp)
+target_include_directories(compare_tests PRIVATE core io)
+target_link_libraries(compare_tests PRIVATE gestureflow_testing nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
+target_compile_definitions(compare_tests PRIVATE
+  GF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  GF_PLUGIN_DIR="${GF_PLUGIN_OUTPUT_DIR}"
+  GF_TEST_PLUGIN_DIR="${GF_TEST_PLUGIN_DIR}"
+  GF_BROKEN_DIR="${GF_BROKEN_DIR}"
+  GF_CLI="$<TARGET_FILE:gestureflow>")
+add_dependencies(compare_tests gestureflow gf_basic gf_sources gf_synth gf_sinks gf_skin gf_gating gf_features
+  gf_classifiers)
+gtest_discover_tests(compare_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
 # Gestures to commands, and the robot backends.
 add_executable(robot_tests core/test_env.cpp io/io_env.cpp robots/policy_test.cpp robots/turtlebot_test.cpp)
 target_include_directories(robot_tests PRIVATE core io)

@@ -2,13 +2,15 @@
 # Installs the Debian 12 packages gestureflow needs to build and test. Idempotent and quiet when all are present.
 #   --with-ros    also ROS 1 (RosbagSource and its tests; the TurtleBot bridge)
 #   --with-xvfb   also Xvfb (the OverlayWindow test under a virtual display)
+#   --with-chromium  also Chromium (the test that renders `gestureflow compare --html` headless)
 set -euo pipefail
 EXTRA=()
 for a in "$@"; do
   case "$a" in
     --with-ros) EXTRA+=(ros-core libroscpp-dev libgeometry-msgs-dev libsensor-msgs-dev librosbag-dev python3-geometry-msgs) ;;
     --with-xvfb) EXTRA+=(xvfb xauth) ;;
-    *) echo "install_deps: unknown option $a (use --with-ros, --with-xvfb)" >&2; exit 2 ;;
+    --with-chromium) EXTRA+=(chromium fonts-dejavu-core) ;;
+    *) echo "install_deps: unknown option $a (use --with-ros, --with-xvfb, --with-chromium)" >&2; exit 2 ;;
   esac
 done
 PKGS=(

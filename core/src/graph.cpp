@@ -85,6 +85,7 @@ struct RtNode {
 
 struct Graph::Impl : std::enable_shared_from_this<Graph::Impl> {
   GraphConfig cfg;
+  std::vector<std::function<void(const NodeError&)>> error_observers;
   std::vector<RtNode> nodes;
   std::vector<int> order;  // topological
   std::vector<Queue> queues;
@@ -287,6 +288,7 @@ struct Graph::Impl : std::enable_shared_from_this<Graph::Impl> {
       std::string msg = n.who() + " failed on frame " + std::to_string(frame) + ": " + st.message();
       result.errors.push_back(msg);
       result.node_errors.push_back({n.cfg->id, frame, st.message(), n.cfg->on_error == ErrorPolicy::Skip});
+      for (auto& fn : error_observers) fn(result.node_errors.back());
       if (n.cfg->on_error == ErrorPolicy::Skip) {
         log().warn("{} (on_error: skip, frame dropped)", msg);
       } else {
@@ -602,6 +604,8 @@ bool Graph::observe(const std::string& stream, std::function<void(const Packet&)
       }
   return false;
 }
+
+void Graph::on_node_error(std::function<void(const NodeError&)> fn) { impl_->error_observers.push_back(std::move(fn)); }
 
 void Graph::stop() { impl_->stop_requested.store(true); }
 

@@ -181,7 +181,7 @@ void analyse(Entry& e) {
 // The one source every pipeline reads: --dataset (a folder or manifest, a video, a bag) or the first pipeline's.
 struct SourcePlan {
   NodeConfig node;
-  std::string path, kind, part = "all";
+  std::string path, kind, part = "every frame";
   Dataset ds;  // folder datasets: what the source will read
   bool folder = false;
   std::map<std::string, std::string> post_aliases;  // videos and bags: --labels-map applied here
@@ -247,7 +247,7 @@ SourcePlan plan_source(const CompareArgs& a, const Entry* first) {
       s.ds = load_dataset(s.path, o);
       if (o.split != "all") {
         char b[200];
-        std::snprintf(b, sizeof b, "%s part, %s (test_fraction %.2f, seed %llu)", o.split.c_str(),
+        std::snprintf(b, sizeof b, "%s part (%s, test_fraction %.2f, seed %llu)", o.split.c_str(),
                       o.split_by == "group" ? "person-disjoint" : "seeded per image", o.test_fraction,
                       static_cast<unsigned long long>(o.seed));
         s.part = b;
@@ -255,10 +255,10 @@ SourcePlan plan_source(const CompareArgs& a, const Entry* first) {
     } catch (const DatasetError& e) {
       throw Failure{kInvalid, std::string(e.what())};
     }
-    if (s.ds.items.empty()) throw Failure{kInvalid, s.path + ": no images in the " + s.part + " part"};
+    if (s.ds.items.empty()) throw Failure{kInvalid, s.path + ": no images in its " + s.part};
     for (auto& l : s.ds.labels)
       if (!s.ds.per_label.count(l) || s.ds.per_label.at(l) == 0)
-        throw Failure{kInvalid, s.path + ": class '" + l + "' has no images in the " + s.part + " part"};
+        throw Failure{kInvalid, s.path + ": class '" + l + "' has no images in its " + s.part};
   } else if (p.has("path")) {
     std::error_code ec;
     if (!fs::exists(s.path, ec)) throw Failure{kInvalid, s.path + ": no such file (the compare source's path)"};
@@ -621,6 +621,10 @@ RunOutcome run_live(const SourcePlan& sp, std::vector<Entry*>& live, const Compa
     std::error_code ec;
     for (Entry* e : live) fs::create_directories(fs::path(a.overlays) / e->name, ec);
   }
+  // A pipeline that fails on a frame will not answer it: count the failure as its answer.
+  graph->on_node_error([&](const NodeError& ne) {
+    if (ne.node.find('/') != std::string::npos) L.answer(ne.frame);
+  });
   g_compare = graph.get();
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -1057,7 +1061,8 @@ std::function<int()> add_compare_command(CLI::App& app, std::function<bool()> lo
   c->add_option("--models", a->models, "where models trained by compare go")->default_val("out/compare/models");
   c->add_flag("--retrain", a->retrain, "train every trainable classifier even when its model file exists");
   c->add_option("--grid", a->grid, "SVM training grid: full or coarse")->default_val("full")->check(CLI::IsMember({"full", "coarse"}));
-  c->add_option("--set", a->sets, "override a param of every pipeline: node.param=value, or of one: NAME:node.param=value");
+  c->add_option("--set", a->sets, "override a param of every pipeline: node.param=value, or of one: NAME:node.param=value")
+      ->allow_extra_args(false);
   c->add_option("--bootstrap", a->bootstrap, "bootstrap resamples for the macro-F1 interval")->default_val(1000)->check(CLI::Range(1, 1000000));
   c->add_option("--seed", a->seed, "bootstrap seed")->default_val(1);
   c->add_option("--gallery", a->gallery, "worst misclassified frames shown per pipeline")->default_val(6)->check(CLI::Range(0, 1000));

@@ -73,7 +73,8 @@ int main(int argc, char** argv) {
   int run_threads = -2;
   double run_stall = 0;
   run->add_option("pipeline", run_file, "pipeline YAML file")->required();
-  run->add_option("--set", run_sets, "override a param: node.param=value (repeatable)");
+  run->add_option("--set", run_sets, "override a param: node.param=value (repeatable)")
+      ->allow_extra_args(false);
   run->add_option("--threads", run_threads, "worker threads: 0 = calling thread in topological order (deterministic); default: the pipeline's 'threads:'")
       ->check(CLI::Range(0, 256));
   run->add_option("--stall-timeout", run_stall, "seconds without progress before a running graph is reported stalled")
@@ -88,7 +89,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> val_files;
   std::vector<std::string> val_sets;
   validate->add_option("pipelines", val_files, "pipeline YAML files")->required();
-  validate->add_option("--set", val_sets, "override a param: node.param=value (repeatable)");
+  validate->add_option("--set", val_sets, "override a param: node.param=value (repeatable)")
+      ->allow_extra_args(false);
 
   // plugins
   auto* plugins = app.add_subcommand("plugins", "List the plugin search path, the plugins found and their node types");

@@ -531,7 +531,8 @@ std::function<int()> add_train_command(CLI::App& app, std::function<bool()> load
   c->add_option("--split", a->split, "person (person-disjoint), seed (per image) or all (no held-out part); default: the source's split_by");
   c->add_option("--out", a->out, "model file to write (default: the classifier's model param)");
   c->add_option("--node", a->node, "the classifier's node id, when the pipeline has several");
-  c->add_option("--set", a->sets, "override a param: node.param=value (repeatable)");
+  c->add_option("--set", a->sets, "override a param: node.param=value (repeatable)")
+      ->allow_extra_args(false);
   c->add_option("--export-libsvm", a->export_dir, "also write train.txt/test.txt (LIBSVM format), range and model.libsvm here");
   c->add_option("--report", a->report, "write every figure as JSON to this file");
   c->add_flag("--no-evaluate", a->no_evaluate, "do not run the held-out part");

@@ -73,6 +73,10 @@ class GF_API Graph {
   /// Calls `fn` with every packet on `stream`, on the producer's thread, in order. Before run().
   bool observe(const std::string& stream, std::function<void(const Packet&)> fn);
 
+  /// Calls `fn` with every failed process() call as it happens (under the scheduler's lock: keep it short, and do
+  /// not call into the graph). Before run().
+  void on_node_error(std::function<void(const NodeError&)> fn);
+
   /// Runs to the end of every source (or an error, or stop()). Closes every node. Call once.
   RunResult run(const RunOptions& opts = {});
 

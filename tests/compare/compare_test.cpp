@@ -353,3 +353,43 @@ TEST_F(CompareCli, APipelineThatFailsOnSomeFramesIsReportedWithThemAndTheOthersK
 }
 
 }  // namespace
+
+namespace {
+
+// The real report of docs/compare.md, on the sign-language digits (../shared; skipped where it is absent).
+TEST(CompareRealData, DigitsP1SvmTemplateAndP2AgreeWithTrain) {
+  const std::string data = gf::test::shared_data();
+  if (data.empty()) GTEST_SKIP() << "../shared/data is absent: the real-data compare is skipped";
+  gf::test::TempDir dir("compare_digits");
+  const std::string cli = std::string(GF_CLI) + " ", pipes = std::string(GF_SOURCE_DIR) + "/pipelines/";
+  const std::string ds = data + "/sign-language-digits/Dataset";
+  std::string out;
+  ASSERT_EQ(gf::test::shell("cd " + std::string(GF_SOURCE_DIR) + " && " + cli + "compare --dataset " + ds +
+                                " --train-split person --classes 0,1,2,3,4,5 --retrain --models " + dir.str("models") + " " +
+                                pipes + "p1_svm.yaml " + pipes + "p1_template.yaml " + pipes + "p2_rules_digits.yaml --json " +
+                                dir.str("r.json") + " --gallery 2 2>&1",
+                            out),
+            0)
+      << out;
+  const json r = read_json(dir.str("r.json"));
+  EXPECT_EQ(r["dataset"]["frames"], 400);  // the 69 held-out persons
+  const json &svm = r["pipelines"][0], &tmpl = r["pipelines"][1], &p2 = r["pipelines"][2];
+  // Measured 2026-12-14: SVM 95.0% (macro-F1 0.951, 0.929-0.969), template 75.8%, P2 2.2% (93% rejected: the
+  // paper's gates reject most of these photos). Floors guard the path, not the figure.
+  EXPECT_GE(svm["accuracy"].get<double>(), 0.92) << out;
+  EXPECT_GE(tmpl["accuracy"].get<double>(), 0.72) << out;
+  EXPECT_GT(p2["rejection_rate"].get<double>(), 0.5) << out;
+  EXPECT_LT(r["mcnemar"][0]["p_value"].get<double>(), 1e-6);  // SVM vs template: not chance
+
+  // `gestureflow train` scores the same held-out persons with the same model kind: the same accuracy.
+  ASSERT_EQ(gf::test::shell("cd " + std::string(GF_SOURCE_DIR) + " && " + cli + "train " + pipes + "p1_svm.yaml --dataset " + ds +
+                                " --split person --out " + dir.str("train.model") + " --report " + dir.str("train.json") + " 2>&1",
+                            out),
+            0)
+      << out;
+  const json t = read_json(dir.str("train.json"));
+  EXPECT_EQ(t["test"]["images"], 400);
+  EXPECT_DOUBLE_EQ(t["test"]["accuracy"].get<double>(), svm["accuracy"].get<double>());
+}
+
+}  // namespace

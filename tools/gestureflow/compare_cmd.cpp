@@ -312,7 +312,7 @@ void provide_models(Entry& e, const CompareArgs& a, const SourcePlan& sp) {
     std::cout << "\n";
     m.path = t.out;
     m.provenance = "trained";
-    m.trained_on = sp.path + ", train part of the same split";
+    m.trained_on = "the train part of " + sp.path + " (the same split)";
     set_param(n, "model", YAML::Node(m.path));
     e.models.push_back(m);
   }

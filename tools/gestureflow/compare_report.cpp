@@ -309,7 +309,7 @@ td,th{border:1px solid #ddd;padding:3px 8px;text-align:right}th{background:#f4f4
 .grid{display:flex;flex-wrap:wrap;gap:24px;align-items:flex-start}.card{border:1px solid #ddd;border-radius:6px;padding:12px;margin:12px 0}
 svg text.tick{font-size:11px;fill:#333}svg text.axis{font-size:11px;fill:#666;font-style:italic}svg text.cell{font-size:11px}
 svg text.label{font-size:13px;fill:#222}figure{margin:0;width:180px}figure img{width:180px;height:auto;image-rendering:pixelated;border:1px solid #ccc}
-figcaption{font-size:12px;color:#333}.warn{color:#a33})";
+figcaption{font-size:12px;color:#333}.warn{color:#a33}td.sub{padding-left:22px;color:#444})";
 
 }  // namespace
 
@@ -335,7 +335,10 @@ std::string render_compare_html(const nlohmann::ordered_json& rep,
   for (auto& p : ps) h << "<th>" << esc(p["name"].get<std::string>()) << "</th>";
   h << "</tr>";
   for (auto& [label, cells] : summary_rows(rep)) {
-    h << "<tr><td>" << esc(label) << "</td>";
+    if (label.rfind("  ", 0) == 0)
+      h << "<tr><td class=\"sub\">" << esc(label.substr(2)) << "</td>";
+    else
+      h << "<tr><td>" << esc(label) << "</td>";
     for (auto& c : cells) h << "<td>" << esc(c) << "</td>";
     h << "</tr>";
   }
@@ -357,10 +360,14 @@ std::string render_compare_html(const nlohmann::ordered_json& rep,
     const std::string name = p["name"];
     h << "<h2>" << esc(name) << "</h2><div class=\"card\"><p class=\"meta\">";
     if (!p["file"].is_null()) h << "<code>" << esc(p["file"].get<std::string>()) << "</code> (" << esc(p["from"].get<std::string>()) << ")";
-    for (auto& m : p["models"])
+    for (auto& m : p["models"]) {
+      const bool trained = m["provenance"] == "trained";
+      const std::string on = m["trained_on"];
       h << "<br>" << esc(m["node"].get<std::string>()) << " (" << esc(m["type"].get<std::string>()) << "): model <code>"
-        << esc(m["model"].get<std::string>()) << "</code>, " << esc(m["provenance"].get<std::string>())
-        << (m["trained_on"].get<std::string>().empty() ? "" : ", trained on " + esc(m["trained_on"].get<std::string>()));
+        << esc(m["model"].get<std::string>()) << "</code>, "
+        << (trained ? "trained by this compare on " + esc(on)
+                    : "given" + (on.empty() ? std::string() : " (its file says: trained on " + esc(on) + ")"));
+    }
     h << "</p><div class=\"grid\"><div><h3>Confusion (rows: truth)</h3>" << heatmap(p["confusion"]) << "</div>";
     h << "<div><h3>Per class</h3><table><tr><th>class</th><th>n</th><th>precision</th><th>recall</th><th>F1</th></tr>";
     for (auto& c : p["per_class"])

@@ -258,6 +258,28 @@ TEST_F(CompareCli, HtmlReportRendersInHeadlessChromium) {
   EXPECT_GT(white, img.rows * img.cols / 4) << shot;
 }
 
+TEST_F(CompareCli, ComparesOnAVideoWithItsLabelTrack) {
+  std::string out;
+  const std::string video = dir_->str("seq.avi");
+  ASSERT_EQ(gf::test::shell(cli() + "synth --video " + video + " --sequence 5:1,2:1 --fps 10 2>&1", out), 0) << out;
+  ASSERT_EQ(gf::test::shell(cli() + "compare --dataset " + video + " " + pipe("p2_rules.yaml") + " " +
+                                pipe("p1_tips_rule_digits.yaml") + " --json " + dir_->str("video.json") + " 2>&1",
+                            out),
+            0)
+      << out;
+  const json r = read_json(dir_->str("video.json"));
+  EXPECT_EQ(r["dataset"]["source"], "VideoFileSource");
+  EXPECT_EQ(r["dataset"]["frames"], 20);
+  for (auto& p : r["pipelines"]) EXPECT_EQ(p["labeled"], 20);
+  EXPECT_EQ(r["dataset"]["classes"], json::parse(R"(["2","5"])"));
+  // Every frame has the same source (the video): frames are matched by number too.
+  EXPECT_EQ(r["mcnemar"][0]["matched_by"], "source and frame");
+  EXPECT_EQ(r["mcnemar"][0]["frames"], 20);
+  // A video cannot be split into persons.
+  EXPECT_EQ(gf::test::shell(cli() + "compare --dataset " + video + " --train-split person " + pipe("p2_rules.yaml") + " 2>&1", out), 2);
+  EXPECT_NE(out.find("only a dataset folder or manifest can be split"), std::string::npos) << out;
+}
+
 TEST_F(CompareCli, BadInputsGiveClearErrorsNamingTheFile) {
   std::string out;
   // A missing dataset.

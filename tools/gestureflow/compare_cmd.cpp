@@ -50,11 +50,6 @@ struct CompareArgs {
   bool retrain = false;
 };
 
-struct Failure {
-  int code;
-  std::string message;
-};
-
 struct FailedFrame {
   std::uint64_t frame = 0;
   std::string source, node, message;
@@ -1076,15 +1071,7 @@ std::function<int()> add_compare_command(CLI::App& app, std::function<bool()> lo
       std::cerr << "error: plugins were rejected (above); nothing was started\n";
       return kInvalid;
     }
-    try {
-      return run_compare(*a);
-    } catch (const Failure& f) {
-      std::cerr << "error: " << f.message << "\n";
-      return f.code;
-    } catch (const std::exception& e) {
-      std::cerr << "error: " << e.what() << "\n";
-      return kRuntime;
-    }
+    return guarded([&] { return run_compare(*a); });
   };
 }
 

@@ -72,6 +72,18 @@ bool prepare(const std::string& file, const std::vector<std::string>& sets, gf::
   return true;
 }
 
+int guarded(const std::function<int()>& fn) {
+  try {
+    return fn();
+  } catch (const Failure& f) {
+    std::cerr << "error: " << f.message << "\n";
+    return f.code;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
 // Where a stream comes from.
 std::map<std::string, int> producers(const GraphConfig& cfg) {
   std::map<std::string, int> p;

@@ -1,4 +1,5 @@
 #pragma once
+#include <functional>
 #include <map>
 #include <set>
 #include <string>
@@ -7,6 +8,14 @@
 #include "gf/graph_config.hpp"
 
 namespace gf::cli {
+/// An error that ends a subcommand: its exit code and the sentence to print after "error: ".
+struct Failure {
+  int code;
+  std::string message;
+};
+/// Runs `fn`; a Failure or any other exception becomes "error: ..." on stderr and an exit code (1 for exceptions).
+int guarded(const std::function<int()>& fn);
+
 /// `run --source KIND`: swaps the pipeline's one frame source (same id and outputs) for synth-sequence,
 /// camera[:DEVICE], video:PATH or dataset:PATH. Prints the error and returns false when it cannot.
 bool swap_source(gf::GraphConfig& cfg, const std::string& kind);

@@ -33,11 +33,6 @@ namespace {
 
 constexpr int kOk = 0, kRuntime = 1, kInvalid = 2;
 
-struct Failure {
-  int code;
-  std::string message;
-};
-
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -503,15 +498,7 @@ int run_train(const TrainArgs& a) {
 }  // namespace
 
 int train(const TrainArgs& a) {
-  try {
-    return run_train(a);
-  } catch (const Failure& f) {
-    std::cerr << "error: " << f.message << "\n";
-    return f.code;
-  } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return kRuntime;
-  }
+  return guarded([&] { return run_train(a); });
 }
 
 std::function<int()> add_train_command(CLI::App& app, std::function<bool()> load_plugins) {

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The README's quick start, on a fresh Debian 12 machine:
-#   bash tools/quickstart.sh demo   installs the packages, builds, runs the demo pipeline
+#   bash tools/quickstart.sh demo   installs the packages, builds, runs the demo pipeline and a compare
 #   bash tools/quickstart.sh test   installs the packages, builds, runs every test (what CI runs)
 #   bash tools/quickstart.sh build  installs and builds only
 # BUILD_DIR (default: build) and JOBS (default: all cores) may be set.
@@ -18,6 +18,11 @@ cmake --build "$BUILD_DIR" -j "$JOBS"
 case "$what" in
   demo)
     "$BUILD_DIR/bin/gestureflow" run pipelines/demo.yaml --stats
+    # P1 (its SVM trained here on the train persons) and P2 side by side on a labeled synthetic dataset.
+    "$BUILD_DIR/bin/gestureflow" synth --out out/demo/data --per-class 30 --persons 10 --seed 1
+    "$BUILD_DIR/bin/gestureflow" compare --dataset out/demo/data/manifest.csv --train-split person --retrain \
+        --models out/demo/models pipelines/p1_svm.yaml pipelines/p2_rules_digits.yaml \
+        --json out/demo/compare.json --html out/demo/compare.html
     ;;
   test)
     ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS" --timeout 600

@@ -307,6 +307,12 @@ TEST_F(CompareCli, BadInputsGiveClearErrorsNamingTheFile) {
             2);
   EXPECT_NE(out.find("needs a model"), std::string::npos) << out;
   EXPECT_NE(out.find("--train-split person|seed"), std::string::npos) << out;
+  // A --set that matches no pipeline (and is not source.*).
+  EXPECT_EQ(gf::test::shell(cli() + "compare --dataset " + manifest() + " --set nowhere.x=1 " + pipe("p2_rules_digits.yaml") + " 2>&1", out), 2);
+  EXPECT_NE(out.find("--set nowhere.x=1: no pipeline has that node"), std::string::npos) << out;
+  // A source param that does not exist is named.
+  EXPECT_EQ(gf::test::shell(cli() + "compare --dataset " + manifest() + " --set source.colour=red " + pipe("p2_rules_digits.yaml") + " 2>&1", out), 2);
+  EXPECT_NE(out.find("colour"), std::string::npos) << out;
   // A malformed results file: file and line.
   const std::string res = dir_->str("broken.jsonl");
   gf::test::write_bytes(res, "{\"frame\":0,\"pipeline\":\"p\",\"truth\":\"1\",\"gesture\":\"1\"}\nnot json\n{\"frame\":2}\n");

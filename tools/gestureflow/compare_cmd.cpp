@@ -229,6 +229,15 @@ SourcePlan plan_source(const CompareArgs& a, const Entry* first) {
       throw Failure{kInvalid, std::string("--labels-map: ") + e.what()};
     }
   }
+  for (auto& kv : a.sets)  // --set source.PARAM=VALUE: the compare source itself
+    if (kv.rfind("source.", 0) == 0 && kv.find('=') != std::string::npos) {
+      const auto eq = kv.find('=');
+      try {
+        set_param(s.node, kv.substr(7, eq - 7), YAML::Load(kv.substr(eq + 1)));
+      } catch (const YAML::Exception& e) {
+        throw Failure{kInvalid, "--set " + kv + ": the value is not YAML: " + e.msg};
+      }
+    }
   const NodeSpec& spec = Registry::global().find(s.node.type)->spec;
   Diagnostics diag;
   check_node_params(s.node, spec, diag);
@@ -852,6 +861,8 @@ int run_compare(const CompareArgs& a) {
       const auto colon = s.find(':'), eq = s.find('='), dot = s.find('.');
       if (colon != std::string::npos && colon < eq && colon < dot) {
         if (s.substr(0, colon) == e.name) own.push_back(s.substr(colon + 1)), set_used.insert(k);
+      } else if (s.rfind("source.", 0) == 0) {
+        set_used.insert(k);  // the compare source's (plan_source)
       } else if (dot != std::string::npos && probe.find_node(s.substr(0, dot))) {
         own.push_back(s);
         set_used.insert(k);
@@ -1056,7 +1067,8 @@ std::function<int()> add_compare_command(CLI::App& app, std::function<bool()> lo
   c->add_option("--models", a->models, "where models trained by compare go")->default_val("out/compare/models");
   c->add_flag("--retrain", a->retrain, "train every trainable classifier even when its model file exists");
   c->add_option("--grid", a->grid, "SVM training grid: full or coarse")->default_val("full")->check(CLI::IsMember({"full", "coarse"}));
-  c->add_option("--set", a->sets, "override a param of every pipeline: node.param=value, or of one: NAME:node.param=value")
+  c->add_option("--set", a->sets, "override a param: node.param=value (every pipeline with that node), NAME:node.param=value (one "
+                "pipeline), source.param=value (the shared source)")
       ->allow_extra_args(false);
   c->add_option("--bootstrap", a->bootstrap, "bootstrap resamples for the macro-F1 interval")->default_val(1000)->check(CLI::Range(1, 1000000));
   c->add_option("--seed", a->seed, "bootstrap seed")->default_val(1);

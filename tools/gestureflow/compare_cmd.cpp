@@ -241,7 +241,12 @@ SourcePlan plan_source(const CompareArgs& a, const Entry* first) {
   const NodeSpec& spec = Registry::global().find(s.node.type)->spec;
   Diagnostics diag;
   check_node_params(s.node, spec, diag);
-  if (!diag.empty()) throw Failure{kInvalid, "the compare source (" + s.node.type + "): " + diag.str()};
+  if (!diag.empty()) {  // the source has no file: drop the empty location of each line
+    std::string d = "\n" + diag.str();
+    for (std::size_t i = 0; (i = d.find("\n: ", i)) != std::string::npos;) d.replace(i, 3, "\n  ");
+    while (!d.empty() && d.back() == '\n') d.pop_back();
+    throw Failure{kInvalid, "the compare source (--dataset, --classes, --labels-map, --set source.*):" + d};
+  }
   const Params p = resolve_params(s.node, spec);
   s.path = p.has("path") ? p.get<std::string>("path") : s.node.type;
   s.kind = s.node.type;

@@ -183,6 +183,9 @@ TEST_F(CompareCli, ReReportsFromItsResultsFileWithTheSameFigures) {
                           "rejected_by_reason", "macro_f1", "macro_f1_ci95", "per_class", "confusion", "segmentation"})
       EXPECT_EQ(x[k], y[k]) << k;
     EXPECT_EQ(x["latency_ms"]["e2e"], y["latency_ms"]["e2e"]);
+    EXPECT_EQ(x["latency_ms"]["pipeline"], y["latency_ms"]["pipeline"]);
+    EXPECT_EQ(x["fps"], y["fps"]);
+    EXPECT_EQ(y["fps_includes_source"], false);
   }
   EXPECT_EQ(a["mcnemar"][0]["only_a_correct"], b["mcnemar"][0]["only_a_correct"]);
   EXPECT_EQ(a["mcnemar"][0]["p_value"], b["mcnemar"][0]["p_value"]);
@@ -201,6 +204,8 @@ TEST_F(CompareCli, ReadsAFileWrittenByResultsWriter) {
   ASSERT_EQ(r["pipelines"].size(), 1u);
   EXPECT_EQ(r["pipelines"][0]["name"], "p2");
   EXPECT_EQ(r["pipelines"][0]["labeled"], 144);  // every synthetic scene
+  EXPECT_EQ(r["pipelines"][0]["fps_includes_source"], true);
+  EXPECT_TRUE(r["pipelines"][0]["latency_ms"]["nodes"].contains("p2_rule"));
   EXPECT_EQ(r["dataset"]["classes"], json::parse(R"(["0","1","2","3","4","5"])"));
   EXPECT_TRUE(r["mcnemar"].empty());
 }

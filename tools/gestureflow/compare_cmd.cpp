@@ -700,6 +700,7 @@ json figures(const Entry& e, const std::vector<std::string>& classes, const Comp
   std::size_t unlabeled = 0, outside = 0;
   std::vector<double> e2e, pipe_ms;
   std::map<std::string, std::vector<double>> node_ms;
+  bool has_source = false;
   double iou = 0, pp = 0, pr = 0;
   std::size_t masks = 0;
   std::set<std::string> keep(classes.begin(), classes.end());
@@ -708,7 +709,8 @@ json figures(const Entry& e, const std::vector<std::string>& classes, const Comp
     double sum = 0;
     for (auto& [n, v] : r.node_ms) {
       node_ms[n].push_back(v);
-      if (!e.live || n != kSourceId) sum += v;
+      if (n != kSourceId) sum += v;  // compare's shared source (in its own runs and --results files)
+      else has_source = true;
     }
     pipe_ms.push_back(sum);
     if (r.iou) iou += *r.iou, pp += *r.pixel_precision, pr += *r.pixel_recall, ++masks;
@@ -760,7 +762,7 @@ json figures(const Entry& e, const std::vector<std::string>& classes, const Comp
   for (double v : pipe_ms) mean_pipe += v;
   mean_pipe = pipe_ms.empty() ? 0 : mean_pipe / double(pipe_ms.size());
   j["fps"] = mean_pipe > 0 ? 1000.0 / mean_pipe : 0.0;
-  j["fps_includes_source"] = !e.live;
+  j["fps_includes_source"] = !e.live && !has_source;  // a ResultsWriter's records do not say which node is the source
   if (masks)
     j["segmentation"] = {{"frames", masks}, {"iou", iou / double(masks)}, {"pixel_precision", pp / double(masks)},
                          {"pixel_recall", pr / double(masks)}};
@@ -906,8 +908,12 @@ int run_compare(const CompareArgs& a) {
       return kInvalid;
     }
     for (auto& w : rf.warnings) warnings.push_back(w);
-    std::map<std::string, std::vector<ResultRecord>> by;
-    for (auto& r : rf.records) by[r.pipeline].push_back(r);
+    std::vector<std::pair<std::string, std::vector<ResultRecord>>> by;  // in the order the file names them
+    for (auto& r : rf.records) {
+      auto it = std::find_if(by.begin(), by.end(), [&](auto& x) { return x.first == r.pipeline; });
+      if (it == by.end()) it = by.insert(by.end(), {r.pipeline, {}});
+      it->second.push_back(r);
+    }
     if (by.empty()) {
       std::cerr << "error: " << in << ": no records\n";
       return kInvalid;

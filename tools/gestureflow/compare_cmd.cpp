@@ -938,8 +938,10 @@ int run_compare(const CompareArgs& a) {
   if (!live.empty()) {
     sp = plan_source(a, live[0]);
     for (Entry* e : live) provide_models(*e, a, *sp);
-    std::cout << "compare: " << live.size() << " pipeline(s) on " << sp->path << " (" << sp->kind
-              << (sp->folder ? ", " + std::to_string(sp->ds.items.size()) + " images, " + sp->part : std::string()) << ")\n";
+    std::cout << "compare: " << live.size() << " pipeline(s) on "
+              << (sp->path == sp->kind ? sp->kind : sp->path + " (" + sp->kind)
+              << (sp->folder ? ", " + std::to_string(sp->ds.items.size()) + " images, " + sp->part : std::string())
+              << (sp->path == sp->kind ? "" : ")") << "\n";
     if (!a.overlays.empty()) {
       std::error_code ec;
       fs::create_directories(a.overlays, ec);

@@ -118,3 +118,57 @@ TEST(RosbagSource, ReadsRawAndCompressedImagesAndSkipsBrokenOnes) {
   EXPECT_NE(err.find("junk.bag: cannot read the bag: "), std::string::npos) << err;
   fs::remove_all(dir);
 }
+
+// `gestureflow compare --dataset X.bag`: a bag of synthetic hands with its label track, two pipelines.
+TEST(RosbagSource, CompareReadsABagWithItsLabelTrack) {
+  const fs::path dir = fs::temp_directory_path() / ("gf_bag_cmp_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  const std::string cli = GF_CLI;
+  ASSERT_EQ(std::system((cli + " synth --out " + (dir / "data").string() +
+                         " --per-class 2 --persons 1 --width 320 --height 240 --seed 3 --difficulty easy > /dev/null 2>&1")
+                            .c_str()),
+            0);
+  // The manifest's images, in order, as bgr8 messages; their labels as the bag's label track.
+  std::ifstream man(dir / "data" / "manifest.csv");
+  std::string line;
+  std::getline(man, line);
+  const std::string bag_path = (dir / "hands.bag").string();
+  std::ofstream labels(bag_path + ".labels.csv");
+  labels << "frame,label\n";
+  int n = 0;
+  {
+    rosbag::Bag bag(bag_path, rosbag::bagmode::Write);
+    while (std::getline(man, line)) {
+      const std::string file = line.substr(0, line.find(','));
+      const std::string label = line.substr(line.find(',') + 1, line.find(',', line.find(',') + 1) - line.find(',') - 1);
+      const cv::Mat img = cv::imread((dir / "data" / file).string());
+      ASSERT_FALSE(img.empty()) << file;
+      sensor_msgs::Image m;
+      m.header.stamp = ros::Time(1.0 + 0.1 * n);
+      m.width = static_cast<std::uint32_t>(img.cols);
+      m.height = static_cast<std::uint32_t>(img.rows);
+      m.encoding = "bgr8";
+      m.step = static_cast<std::uint32_t>(img.cols * 3);
+      m.data.assign(img.data, img.data + img.total() * 3);
+      bag.write("/camera/image_raw", m.header.stamp, m);
+      labels << n << "," << label << "\n";
+      ++n;
+    }
+    bag.close();
+  }
+  labels.close();
+  ASSERT_EQ(n, 12);
+  const std::string pipes = std::string(GF_SOURCE_DIR) + "/pipelines/";
+  const std::string json = (dir / "r.json").string();
+  ASSERT_EQ(std::system((cli + " compare --dataset " + bag_path + " " + pipes + "p2_rules.yaml " + pipes +
+                         "p1_tips_rule_digits.yaml --json " + json + " > " + (dir / "out.txt").string() + " 2>&1")
+                            .c_str()),
+            0);
+  std::ifstream in(json);
+  const std::string r((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(r.find("\"source\": \"RosbagSource\""), std::string::npos) << r.substr(0, 600);
+  EXPECT_NE(r.find("\"frames\": 12"), std::string::npos) << r.substr(0, 600);
+  EXPECT_NE(r.find("\"labeled\": 12"), std::string::npos);
+  EXPECT_NE(r.find("\"matched_by\": \"source and frame\""), std::string::npos);
+  fs::remove_all(dir);
+}

@@ -475,7 +475,9 @@ RunOutcome run_live(const SourcePlan& sp, std::vector<Entry*>& live, const Compa
   L.type = sp.node.type;
   L.params = resolve_params(sp.node, Registry::global().find(sp.node.type)->spec);
   L.pipelines = live.size();
-  L.window = a.threads == 0 ? 0 : a.in_flight;  // one thread runs each frame through every node anyway
+  // One thread (threads 0 or 1) cannot wait in the source and run the pipelines: there the source runs free (with
+  // threads: 0 each frame goes through every node before the next is read anyway).
+  L.window = a.threads == 0 || a.threads == 1 ? 0 : a.in_flight;
   g_lockstep = &L;
   const int threads = a.threads >= 0 ? a.threads
                                      : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())) + (L.window > 0 ? 1 : 0);
@@ -979,7 +981,7 @@ int run_compare(const CompareArgs& a) {
   rep["run"] = {{"wall_s", ro.wall_s},
                 {"fps", ro.wall_s > 0 ? double(ro.frames) / ro.wall_s : 0.0},
                 {"source_ms", latency_json(ro.source_ms)},
-                {"in_flight", a.threads == 0 ? 0 : a.in_flight},
+                {"in_flight", a.threads == 0 || a.threads == 1 ? 0 : a.in_flight},
                 {"threads", a.threads},
                 {"lockstep_timeouts", ro.timeouts},
                 {"bootstrap_resamples", a.bootstrap},

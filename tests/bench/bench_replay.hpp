@@ -1,9 +1,14 @@
 #pragma once
-// Shared by the pipeline benchmarks: a source node replaying frames rendered once before the run.
+// Shared by the pipeline benchmarks: a source node replaying frames rendered once before the run, and the timed
+// run of a graph that reads it.
+#include <chrono>
+#include <string>
 #include <vector>
 
+#include <benchmark/benchmark.h>
 #include <opencv2/core.hpp>
 
+#include "gf/graph.hpp"
 #include "gf/node.hpp"
 
 namespace gf::bench {
@@ -42,5 +47,30 @@ class ReplaySource : public gf::Node {
  private:
   long long count_ = 0, n_ = 0;
 };
+
+/// Builds and runs the graph `yaml` (its BenchReplaySource `src` set to `count` frames) once per benchmark
+/// iteration, timing run(); the mean ms per frame, or -1 after state.SkipWithError.
+inline double replay_graph_ms(benchmark::State& state, const std::string& yaml, const std::string& name, int count) {
+  gf::Diagnostics d;
+  gf::GraphConfig cfg = gf::parse_graph_string(yaml, name, d);
+  gf::apply_overrides(cfg, {"src.count=" + std::to_string(count)}, d);
+  gf::validate_graph(cfg, gf::Registry::global(), d);
+  if (!d.empty()) {
+    state.SkipWithError(d.str().c_str());
+    return -1;
+  }
+  double secs = 0;
+  for (auto _ : state) {
+    auto g = gf::Graph::create(cfg, gf::Registry::global(), d);
+    if (!g) {
+      state.SkipWithError(d.str().c_str());
+      return -1;
+    }
+    auto t0 = std::chrono::steady_clock::now();
+    g->run();
+    secs += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  return 1000 * secs / (static_cast<double>(state.iterations()) * count);
+}
 
 }  // namespace gf::bench

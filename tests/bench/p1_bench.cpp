@@ -51,26 +51,8 @@ nodes:
   - {id: features, type: ContourHuFingertips, inputs: {REGIONS: regions}, outputs: {FEATURES: features}}
   - {id: svm, type: SvmClassifier, params: {model: ")" + g_model + R"("}, inputs: {FEATURES: features}, outputs: {GESTURE: gesture}}
 )";
-  gf::Diagnostics d;
-  gf::GraphConfig cfg = gf::parse_graph_string(yaml, "p1_bench.yaml", d);
-  gf::apply_overrides(cfg, {"src.count=" + std::to_string(g_count)}, d);
-  gf::validate_graph(cfg, gf::Registry::global(), d);
-  if (!d.empty()) {
-    state.SkipWithError(d.str().c_str());
-    return;
-  }
-  double secs = 0;
-  for (auto _ : state) {
-    auto g = gf::Graph::create(cfg, gf::Registry::global(), d);
-    if (!g) {
-      state.SkipWithError(d.str().c_str());
-      return;
-    }
-    auto t0 = std::chrono::steady_clock::now();
-    g->run();
-    secs += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  }
-  g_ms["graph"].push_back(1000 * secs / (static_cast<double>(state.iterations()) * g_count));
+  const double ms = gf::bench::replay_graph_ms(state, yaml, "p1_bench.yaml", g_count);
+  if (ms >= 0) g_ms["graph"].push_back(ms);
 }
 
 // The same OpenCV and libsvm calls, in a loop.

@@ -7,6 +7,7 @@
 #include <iomanip>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -51,12 +52,15 @@ struct Queue {
   std::size_t max_depth = 0;
 };
 
-// One frame in flight downstream of a `latest` stream.
+// Frames in flight in a region of the graph: downstream of a `latest` stream (at most one), or downstream of a
+// source under RunOptions::max_in_flight (at most that many, counting the frames queued at the region's entry).
 struct Gate {
-  int queue = -1;
-  std::vector<bool> region;  // nodes downstream of the queue's consumer, itself included
-  bool busy = false;
-  std::uint64_t seq = 0;
+  int queue = -1;   // the `latest` stream's queue, or -1
+  int source = -1;  // the source node, or -1
+  std::vector<bool> region;  // nodes downstream of the queue's consumer (itself included), or of the source
+  std::size_t limit = 1;
+  std::set<std::uint64_t> seqs;  // the frames in the region
+  bool full() const { return seqs.size() >= limit; }
 };
 
 struct RtNode {
@@ -78,6 +82,7 @@ struct RtNode {
   double emit_time = 0;  // sources: when the last process() returned
   bool emitted_any = false;
   std::uint64_t last_emitted = 0;
+  int source_gate = -1;  // sources under RunOptions::max_in_flight
   std::string who() const { return "node '" + cfg->id + "' (" + cfg->type + ")"; }
 };
 
@@ -85,7 +90,6 @@ struct RtNode {
 
 struct Graph::Impl : std::enable_shared_from_this<Graph::Impl> {
   GraphConfig cfg;
-  std::vector<std::function<void(const NodeError&)>> error_observers;
   std::vector<RtNode> nodes;
   std::vector<int> order;  // topological
   std::vector<Queue> queues;
@@ -182,11 +186,12 @@ struct Graph::Impl : std::enable_shared_from_this<Graph::Impl> {
         finish(n);
         return false;
       }
+      if (n.source_gate >= 0 && gates[n.source_gate].full()) return false;
       return outputs_have_room(n);
     }
     if (!inputs_aligned(n)) return false;
     for (int q : n.in_q)
-      if (q >= 0 && queues[q].gate >= 0 && gates[queues[q].gate].busy) return false;
+      if (q >= 0 && queues[q].gate >= 0 && gates[queues[q].gate].full()) return false;
     return outputs_have_room(n);
   }
 
@@ -208,10 +213,7 @@ struct Graph::Impl : std::enable_shared_from_this<Graph::Impl> {
           ts = ctx.inputs()[i].timestamp();
           first = false;
         }
-        if (Q.gate >= 0) {
-          gates[Q.gate].busy = true;
-          gates[Q.gate].seq = seq;
-        }
+        if (Q.gate >= 0) gates[Q.gate].seqs.insert(seq);
       }
       ctx.reset(seq, ts);
     } else {
@@ -238,22 +240,57 @@ struct Graph::Impl : std::enable_shared_from_this<Graph::Impl> {
     }
   }
 
+  // The smallest sequence number node `n` can still form an input set for: a queued packet below it can never be
+  // matched (inputs_aligned drops it when the node is next considered).
+  std::uint64_t align_target(const RtNode& n) const {
+    std::uint64_t target = 0;
+    for (int q : n.in_q)
+      if (q >= 0) target = std::max(target, queues[q].items.empty() ? queues[q].bound : queues[q].items.front().seq());
+    return target;
+  }
+
+  // A node that is not running emits nothing below the smallest sequence number waiting at (or still to come to)
+  // its inputs: raise its outputs' bounds to that, so a frame dropped upstream (a failure, a gate) is known to be
+  // gone at a join further down, not only once a later frame reaches it.
+  void propagate_bounds() {
+    for (int i : order) {
+      RtNode& n = nodes[static_cast<std::size_t>(i)];
+      if (n.source || n.running) continue;
+      std::optional<std::uint64_t> b;
+      for (int q : n.in_q)
+        if (q >= 0) {
+          const Queue& Q = queues[q];
+          const std::uint64_t v = Q.items.empty() ? Q.bound : Q.items.front().seq();
+          b = b ? std::min(*b, v) : v;
+        }
+      if (!b) continue;
+      for (auto& ports : n.out_q)
+        for (int q : ports) queues[q].bound = std::max(queues[q].bound, *b);
+    }
+  }
+
   void update_gates() {
+    if (gates.empty()) return;
+    propagate_bounds();
     for (auto& g : gates) {
-      if (!g.busy) continue;
-      bool in_flight = false;
-      for (std::size_t i = 0; i < nodes.size() && !in_flight; ++i)
-        if (g.region[i] && nodes[i].running && nodes[i].running_seq == g.seq) in_flight = true;
-      for (auto& Q : queues) {
-        if (in_flight) break;
-        if (Q.producer >= 0 && g.region[Q.producer])
-          for (auto& p : Q.items)
-            if (p.seq() == g.seq) {
-              in_flight = true;
-              break;
-            }
+      for (auto it = g.seqs.begin(); it != g.seqs.end();) {
+        const std::uint64_t seq = *it;
+        bool in_flight = false;
+        for (std::size_t i = 0; i < nodes.size() && !in_flight; ++i)
+          if (g.region[i] && nodes[i].running && nodes[i].running_seq == seq) in_flight = true;
+        for (auto& Q : queues) {
+          if (in_flight) break;
+          // Queued inside the region, or (a source's gate) at its entry; not a packet that can never be matched.
+          if (Q.producer >= 0 && (g.region[Q.producer] || Q.producer == g.source) &&
+              seq >= align_target(nodes[Q.consumer]))
+            for (auto& p : Q.items)
+              if (p.seq() == seq) {
+                in_flight = true;
+                break;
+              }
+        }
+        it = in_flight ? std::next(it) : g.seqs.erase(it);
       }
-      if (!in_flight) g.busy = false;
     }
   }
 
@@ -288,7 +325,6 @@ struct Graph::Impl : std::enable_shared_from_this<Graph::Impl> {
       std::string msg = n.who() + " failed on frame " + std::to_string(frame) + ": " + st.message();
       result.errors.push_back(msg);
       result.node_errors.push_back({n.cfg->id, frame, st.message(), n.cfg->on_error == ErrorPolicy::Skip});
-      for (auto& fn : error_observers) fn(result.node_errors.back());
       if (n.cfg->on_error == ErrorPolicy::Skip) {
         log().warn("{} (on_error: skip, frame dropped)", msg);
       } else {
@@ -310,6 +346,7 @@ struct Graph::Impl : std::enable_shared_from_this<Graph::Impl> {
           ctx.outputs()[k] = Packet();
         }
     }
+    if (emitted_any && n.source_gate >= 0) gates[n.source_gate].seqs.insert(n.last_emitted);
     for (auto& in : ctx.inputs()) in = Packet();
     // Whatever was emitted, nothing at or before this frame will come from this node any more.
     if (!n.source || emitted_any)
@@ -429,6 +466,30 @@ struct Graph::Impl : std::enable_shared_from_this<Graph::Impl> {
         continue;
       }
       cv.wait_for(lk, std::chrono::milliseconds(20));
+    }
+  }
+
+  // RunOptions::max_in_flight: every source waits while that many of its frames are anywhere downstream of it.
+  void add_source_gates(std::size_t limit) {
+    for (std::size_t si = 0; si < nodes.size(); ++si) {
+      if (!nodes[si].source) continue;
+      Gate gt;
+      gt.source = static_cast<int>(si);
+      gt.limit = limit;
+      gt.region.assign(nodes.size(), false);
+      std::vector<int> stack;
+      for (auto& ports : nodes[si].out_q)
+        for (int q : ports) stack.push_back(queues[q].consumer);
+      while (!stack.empty()) {
+        const int u = stack.back();
+        stack.pop_back();
+        if (gt.region[u]) continue;
+        gt.region[u] = true;
+        for (auto& ports : nodes[u].out_q)
+          for (int q : ports) stack.push_back(queues[q].consumer);
+      }
+      nodes[si].source_gate = static_cast<int>(gates.size());
+      gates.push_back(std::move(gt));
     }
   }
 
@@ -605,8 +666,6 @@ bool Graph::observe(const std::string& stream, std::function<void(const Packet&)
   return false;
 }
 
-void Graph::on_node_error(std::function<void(const NodeError&)> fn) { impl_->error_observers.push_back(std::move(fn)); }
-
 void Graph::stop() { impl_->stop_requested.store(true); }
 
 RunResult Graph::run(const RunOptions& opts) {
@@ -618,6 +677,10 @@ RunResult Graph::run(const RunOptions& opts) {
     return r;
   }
   I.ran = true;
+  if (opts.max_in_flight && *opts.max_in_flight > 0) {
+    std::lock_guard lk(I.mu);
+    I.add_source_gates(static_cast<std::size_t>(*opts.max_in_flight));
+  }
   int threads = opts.threads.value_or(I.cfg.threads);
   if (threads < 0) threads = std::max(1u, std::thread::hardware_concurrency());
   double stall = opts.stall_timeout_s.value_or(I.cfg.stall_timeout_s);

@@ -168,6 +168,48 @@ nodes:
   EXPECT_LE(q.max_depth, 1u);
 }
 
+TEST(Scheduler, MaxInFlightHoldsTheSourceUntilItsFramesAreThrough) {
+  for (int limit : {1, 3})
+    for (const char* threads : {"0", "1", "2"}) {
+      auto g = test::graph(chain(200, threads));
+      std::mutex mu;
+      std::uint64_t emitted = 0, done = 0, most = 0;
+      g->observe("a", [&](const Packet&) {
+        std::lock_guard l(mu);
+        most = std::max(most, ++emitted - done);
+      });
+      g->observe("out", [&](const Packet&) { std::lock_guard l(mu); ++done; });
+      RunOptions o;
+      o.max_in_flight = limit;
+      RunResult r = g->run(o);
+      ASSERT_TRUE(r.ok) << r.stop_reason;
+      EXPECT_EQ(done, 200u) << "threads " << threads;
+      EXPECT_LE(most, static_cast<std::uint64_t>(limit)) << "threads " << threads;
+    }
+}
+
+TEST(Scheduler, MaxInFlightLetsGoOfFramesDroppedBeforeAJoin) {
+  // A frame that fails on one branch can never meet its other half at the join: it must not hold the source.
+  auto g = test::graph(R"(
+threads: 2
+nodes:
+  - {id: src, type: SyntheticSource, params: {count: 60, width: 32, height: 32}, outputs: {FRAME: a}}
+  - {id: flaky, type: Identity, on_error: skip, params: {fail_every: 4, fail_offset: 1}, inputs: {IN: a}, outputs: {OUT: b}}
+  - {id: after, type: Identity, inputs: {IN: b}, outputs: {OUT: c}}
+  - {id: mix, type: Blend, inputs: {A: a, B: c}, outputs: {OUT: d}}
+)");
+  std::vector<std::uint64_t> seen;
+  g->observe("d", [&](const Packet& p) { seen.push_back(p.seq()); });
+  RunOptions o;
+  o.max_in_flight = 1;
+  o.stall_timeout_s = 5;
+  RunResult r = g->run(o);
+  ASSERT_TRUE(r.ok) << r.stop_reason;
+  EXPECT_FALSE(r.stalled);
+  EXPECT_EQ(seen.size(), 45u);
+  for (auto q : seen) EXPECT_NE(q % 4, 1u);
+}
+
 TEST(Scheduler, OnErrorSkipLosesOnlyTheFailingFrames) {
   auto g = test::graph(chain(100, "2", "fail_every: 10, fail_offset: 3", "skip"));
   std::vector<std::uint64_t> seen;

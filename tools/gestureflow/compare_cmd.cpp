@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <condition_variable>
 #include <csignal>
 #include <ctime>
 #include <filesystem>
@@ -15,7 +14,6 @@
 #include <map>
 #include <mutex>
 #include <set>
-#include <thread>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
@@ -328,16 +326,12 @@ void provide_models(Entry& e, const CompareArgs& a, const SourcePlan& sp) {
 }
 
 // Everyone's nodes behind one source.
-GraphConfig merge(const std::vector<Entry*>& live, int threads) {
+GraphConfig merge(const SourcePlan& sp, const std::vector<Entry*>& live, int threads) {
   GraphConfig g;
   g.name = "compare";
   g.file = "compare";
   g.threads = threads;
-  NodeConfig src;
-  src.id = kSourceId;
-  src.type = "CompareSource";
-  src.outputs = {PortBinding{"FRAME", kFrames, {}, {}}};
-  g.nodes.push_back(src);
+  g.nodes.push_back(sp.node);
   auto block = [&](const std::string& s) {
     StreamConfig sc;
     sc.name = s;
@@ -363,87 +357,6 @@ GraphConfig merge(const std::vector<Entry*>& live, int threads) {
   return g;
 }
 
-// Lockstep: compare's source wraps the real one and lets at most `window` frames be in flight (emitted, and not
-// yet answered by every pipeline), so a frame's end-to-end time is its own, not the wait behind a backlog of
-// frames read ahead. window 0: free-running.
-struct Lockstep {
-  std::string type;
-  Params params;
-  std::size_t pipelines = 1;
-  int window = 1;
-  double timeout_s = 2;
-  std::mutex mu;
-  std::condition_variable cv;
-  std::uint64_t in_flight = 0, timeouts = 0;
-  std::map<std::uint64_t, std::size_t> answered;
-  std::map<std::uint64_t, double> emitted_at, read_ms;
-  std::vector<float> read_us;  // every read, for the source's latency
-
-  void answer(std::uint64_t seq) {
-    std::lock_guard<std::mutex> lk(mu);
-    if (++answered[seq] == pipelines) {
-      answered.erase(seq);
-      read_ms.erase(seq);
-      if (emitted_at.erase(seq) && in_flight > 0) --in_flight;
-      cv.notify_all();
-    }
-  }
-};
-Lockstep* g_lockstep = nullptr;
-
-class CompareSourceNode : public Node {
- public:
-  static NodeSpec spec() {
-    NodeSpec s;
-    s.type = "CompareSource";
-    s.summary = "gestureflow compare's source: the dataset's source, paced so every pipeline sees one frame at a time";
-    s.output("FRAME", PortType::Frame, "the frame");
-    return s;
-  }
-  Status open(const Params&) override {
-    L_ = g_lockstep;
-    const NodeTypeInfo* info = Registry::global().find(L_->type);
-    inner_ = info->factory();
-    spec_ = info->spec;
-    ctx_ = std::make_unique<ProcessContext>(spec_, kSourceId);
-    return inner_->open(L_->params);
-  }
-  Status process(ProcessContext& ctx) override {
-    for (;;) {
-      for (auto& o : ctx_->outputs()) o = Packet();
-      const auto t0 = std::chrono::steady_clock::now();
-      Status st = inner_->process(*ctx_);
-      const double read = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-      if (!st.is_ok()) return st;
-      const Packet& p = ctx_->outputs()[0];
-      if (p.empty()) continue;
-      std::unique_lock<std::mutex> lk(L_->mu);
-      if (L_->window > 0 &&
-          !L_->cv.wait_for(lk, std::chrono::duration<double>(L_->timeout_s),
-                           [&] { return L_->in_flight < static_cast<std::uint64_t>(L_->window); })) {
-        ++L_->timeouts;  // some pipeline dropped a frame: stop waiting for it
-        L_->in_flight = 0;
-        L_->emitted_at.clear();
-        L_->answered.clear();
-      }
-      ++L_->in_flight;
-      L_->emitted_at[p.seq()] = steady_seconds();
-      L_->read_ms[p.seq()] = read;
-      L_->read_us.push_back(static_cast<float>(read * 1000));
-      lk.unlock();
-      ctx.emit_packet(0, p);
-      return st;
-    }
-  }
-  Status close() override { return inner_ ? inner_->close() : Status::ok(); }
-
- private:
-  Lockstep* L_ = nullptr;
-  std::unique_ptr<Node> inner_;
-  NodeSpec spec_;
-  std::unique_ptr<ProcessContext> ctx_;
-};
-
 Graph* g_compare = nullptr;
 void on_signal(int) {
   if (g_compare) g_compare->stop();
@@ -462,26 +375,13 @@ struct RunOutcome {
   double wall_s = 0;
   LatencySummary source_ms;
   std::vector<std::string> unreadable, errors;
-  std::uint64_t timeouts = 0;
   bool stopped = false;
 };
 
 // Runs the merged graph, turning every pipeline's gesture into a ResultRecord (the ResultsWriter's fields).
 RunOutcome run_live(const SourcePlan& sp, std::vector<Entry*>& live, const CompareArgs& a) {
   RunOutcome out;
-  if (!Registry::global().find("CompareSource"))
-    Registry::global().add(CompareSourceNode::spec(), [] { return std::unique_ptr<Node>(new CompareSourceNode()); }, "<builtin>");
-  Lockstep L;
-  L.type = sp.node.type;
-  L.params = resolve_params(sp.node, Registry::global().find(sp.node.type)->spec);
-  L.pipelines = live.size();
-  // One thread (threads 0 or 1) cannot wait in the source and run the pipelines: there the source runs free (with
-  // threads: 0 each frame goes through every node before the next is read anyway).
-  L.window = a.threads == 0 || a.threads == 1 ? 0 : a.in_flight;
-  g_lockstep = &L;
-  const int threads = a.threads >= 0 ? a.threads
-                                     : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())) + (L.window > 0 ? 1 : 0);
-  GraphConfig g = merge(live, threads);
+  GraphConfig g = merge(sp, live, a.threads);
   Diagnostics diag;
   validate_graph(g, Registry::global(), diag);
   if (!diag.empty()) throw Failure{kRuntime, "the combined graph is invalid (a bug in compare):\n" + diag.str()};
@@ -546,16 +446,9 @@ RunOutcome run_live(const SourcePlan& sp, std::vector<Entry*>& live, const Compa
       r.frame = p.seq();
       r.t = p.timestamp();
       r.pipeline = en.name;
-      const double now = steady_seconds();
+      if (p.origin() > 0) r.e2e_ms = (steady_seconds() - p.origin()) * 1000.0;
       for (const auto& t : p.trace())
         r.node_ms[t.node.rfind(pre, 0) == 0 ? t.node.substr(pre.size()) : t.node] = t.process_us / 1000.0;
-      {
-        std::lock_guard<std::mutex> lk(L.mu);
-        auto at = L.emitted_at.find(p.seq());
-        r.e2e_ms = at != L.emitted_at.end() ? (now - at->second) * 1000.0 : p.origin() > 0 ? (now - p.origin()) * 1000.0 : 0;
-        if (auto rd = L.read_ms.find(p.seq()); rd != L.read_ms.end()) r.node_ms[kSourceId] = rd->second;
-      }
-      L.answer(p.seq());
       if (!gs.label.empty()) r.gesture = gs.label;
       r.score = gs.score;
       r.rejected = gs.rejected;
@@ -632,23 +525,20 @@ RunOutcome run_live(const SourcePlan& sp, std::vector<Entry*>& live, const Compa
     std::error_code ec;
     for (Entry* e : live) fs::create_directories(fs::path(a.overlays) / e->name, ec);
   }
-  // A pipeline that fails on a frame will not answer it: count the failure as its answer.
-  graph->on_node_error([&](const NodeError& ne) {
-    if (ne.node.find('/') != std::string::npos) L.answer(ne.frame);
-  });
   g_compare = graph.get();
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
-  RunResult rr = graph->run();
+  RunOptions ro_opts;
+  if (a.in_flight > 0) ro_opts.max_in_flight = a.in_flight;  // lockstep (Graph's source gate)
+  RunResult rr = graph->run(ro_opts);
   g_compare = nullptr;
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   bar.done();
   const GraphStats st = graph->stats();
   out.wall_s = st.wall_s;
-  out.source_ms = summarize_latency(L.read_us);
-  out.timeouts = L.timeouts;
-  g_lockstep = nullptr;
+  for (auto& n : st.nodes)
+    if (n.id == kSourceId) out.source_ms = n.latency;
   for (auto& ne : rr.node_errors) {
     const auto slash = ne.node.find('/');
     if (slash == std::string::npos) {
@@ -846,6 +736,7 @@ int run_compare(const CompareArgs& a) {
     return u;
   };
   // Pipelines first (validated, every error listed), then results files.
+  std::vector<std::string> results_files;
   for (auto& in : a.inputs) {
     std::error_code ec;
     if (!fs::exists(in, ec)) {
@@ -853,10 +744,14 @@ int run_compare(const CompareArgs& a) {
       ++bad;
       continue;
     }
-    if (is_results_file(in)) continue;
+    if (is_results_file(in)) {
+      results_files.push_back(in);
+      continue;
+    }
     Entry e;
     e.file = in;
     e.live = true;
+    // A first read for the name and node ids the --set flags refer to; prepare() reads it again with them.
     GraphConfig probe;
     {
       Diagnostics d;
@@ -900,8 +795,7 @@ int run_compare(const CompareArgs& a) {
     std::cerr << "compare: " << bad << " input(s) rejected (above); nothing was run\n";
     return kInvalid;
   }
-  for (auto& in : a.inputs) {
-    if (!is_results_file(in)) continue;
+  for (auto& in : results_files) {
     ResultsFile rf;
     try {
       rf = read_results(in);
@@ -981,9 +875,8 @@ int run_compare(const CompareArgs& a) {
   rep["run"] = {{"wall_s", ro.wall_s},
                 {"fps", ro.wall_s > 0 ? double(ro.frames) / ro.wall_s : 0.0},
                 {"source_ms", latency_json(ro.source_ms)},
-                {"in_flight", a.threads == 0 || a.threads == 1 ? 0 : a.in_flight},
+                {"in_flight", a.in_flight},
                 {"threads", a.threads},
-                {"lockstep_timeouts", ro.timeouts},
                 {"bootstrap_resamples", a.bootstrap},
                 {"seed", a.seed},
                 {"errors", ro.errors}};

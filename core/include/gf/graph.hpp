@@ -60,6 +60,10 @@ struct RunResult {
 struct RunOptions {
   std::optional<int> threads;  ///< overrides the pipeline's `threads:`
   std::optional<double> stall_timeout_s;
+  /// Lockstep: a source emits its next frame only while fewer than this many of its frames are anywhere
+  /// downstream of it (queued, being processed, or waiting at a join), so a frame's end-to-end time is its own,
+  /// not the wait behind frames read ahead. Unset or 0: sources run as far ahead as the queues allow.
+  std::optional<int> max_in_flight;
 };
 
 class GF_API Graph {
@@ -72,10 +76,6 @@ class GF_API Graph {
 
   /// Calls `fn` with every packet on `stream`, on the producer's thread, in order. Before run().
   bool observe(const std::string& stream, std::function<void(const Packet&)> fn);
-
-  /// Calls `fn` with every failed process() call as it happens (under the scheduler's lock: keep it short, and do
-  /// not call into the graph). Before run().
-  void on_node_error(std::function<void(const NodeError&)> fn);
 
   /// Runs to the end of every source (or an error, or stop()). Closes every node. Call once.
   RunResult run(const RunOptions& opts = {});

@@ -19,7 +19,7 @@ case "$what" in
   demo)
     "$BUILD_DIR/bin/gestureflow" run pipelines/demo.yaml --stats
     # P1 (its SVM trained here on the train persons) and P2 side by side on a labeled synthetic dataset.
-    "$BUILD_DIR/bin/gestureflow" synth --out out/demo/data --per-class 30 --persons 10 --seed 1
+    "$BUILD_DIR/bin/gestureflow" synth --out out/demo/data --per-class 30 --persons 10 --seed 1 --force
     "$BUILD_DIR/bin/gestureflow" compare --dataset out/demo/data/manifest.csv --train-split person --retrain \
         --models out/demo/models pipelines/p1_svm.yaml pipelines/p2_rules_digits.yaml \
         --json out/demo/compare.json --html out/demo/compare.html

@@ -142,3 +142,17 @@ target_compile_definitions(robot_tests PRIVATE
   GF_CLI="$<TARGET_FILE:gestureflow>")
 add_dependencies(robot_tests gestureflow gf_basic gf_policy gf_turtlebot gf_test_nodes)
 gtest_discover_tests(robot_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# Stored expectations: every shipped pipeline's per-frame results, before and after a refactor.
+add_executable(expectations_tests core/test_env.cpp io/io_env.cpp expectations/expectations_test.cpp)
+target_include_directories(expectations_tests PRIVATE core io)
+target_link_libraries(expectations_tests PRIVATE gestureflow_testing nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
+target_compile_definitions(expectations_tests PRIVATE
+  GF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  GF_PLUGIN_DIR="${GF_PLUGIN_OUTPUT_DIR}"
+  GF_TEST_PLUGIN_DIR="${GF_TEST_PLUGIN_DIR}"
+  GF_BROKEN_DIR="${GF_BROKEN_DIR}"
+  GF_CLI="$<TARGET_FILE:gestureflow>")
+get_property(GF_ALL_PLUGINS GLOBAL PROPERTY GF_PLUGINS)
+add_dependencies(expectations_tests gestureflow ${GF_ALL_PLUGINS})
+gtest_discover_tests(expectations_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -51,7 +51,7 @@ add_executable(io_tests
   io/synth_test.cpp
   io/sinks_test.cpp)
 target_include_directories(io_tests PRIVATE core)
-target_link_libraries(io_tests PRIVATE gestureflow_testing gf_synth_render GTest::gtest GTest::gtest_main)
+target_link_libraries(io_tests PRIVATE gestureflow_testing gestureflow_render GTest::gtest GTest::gtest_main)
 target_compile_definitions(io_tests PRIVATE
   GF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GF_PLUGIN_DIR="${GF_PLUGIN_OUTPUT_DIR}"
@@ -104,7 +104,7 @@ add_executable(pipeline_tests
 target_include_directories(pipeline_tests PRIVATE core io ${PROJECT_SOURCE_DIR}/plugins/skin
   ${PROJECT_SOURCE_DIR}/plugins/gating ${PROJECT_SOURCE_DIR}/plugins/features
   ${PROJECT_SOURCE_DIR}/plugins/classifiers)
-target_link_libraries(pipeline_tests PRIVATE gestureflow_testing gf_skin_model gf_synth_render gf_learn
+target_link_libraries(pipeline_tests PRIVATE gestureflow_testing gf_skin_model gestureflow_render gf_learn
   nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
 target_compile_definitions(pipeline_tests PRIVATE
   GF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -156,3 +156,34 @@ target_compile_definitions(expectations_tests PRIVATE
 get_property(GF_ALL_PLUGINS GLOBAL PROPERTY GF_PLUGINS)
 add_dependencies(expectations_tests gestureflow ${GF_ALL_PLUGINS})
 gtest_discover_tests(expectations_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# Plugin API 2 from the outside: two plugins built from core headers only (a trainable k-NN classifier with a
+# packet type of its own, and a node of another plugin that reads that type), trained and compared by the
+# unchanged command; and the guards that keep the command free of plugin code and node type names.
+set(GF_SDK_PLUGIN_DIR ${CMAKE_CURRENT_BINARY_DIR}/sdk_plugins)
+foreach(p knn neighbour_vote)
+  add_library(gf_test_${p} MODULE plugins/${p}_plugin.cpp)
+  target_link_libraries(gf_test_${p} PRIVATE gestureflow_core)
+  set_target_properties(gf_test_${p} PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${GF_SDK_PLUGIN_DIR})
+endforeach()
+get_property(GF_ALL_PLUGINS GLOBAL PROPERTY GF_PLUGINS)
+set(GF_PLUGIN_LINKS "")
+foreach(p ${GF_ALL_PLUGINS})
+  list(APPEND GF_PLUGIN_LINKS ${p} "$<TARGET_PROPERTY:${p},LINK_LIBRARIES>")
+endforeach()
+add_executable(sdk_tests core/test_env.cpp io/io_env.cpp sdk/plugin_api_test.cpp)
+target_include_directories(sdk_tests PRIVATE core io)
+target_link_libraries(sdk_tests PRIVATE gestureflow_testing nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
+target_compile_definitions(sdk_tests PRIVATE
+  GF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  GF_PLUGIN_DIR="${GF_PLUGIN_OUTPUT_DIR}"
+  GF_TEST_PLUGIN_DIR="${GF_TEST_PLUGIN_DIR}"
+  GF_SDK_PLUGIN_DIR="${GF_SDK_PLUGIN_DIR}"
+  GF_BROKEN_DIR="${GF_BROKEN_DIR}"
+  GF_CLI="$<TARGET_FILE:gestureflow>"
+  GF_LINK_LISTS="${CMAKE_CURRENT_BINARY_DIR}/link_lists.txt")
+# What the command links and what the plugins are and link, one line each (read by the guard test).
+file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/link_lists.txt CONTENT
+  "$<JOIN:$<TARGET_PROPERTY:gestureflow,LINK_LIBRARIES>,,>\n$<JOIN:${GF_PLUGIN_LINKS},,>\n")
+add_dependencies(sdk_tests gestureflow gf_test_knn gf_test_neighbour_vote ${GF_ALL_PLUGINS})
+gtest_discover_tests(sdk_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

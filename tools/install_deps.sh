@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages gestureflow needs to build and test. Idempotent and quiet when all are present.
-#   --with-ros    also ROS 1 (RosbagSource and its tests; the TurtleBot bridge)
-#   --with-xvfb   also Xvfb (the OverlayWindow test under a virtual display)
+#   --with-ros    also ROS 1 (the ROS bag source and its tests; the TurtleBot bridge)
+#   --with-xvfb   also Xvfb (the overlay window test under a virtual display)
 #   --with-chromium  also Chromium (the test that renders `gestureflow compare --html` headless)
 set -euo pipefail
 EXTRA=()

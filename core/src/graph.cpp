@@ -1,4 +1,5 @@
 #include "gf/graph.hpp"
+#include "gf/graph_model.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -568,7 +569,7 @@ std::unique_ptr<Graph> Graph::create(const GraphConfig& cfg, const Registry& reg
   I.cfg = cfg;
   const auto& C = I.cfg;
   I.nodes.resize(C.nodes.size());
-  std::map<std::string, std::pair<int, int>> producer;  // stream -> node, port
+  const GraphModel model = GraphModel::build(C);
   for (std::size_t i = 0; i < C.nodes.size(); ++i) {
     RtNode& n = I.nodes[i];
     n.cfg = &C.nodes[i];
@@ -585,14 +586,14 @@ std::unique_ptr<Graph> Graph::create(const GraphConfig& cfg, const Registry& reg
     n.observers.resize(n.spec->outputs.size());
     n.ctx = std::make_unique<ProcessContext>(*n.spec, n.cfg->id);
     n.params = resolve_params(*n.cfg, *n.spec);
-    for (auto& b : n.cfg->outputs) producer[b.stream] = {static_cast<int>(i), n.spec->output_index(b.tag)};
   }
   for (std::size_t i = 0; i < C.nodes.size(); ++i) {
     RtNode& n = I.nodes[i];
     for (auto& b : n.cfg->inputs) {
-      auto it = producer.find(b.stream);
-      if (it == producer.end()) continue;
-      auto [pn, pport] = it->second;
+      auto it = model.producer.find(b.stream);
+      if (it == model.producer.end()) continue;
+      const int pn = it->second.node;
+      const int pport = I.nodes[pn].spec->output_index(C.nodes[pn].outputs[it->second.binding].tag);
       Queue Q;
       Q.stream = b.stream;
       Q.producer = pn;
@@ -608,7 +609,7 @@ std::unique_ptr<Graph> Graph::create(const GraphConfig& cfg, const Registry& reg
       I.queues.push_back(std::move(Q));
     }
   }
-  I.order = topological_order(C);
+  I.order = model.order;
   for (std::size_t k = 0; k < I.order.size(); ++k) I.nodes[I.order[k]].topo = static_cast<int>(k);
   // Gates: the region of a `latest` stream is its consumer and everything downstream of it.
   for (std::size_t qi = 0; qi < I.queues.size(); ++qi) {

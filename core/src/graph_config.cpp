@@ -1,5 +1,7 @@
 #include "gf/graph_config.hpp"
 
+#include "gf/graph_model.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -131,22 +133,144 @@ class Parser {
  private:
   void parse_includes(const YAML::Node& v, const std::string& file) {
     std::vector<YAML::Node> items;
-    if (v.IsScalar())
+    if (v.IsScalar() || v.IsMap())
       items.push_back(v);
     else if (v.IsSequence())
       for (auto x : v) items.push_back(x);
     else {
-      diag_.error(loc_of(file, v), "'include' must be a file name or a list of file names");
+      diag_.error(loc_of(file, v), "'include' must be a file name, a {file, as, params, replace} map, or a list of them");
       return;
     }
     for (auto& x : items) {
-      if (!x.IsScalar()) {
-        diag_.error(loc_of(file, x), "'include' entries must be file names, got " + kind_of(x));
+      if (x.IsMap()) {
+        parse_include_map(x, file);
         continue;
       }
-      fs::path p = x.Scalar();
-      if (p.is_relative()) p = fs::path(file).parent_path() / p;
-      parse_file(p.lexically_normal().string(), loc_of(file, x), false);
+      if (!x.IsScalar()) {
+        diag_.error(loc_of(file, x), "'include' entries must be file names or {file, as, params, replace} maps, got " + kind_of(x));
+        continue;
+      }
+      parse_file(resolve(x.Scalar(), file), loc_of(file, x), false);
+    }
+  }
+
+  static std::string resolve(const std::string& name, const std::string& file) {
+    fs::path p = name;
+    if (p.is_relative()) p = fs::path(file).parent_path() / p;
+    return p.lexically_normal().string();
+  }
+
+  // include: {file: F, as: NS, params: {ID: {PARAM: V}}, replace: {ID: {type: T, params: {...}}}}
+  void parse_include_map(const YAML::Node& x, const std::string& file) {
+    static const std::vector<std::string> keys = {"file", "as", "params", "replace"};
+    std::string name, ns;
+    YAML::Node params, replace;
+    bool has_params = false, has_replace = false;
+    SourceLoc at = loc_of(file, x);
+    for (auto it = x.begin(); it != x.end(); ++it) {
+      const std::string k = it->first.Scalar();
+      const YAML::Node val = it->second;
+      if (k == "file") {
+        if (!val.IsScalar() || val.Scalar().empty())
+          diag_.error(loc_of(file, val), "include: 'file' must be a file name, got " + kind_of(val));
+        else
+          name = val.Scalar(), at = loc_of(file, val);
+      } else if (k == "as") {
+        if (!val.IsScalar() || val.Scalar().empty() || val.Scalar().find_first_of("/. ") != std::string::npos)
+          diag_.error(loc_of(file, val), "include: 'as' must be a namespace name without '/', '.' or spaces, got " + kind_of(val));
+        else
+          ns = val.Scalar();
+      } else if (k == "params") {
+        params = val;
+        has_params = true;
+      } else if (k == "replace") {
+        replace = val;
+        has_replace = true;
+      } else {
+        diag_.error(loc_of(file, it->first), "include: unknown key '" + k + "'" + did_you_mean(k, keys));
+      }
+    }
+    if (name.empty()) {
+      if (!x["file"]) diag_.error(loc_of(file, x), "include: a {file, as, params, replace} entry needs 'file'");
+      return;
+    }
+    GraphConfig sub;
+    sub.file = cfg_.file;
+    Parser child(sub, diag_);
+    child.stack_ = stack_;
+    child.parse_file(resolve(name, file), at, false);
+    const std::string who = "include '" + name + "'";
+    std::vector<std::string> ids;
+    for (auto& n : sub.nodes) ids.push_back(n.id);
+    auto node_of = [&](const YAML::Node& key) -> NodeConfig* {
+      for (auto& n : sub.nodes)
+        if (n.id == key.Scalar()) return &n;
+      diag_.error(loc_of(file, key), who + ": no node '" + key.Scalar() + "' in it" + did_you_mean(key.Scalar(), ids));
+      return nullptr;
+    };
+    auto read_params = [&](NodeConfig& n, const YAML::Node& m, const std::string& what) {
+      if (m.IsNull()) return;
+      if (!m.IsMap()) {
+        diag_.error(loc_of(file, m), who + ": " + what + " of node '" + n.id + "' must be a map of params, got " + kind_of(m));
+        return;
+      }
+      for (auto pt = m.begin(); pt != m.end(); ++pt)
+        n.params[pt->first.Scalar()] = ParamValue{pt->second, loc_of(file, pt->first), loc_of(file, pt->second)};
+    };
+    if (has_params) {
+      if (!params.IsMap())
+        diag_.error(loc_of(file, params), who + ": 'params' must map node ids to {param: value}, got " + kind_of(params));
+      else
+        for (auto it = params.begin(); it != params.end(); ++it)
+          if (NodeConfig* n = node_of(it->first)) read_params(*n, it->second, "params");
+    }
+    if (has_replace) {
+      static const std::vector<std::string> rkeys = {"type", "params", "on_error"};
+      if (!replace.IsMap())
+        diag_.error(loc_of(file, replace), who + ": 'replace' must map node ids to {type, params}, got " + kind_of(replace));
+      else
+        for (auto it = replace.begin(); it != replace.end(); ++it) {
+          NodeConfig* n = node_of(it->first);
+          if (!n) continue;
+          const YAML::Node body = it->second;
+          if (!body.IsMap() || !body["type"] || !body["type"].IsScalar() || body["type"].Scalar().empty()) {
+            diag_.error(loc_of(file, body), who + ": replacing node '" + n->id + "' needs {type: T, params: {...}}, got " + kind_of(body));
+            continue;
+          }
+          n->type = body["type"].Scalar();
+          n->type_loc = loc_of(file, body["type"]);
+          n->params.clear();  // the new type's params are its own
+          for (auto jt = body.begin(); jt != body.end(); ++jt) {
+            const std::string k = jt->first.Scalar();
+            if (k == "type") continue;
+            if (k == "params") {
+              read_params(*n, jt->second, "replace params");
+            } else if (k == "on_error" && jt->second.IsScalar() &&
+                       (jt->second.Scalar() == "stop" || jt->second.Scalar() == "skip")) {
+              n->on_error = jt->second.Scalar() == "skip" ? ErrorPolicy::Skip : ErrorPolicy::Stop;
+            } else {
+              diag_.error(loc_of(file, jt->first), who + ": replacing node '" + n->id + "': unknown or bad key '" + k + "'" +
+                                                        did_you_mean(k, rkeys));
+            }
+          }
+        }
+    }
+    if (!ns.empty()) {
+      std::set<std::string> produced, shared;
+      for (auto& n : sub.nodes)
+        for (auto& b : n.outputs) produced.insert(b.stream);
+      for (auto& n : sub.nodes)
+        for (auto& b : n.inputs)
+          if (!produced.count(b.stream)) shared.insert(b.stream);
+      apply_namespace(sub, ns, shared);
+    }
+    for (auto& n : sub.nodes) cfg_.nodes.push_back(std::move(n));
+    for (auto& st : sub.streams) {
+      if (auto* prev = cfg_.find_stream(st.name)) {
+        diag_.error(st.loc, "stream '" + st.name + "' is configured twice (first at " + prev->loc.str() + ")");
+        continue;
+      }
+      cfg_.streams.push_back(std::move(st));
     }
   }
 
@@ -575,14 +699,15 @@ void validate_graph(const GraphConfig& cfg, const Registry& registry, Diagnostic
       diag.error(s.loc, "stream '" + s.name + "' in 'streams:' is not produced or read by any node" +
                             did_you_mean(s.name, used));
 
-  // Cycles, through the streams.
+  // Cycles, through the streams (the graph model's edges, with the stream of each).
   const std::size_t N = cfg.nodes.size();
+  const GraphModel model = GraphModel::build(cfg);
   std::vector<std::vector<std::pair<int, std::string>>> succ(N);
-  for (std::size_t i = 0; i < N; ++i)
-    for (auto& b : cfg.nodes[i].inputs) {
-      auto it = producers.find(b.stream);
-      if (it != producers.end()) succ[it->second.node].push_back({static_cast<int>(i), b.stream});
-    }
+  for (auto& [stream, readers] : model.consumers) {
+    const int p = model.producer_of(stream);
+    if (p < 0) continue;
+    for (auto& r : readers) succ[static_cast<std::size_t>(p)].push_back({r.node, stream});
+  }
   std::vector<int> color(N, 0), parent(N, -1);
   std::vector<std::string> via(N);
   std::function<void(int)> dfs = [&](int u) {
@@ -628,36 +753,6 @@ Params resolve_params(const NodeConfig& n, const NodeSpec& spec) {
   return p;
 }
 
-std::vector<int> topological_order(const GraphConfig& cfg) {
-  const std::size_t N = cfg.nodes.size();
-  std::map<std::string, int> producer;
-  for (std::size_t i = 0; i < N; ++i)
-    for (auto& b : cfg.nodes[i].outputs) producer.emplace(b.stream, static_cast<int>(i));
-  std::vector<int> indeg(N, 0);
-  std::vector<std::vector<int>> succ(N);
-  for (std::size_t i = 0; i < N; ++i)
-    for (auto& b : cfg.nodes[i].inputs) {
-      auto it = producer.find(b.stream);
-      if (it == producer.end()) continue;
-      succ[it->second].push_back(static_cast<int>(i));
-      ++indeg[i];
-    }
-  std::vector<int> order;
-  std::vector<bool> done(N, false);
-  // Stable: always take the first ready node in file order.
-  while (order.size() < N) {
-    int pick = -1;
-    for (std::size_t i = 0; i < N; ++i)
-      if (!done[i] && indeg[i] == 0) {
-        pick = static_cast<int>(i);
-        break;
-      }
-    if (pick < 0) break;  // cycle: validation reports it
-    done[pick] = true;
-    order.push_back(pick);
-    for (int v : succ[pick]) --indeg[v];
-  }
-  return order;
-}
+std::vector<int> topological_order(const GraphConfig& cfg) { return GraphModel::build(cfg).order; }
 
 }  // namespace gf

@@ -1,4 +1,5 @@
 #include "gf/node.hpp"
+#include "gf/param_schema.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -55,6 +56,10 @@ std::string ParamSpec::range_text() const {
 }
 
 // Shortest text that reads back as the same double ("117.4", not "117.40000000000001").
+static YAML::Node double_node(double v);
+namespace detail {
+YAML::Node default_node(double v) { return double_node(v); }
+}  // namespace detail
 static YAML::Node double_node(double v) {
   char buf[64];
   for (int prec = 6; prec <= 17; ++prec) {

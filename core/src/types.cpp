@@ -1,6 +1,9 @@
 #include "gf/types.hpp"
 
 #include <chrono>
+#include <deque>
+#include <mutex>
+#include <stdexcept>
 #include <thread>
 
 #include "gf/version.hpp"
@@ -9,17 +12,38 @@ namespace gf {
 
 const char* core_build_id() { return GF_BUILD_ID; }
 
+namespace {
+struct PacketTypes {
+  std::mutex mu;
+  std::deque<std::string> names{"Frame", "Mask", "HandRegions", "Features", "Gesture", "Command", "RobotState"};
+};
+PacketTypes& packet_types() {
+  static PacketTypes* t = new PacketTypes;  // never destroyed: names outlive every plugin's static destructors
+  return *t;
+}
+}  // namespace
+
 const char* port_type_name(PortType t) {
-  switch (t) {
-    case PortType::Frame: return "Frame";
-    case PortType::Mask: return "Mask";
-    case PortType::HandRegions: return "HandRegions";
-    case PortType::Features: return "Features";
-    case PortType::Gesture: return "Gesture";
-    case PortType::Command: return "Command";
-    case PortType::RobotState: return "RobotState";
-  }
-  return "?";
+  auto& pt = packet_types();
+  std::lock_guard<std::mutex> lk(pt.mu);
+  return t.id() < pt.names.size() ? pt.names[t.id()].c_str() : "?";
+}
+
+PortType register_packet_type(const std::string& name) {
+  auto& pt = packet_types();
+  std::lock_guard<std::mutex> lk(pt.mu);
+  for (std::size_t i = 0; i < pt.names.size(); ++i)
+    if (pt.names[i] == name) return PortType(static_cast<std::uint16_t>(i));
+  if (name.empty()) throw std::invalid_argument("a packet type needs a name");
+  if (pt.names.size() >= 65535) throw std::length_error("too many packet types");
+  pt.names.push_back(name);
+  return PortType(static_cast<std::uint16_t>(pt.names.size() - 1));
+}
+
+std::vector<std::string> packet_type_names() {
+  auto& pt = packet_types();
+  std::lock_guard<std::mutex> lk(pt.mu);
+  return {pt.names.begin(), pt.names.end()};
 }
 
 const std::vector<TraceEntry>& Packet::trace() const {

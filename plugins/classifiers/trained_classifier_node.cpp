@@ -2,6 +2,8 @@
 
 #include <filesystem>
 
+#include "trainers.hpp"
+
 namespace gf {
 
 namespace {
@@ -55,7 +57,7 @@ NodeSpec SvmClassifierNode::spec() {
   NodeSpec s;
   s.type = "SvmClassifier";
   s.summary = "P1 classifier: libsvm RBF SVM over a feature vector, probability as the score";
-  s.doc = "Reads a model trained by `gestureflow train` (svm-scale ranges to [-1, 1], C and gamma by grid search, "
+  s.doc = "Reads a model trained by its trainer, `gestureflow train` (svm-scale ranges to [-1, 1], C and gamma by grid search, "
           "probability estimates). Label = the most probable class, score = its probability. Rejects with the "
           "features' reason, or low_score below min_score. The model's feature layout must match the stream's "
           "(checked on the first frame). See docs/models.md.";
@@ -63,6 +65,7 @@ NodeSpec SvmClassifierNode::spec() {
   s.output("GESTURE", PortType::Gesture, "label with its probability, or a rejection");
   s.param(param_required("model", ParamType::String, "model file written by gestureflow train"));
   s.param(param_double("min_score", 0.0, "reject (low_score) when the probability is below this").range(0, 1));
+  s.trainable(svm_trainer());
   s.example =
       "- id: svm\n  type: SvmClassifier\n  params: {model: out/models/p1_svm.model, min_score: 0.4}\n"
       "  inputs: {FEATURES: features}\n  outputs: {GESTURE: gesture}";
@@ -96,6 +99,7 @@ NodeSpec TemplateClassifierNode::spec() {
   s.param(param_required("model", ParamType::String, "model file written by gestureflow train"));
   s.param(param_double("min_score", 0.0, "reject (low_score) when the margin 1 - d1/d2 is below this").range(0, 1));
   s.param(param_double("max_distance", 0.0, "reject (too_far) when the nearest template is farther (0 = off)").at_least(0));
+  s.trainable(template_trainer());
   s.example =
       "- id: template\n  type: TemplateClassifier\n  params: {model: out/models/p1_template.model}\n"
       "  inputs: {FEATURES: features}\n  outputs: {GESTURE: gesture}";

@@ -33,6 +33,10 @@ NodeSpec RosbagSourceNode::spec() {
   s.summary = "Frames from a ROS 1 bag (sensor_msgs/Image or CompressedImage)";
   s.doc = "Reads one image topic (default: the first in the bag). Undecodable messages are reported and skipped.";
   s.blocking_io = true;
+  gf::SourceUriSpec uri;
+  uri.schemes = {"bag"};
+  uri.extensions = {".bag"};
+  s.opens(uri);
   s.output("FRAME", PortType::Frame, "decoded image");
   s.param(param_required("path", ParamType::String, "ROS 1 bag file"));
   s.param(param_string("topic", "", "image topic (empty = the first sensor_msgs/Image or CompressedImage topic)"));

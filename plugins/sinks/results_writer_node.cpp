@@ -12,6 +12,7 @@ namespace gf {
 NodeSpec ResultsWriterNode::spec() {
   NodeSpec s;
   s.type = "ResultsWriter";
+  s.results_sink = true;
   s.summary = "Results file: one JSON line per frame (gesture, truth, latency per node), flushed per record";
   s.doc = "Connect what the pipeline has: FRAME gives the source and ground truth, GESTURE the recognition, "
           "COMMAND the robot command, MASK a segmentation to score against the frame's truth mask. "

@@ -1,4 +1,4 @@
-# The YCbCr skin model is shared with `gestureflow fit-skin`.
+# The YCbCr skin model: the node, its trainer and the tests share it.
 add_library(gf_skin_model STATIC skin_model.cpp)
 target_include_directories(gf_skin_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gf_skin_model PUBLIC ${OpenCV_LIBS})

@@ -16,6 +16,10 @@ NodeSpec CameraSourceNode::spec() {
           "with the time since open. A camera that stops delivering is reopened with back-off; after "
           "reconnect_timeout seconds without a frame the node fails.";
   s.blocking_io = true;
+  SourceUriSpec uri;
+  uri.schemes = {"camera"};
+  uri.arg_param = "device";
+  s.opens(uri);
   s.output("FRAME", PortType::Frame, "camera frame", QueuePolicy::Latest);
   s.param(param_string("device", "0", "V4L2 index, device path or URL"));
   s.param(param_int("width", 0, "requested width (0 = device default)").range(0, 16384));

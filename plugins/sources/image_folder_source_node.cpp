@@ -14,6 +14,12 @@ NodeSpec ImageFolderSourceNode::spec() {
   s.doc = "Frame n is dataset item n (sorted by path), with its label, path and ground-truth mask if any. "
           "Unreadable or corrupt files are reported and skipped. See docs/datasets.md.";
   s.blocking_io = true;
+  SourceUriSpec uri;
+  uri.schemes = {"dataset"};
+  uri.extensions = {".csv", ".yaml", ".yml"};
+  uri.directories = true;
+  uri.dataset = true;
+  s.opens(uri);
   s.output("FRAME", PortType::Frame, "image with label and truth mask");
   s.param(param_required("path", ParamType::String, "dataset folder, or a .csv/.yaml manifest"));
   s.param(param_strings("classes", {}, "dataset labels to keep, in this order (empty = all)"));

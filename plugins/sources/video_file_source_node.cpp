@@ -13,6 +13,10 @@ NodeSpec VideoFileSourceNode::spec() {
   s.doc = "Any file OpenCV/FFmpeg decodes. Timestamps come from the file. Labels from a CSV 'frame,label' track "
           "(default: <video>.labels.csv if present). Undecodable frames are reported and skipped.";
   s.blocking_io = true;
+  SourceUriSpec uri;
+  uri.schemes = {"video"};
+  uri.extensions = {".avi", ".mp4", ".mkv", ".mov", ".mjpg", ".webm"};
+  s.opens(uri);
   s.output("FRAME", PortType::Frame, "decoded frame with its label");
   s.param(param_required("path", ParamType::String, "video file"));
   s.param(param_string("labels", "", "label track CSV; empty = <path>.labels.csv if it exists; 'none' = no labels"));

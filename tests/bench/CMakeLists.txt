@@ -7,7 +7,7 @@ add_test(NAME runtime_bench_quick COMMAND runtime_bench --quick)
 set_tests_properties(runtime_bench_quick PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "per-hop overhead")
 
 add_executable(synth_bench synth_bench.cpp)
-target_link_libraries(synth_bench PRIVATE gf_synth_render benchmark::benchmark)
+target_link_libraries(synth_bench PRIVATE gestureflow_render benchmark::benchmark)
 add_test(NAME synth_bench_quick COMMAND synth_bench --quick)
 set_tests_properties(synth_bench_quick PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "render medium")
 
@@ -18,7 +18,7 @@ add_executable(p2_bench p2_bench.cpp
   ${PROJECT_SOURCE_DIR}/plugins/features/pixel_transition_count_node.cpp)
 target_include_directories(p2_bench PRIVATE ${PROJECT_SOURCE_DIR}/plugins/skin ${PROJECT_SOURCE_DIR}/plugins/gating
   ${PROJECT_SOURCE_DIR}/plugins/features)
-target_link_libraries(p2_bench PRIVATE gestureflow_core gf_synth_render benchmark::benchmark)
+target_link_libraries(p2_bench PRIVATE gestureflow_core gestureflow_render benchmark::benchmark)
 target_compile_definitions(p2_bench PRIVATE GF_PLUGIN_DIR="${GF_PLUGIN_OUTPUT_DIR}")
 add_dependencies(p2_bench gf_skin gf_gating gf_features gf_classifiers)
 add_test(NAME p2_bench_quick COMMAND p2_bench --quick)
@@ -29,7 +29,7 @@ add_executable(p1_bench p1_bench.cpp
   ${PROJECT_SOURCE_DIR}/plugins/gating/binary_ops.cpp
   ${PROJECT_SOURCE_DIR}/plugins/features/contour_hu_fingertips_node.cpp)
 target_include_directories(p1_bench PRIVATE ${PROJECT_SOURCE_DIR}/plugins/gating ${PROJECT_SOURCE_DIR}/plugins/features)
-target_link_libraries(p1_bench PRIVATE gestureflow_core gf_synth_render gf_skin_model gf_learn benchmark::benchmark)
+target_link_libraries(p1_bench PRIVATE gestureflow_core gestureflow_render gf_skin_model gf_learn benchmark::benchmark)
 target_compile_definitions(p1_bench PRIVATE GF_PLUGIN_DIR="${GF_PLUGIN_OUTPUT_DIR}")
 add_dependencies(p1_bench gf_skin gf_gating gf_features gf_classifiers)
 add_test(NAME p1_bench_quick COMMAND p1_bench --quick)

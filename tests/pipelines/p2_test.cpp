@@ -238,7 +238,7 @@ TEST(RealData, P2OnSignLanguageDigits) {
   auto wide = gf::test::figures_on_digits("p2_rules_digits.yaml", "p2.gesture", {"p2_skin.h_max=40", "p2_skin.s_min=25"});
   EXPECT_GE(wide.accuracy, 39.5 - 3.0);
   // P1's skin step in front of P2's gating and count: 39.3%, nothing rejected.
-  auto mix = gf::test::figures_on_digits("mix_ycbcr_transitions.yaml", "gesture");
+  auto mix = gf::test::figures_on_digits("mix_ycbcr_transitions.yaml", "p2.gesture");
   EXPECT_EQ(mix.n, 1032u);
   EXPECT_GE(mix.accuracy, 39.3 - 3.0);
   std::printf("P2 on the digits 1-5: paper thresholds %.1f%% (%.1f%% rejected); h_max 40, s_min 25: %.1f%% (%.1f%% "

@@ -23,7 +23,7 @@
 #include "gf/log.hpp"
 #include "gf/metrics.hpp"
 #include "gf/results.hpp"
-#include "learn.hpp"
+#include "gf/graph_model.hpp"
 #include "overlay_draw.hpp"
 #include "prepare.hpp"
 #include "progress.hpp"
@@ -35,7 +35,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using json = nlohmann::ordered_json;
-constexpr int kOk = 0, kRuntime = 1, kInvalid = 2;
+constexpr int kOk = kExitOk, kRuntime = kExitRuntime, kInvalid = kExitInvalid;
 const char* const kSourceId = "source";
 const char* const kFrames = "frames";
 
@@ -117,26 +117,26 @@ void analyse(Entry& e) {
   const GraphConfig& cfg = e.cfg;
   const std::string& f = e.file;
   const NodeConfig* writer = nullptr;
-  for (auto& n : cfg.nodes)
-    if (n.type == "ResultsWriter" && binding(n.inputs, "GESTURE")) writer = writer ? writer : &n;
+  for (auto& n : cfg.nodes)  // a results sink's Gesture input is the pipeline's answer
+    if (Registry::global().find(n.type)->spec.results_sink && find_binding(n.inputs, "GESTURE")) writer = writer ? writer : &n;
   std::vector<std::string> gestures;
   for (auto& n : cfg.nodes)
     for (auto& b : n.outputs)
       if (out_type(n, b.tag) == PortType::Gesture) gestures.push_back(b.stream);
   if (writer) {
-    e.gesture_stream = binding(writer->inputs, "GESTURE")->stream;
-    if (auto* m = binding(writer->inputs, "MASK")) e.mask_stream = m->stream;
+    e.gesture_stream = find_binding(writer->inputs, "GESTURE")->stream;
+    if (auto* m = find_binding(writer->inputs, "MASK")) e.mask_stream = m->stream;
   } else if (gestures.size() == 1) {
     e.gesture_stream = gestures[0];
   } else {
     throw Failure{kInvalid, f + ": " + (gestures.empty() ? std::string("no node produces a gesture")
                                                          : "several gesture streams (" + join(gestures) +
-                                                               "); add a ResultsWriter on the one to compare")};
+                                                               "); add a results sink (a node that records results) on the one to compare")};
   }
-  const auto prod = producers(cfg);
-  e.clf = prod.at(e.gesture_stream);
-  std::set<int> up = upstream(cfg, e.clf);
-  const auto order = topological_order(cfg);
+  const GraphModel model = GraphModel::build(cfg);
+  e.clf = model.producer_of(e.gesture_stream);
+  std::set<int> up = model.upstream(e.clf);
+  const auto& order = model.order;
   if (e.mask_stream.empty())
     for (int i : order) {
       if (!up.count(i)) continue;
@@ -145,7 +145,7 @@ void analyse(Entry& e) {
           e.mask_stream = b.stream;
     }
   if (!e.mask_stream.empty())
-    for (int i : upstream(cfg, prod.at(e.mask_stream))) up.insert(i);
+    for (int i : model.upstream(model.producer_of(e.mask_stream))) up.insert(i);
   for (int i : order) {
     if (!up.count(i)) continue;
     for (auto& b : cfg.nodes[static_cast<std::size_t>(i)].outputs)
@@ -157,16 +157,15 @@ void analyse(Entry& e) {
   for (auto& b : clf.inputs)
     for (auto& p : cs.inputs)
       if (p.tag == b.tag && p.type == PortType::Features && e.features_stream.empty()) e.features_stream = b.stream;
-  std::vector<int> sources;
-  for (int i : up)
-    if (Registry::global().find(cfg.nodes[static_cast<std::size_t>(i)].type)->spec.is_source()) sources.push_back(i);
+  const std::vector<int> sources = model.sources(cfg, up);
   if (sources.size() != 1)
     throw Failure{kInvalid, f + ": the gesture '" + e.gesture_stream + "' must come from exactly one frame source, it has " +
                                 std::to_string(sources.size())};
   e.src = sources[0];
-  const PortBinding* fb = binding(cfg.nodes[static_cast<std::size_t>(e.src)].outputs, "FRAME");
-  if (!fb) throw Failure{kInvalid, f + ": source '" + cfg.nodes[static_cast<std::size_t>(e.src)].id + "' has no FRAME output"};
-  e.frame_stream = fb->stream;
+  for (auto& b : cfg.nodes[static_cast<std::size_t>(e.src)].outputs)
+    if (out_type(cfg.nodes[static_cast<std::size_t>(e.src)], b.tag) == PortType::Frame) e.frame_stream = b.stream;
+  if (e.frame_stream.empty())
+    throw Failure{kInvalid, f + ": source '" + cfg.nodes[static_cast<std::size_t>(e.src)].id + "' has no Frame output"};
   up.erase(e.src);
   e.nodes = up;
 }
@@ -183,16 +182,14 @@ struct SourcePlan {
 
 SourcePlan plan_source(const CompareArgs& a, const Entry* first) {
   SourcePlan s;
-  std::string kind;
+  std::string kind;  // the source type that opens --dataset (by the extensions and folders sources declare)
   if (!a.dataset.empty()) {
     std::error_code ec;
     if (!fs::exists(a.dataset, ec)) throw Failure{kInvalid, "--dataset " + a.dataset + ": no such file or folder"};
-    const std::string ext = lower_ext(a.dataset);
-    if (fs::is_directory(a.dataset, ec) || ext == ".csv" || ext == ".yaml" || ext == ".yml") kind = "ImageFolderSource";
-    else if (ext == ".bag") kind = "RosbagSource";
-    else kind = "VideoFileSource";
-    if (!Registry::global().find(kind))
-      throw Failure{kInvalid, "--dataset " + a.dataset + ": reading it needs the " + kind + " node, which no plugin provides here"};
+    std::string arg, why;
+    const NodeTypeInfo* info = source_for(a.dataset, arg, why);
+    if (!info) throw Failure{kInvalid, "--dataset " + a.dataset + ": no loaded source plugin opens it (" + why + ")"};
+    kind = info->spec.type;
   }
   if (first && (kind.empty() || first->cfg.nodes[static_cast<std::size_t>(first->src)].type == kind)) {
     s.node = first->cfg.nodes[static_cast<std::size_t>(first->src)];
@@ -203,10 +200,16 @@ SourcePlan plan_source(const CompareArgs& a, const Entry* first) {
   }
   s.node.id = kSourceId;
   s.node.inputs.clear();
-  s.node.outputs = {PortBinding{"FRAME", kFrames, {}, {}}};
+  const NodeSpec& sspec = Registry::global().find(s.node.type)->spec;
+  for (auto& port : sspec.outputs)
+    if (port.type == PortType::Frame && s.node.outputs.empty()) s.node.outputs = {PortBinding{port.tag, kFrames, {}, {}}};
+  if (!first || s.node.type != first->cfg.nodes[static_cast<std::size_t>(first->src)].type || s.node.outputs.size() != 1)
+    s.node.outputs.resize(std::min<std::size_t>(s.node.outputs.size(), 1));
+  for (auto& b : s.node.outputs) b.stream = kFrames;
   s.node.on_error = ErrorPolicy::Stop;
-  s.folder = s.node.type == "ImageFolderSource";
-  if (!a.dataset.empty()) set_param(s.node, "path", YAML::Node(a.dataset));
+  s.folder = sspec.source_uri && sspec.source_uri->dataset;
+  const std::string path_param = sspec.source_uri ? sspec.source_uri->arg_param : "path";
+  if (!a.dataset.empty()) set_param(s.node, path_param, YAML::Node(a.dataset));
   if (s.folder) {
     if (!a.classes.empty()) set_param(s.node, "classes", YAML::Node(split_list(a.classes)));
     if (!a.labels_map.empty()) set_param(s.node, "aliases", YAML::Node(split_list(a.labels_map)));
@@ -246,7 +249,7 @@ SourcePlan plan_source(const CompareArgs& a, const Entry* first) {
     throw Failure{kInvalid, "the compare source (--dataset, --classes, --labels-map, --set source.*):" + d};
   }
   const Params p = resolve_params(s.node, spec);
-  s.path = p.has("path") ? p.get<std::string>("path") : s.node.type;
+  s.path = p.has(path_param) ? p.get<std::string>(path_param) : s.node.type;
   s.kind = s.node.type;
   if (s.folder) {
     try {
@@ -266,39 +269,45 @@ SourcePlan plan_source(const CompareArgs& a, const Entry* first) {
     for (auto& l : s.ds.labels)
       if (!s.ds.per_label.count(l) || s.ds.per_label.at(l) == 0)
         throw Failure{kInvalid, s.path + ": class '" + l + "' has no images in its " + s.part};
-  } else if (p.has("path")) {
+  } else if (p.has(path_param)) {
     std::error_code ec;
     if (!fs::exists(s.path, ec)) throw Failure{kInvalid, s.path + ": no such file (the compare source's path)"};
   }
   return s;
 }
 
-// Trains (or finds) the model of every trainable classifier of a pipeline.
+// What an artifact file says it was trained on (its `training:` map), or "".
+std::string trained_on(const std::string& path) {
+  try {
+    YAML::Node n = YAML::LoadFile(path);
+    if (!n.IsMap() || !n["training"] || !n["training"].IsMap()) return "";
+    auto str = [&](const char* k) { return n["training"][k] ? n["training"][k].as<std::string>() : std::string("?"); };
+    return str("dataset") + ", split " + str("split");
+  } catch (const std::exception&) {
+    return "";
+  }
+}
+
+// Trains (or finds) the artifact of every trainable node (a node type that declares a trainer) of a pipeline.
 void provide_models(Entry& e, const CompareArgs& a, const SourcePlan& sp) {
   for (int i : e.nodes) {
     NodeConfig& n = e.cfg.nodes[static_cast<std::size_t>(i)];
-    if (n.type != "SvmClassifier" && n.type != "TemplateClassifier") continue;
-    Model m{n.id, n.type, resolve_params(n, Registry::global().find(n.type)->spec).get<std::string>("model"), "given", ""};
+    const NodeSpec& spec = Registry::global().find(n.type)->spec;
+    if (!spec.trainer || spec.trainer->input.empty()) continue;  // file trainers need their own data
+    const std::string& artifact = spec.trainer->artifact_param;
+    const Params np = resolve_params(n, spec);
+    Model m{n.id, n.type, np.has(artifact) ? np.get<std::string>(artifact) : "", "given", ""};
     std::error_code ec;
-    if (!a.retrain && fs::exists(m.path, ec)) {
-      try {
-        learn::ModelHeader h;
-        learn::read_model_file(m.path, "", h);
-        if (h.training && h.training.IsMap()) {
-          auto str = [&](const char* k) { return h.training[k] ? h.training[k].as<std::string>() : std::string("?"); };
-          m.trained_on = str("dataset") + ", split " + str("split");
-        }
-      } catch (const std::exception& ex) {
-        throw Failure{kInvalid, e.file + ": node '" + n.id + "': " + ex.what()};
-      }
+    if (!a.retrain && !m.path.empty() && fs::exists(m.path, ec)) {
+      m.trained_on = trained_on(m.path);
       e.models.push_back(m);
       continue;
     }
     const Params p = resolve_params(sp.node, Registry::global().find(sp.node.type)->spec);
     if (!sp.folder || p.get<std::string>("split") != "test")
-      throw Failure{kInvalid, e.file + ": node '" + n.id + "' needs a model and " +
-                                  (a.retrain ? std::string("--retrain was given") : m.path + " does not exist") +
-                                  "; give one (--set " + e.name + ":" + n.id + ".model=FILE) or compare on a dataset "
+      throw Failure{kInvalid, e.file + ": node '" + n.id + "' needs a " + artifact + " and " +
+                                  (a.retrain ? std::string("--retrain was given") : (m.path.empty() ? "none is set" : m.path + " does not exist")) +
+                                  "; give one (--set " + e.name + ":" + n.id + "." + artifact + "=FILE) or compare on a dataset "
                                   "folder or manifest with --train-split person|seed to train it on the train part"};
     TrainArgs t;
     t.pipeline = e.file;
@@ -306,10 +315,12 @@ void provide_models(Entry& e, const CompareArgs& a, const SourcePlan& sp) {
     fs::create_directories(a.models, ec);
     t.out = (fs::path(a.models) / (e.name + "." + n.id + ".model")).string();
     t.no_evaluate = true;
-    t.grid = a.grid;
+    for (auto& [flag, opt] : spec.trainer->flag_aliases)
+      if (flag == "grid") t.legacy["grid"] = a.grid;  // compare's --grid, for the trainers that take one
     t.split = p.get<std::string>("split_by") == "group" ? "person" : "seed";
     const NodeConfig& own = e.cfg.nodes[static_cast<std::size_t>(e.src)];
-    if (own.type != "ImageFolderSource") t.source = "dataset:" + sp.path;
+    const NodeSpec& own_spec = Registry::global().find(own.type)->spec;
+    if (!(own_spec.source_uri && own_spec.source_uri->dataset)) t.source = "dataset:" + sp.path;
     t.sets = e.sets;
     for (auto& [k, v] : sp.node.params)  // the compare source's dataset, classes, aliases and split parameters
       if (k != "split" && k != "split_by") t.sets.push_back(own.id + "." + k + "=" + flow(v.value));
@@ -320,7 +331,7 @@ void provide_models(Entry& e, const CompareArgs& a, const SourcePlan& sp) {
     m.path = t.out;
     m.provenance = "trained";
     m.trained_on = "the train part of " + sp.path + " (the same split)";
-    set_param(n, "model", YAML::Node(m.path));
+    set_param(n, artifact, YAML::Node(m.path));
     e.models.push_back(m);
   }
 }
@@ -339,29 +350,24 @@ GraphConfig merge(const SourcePlan& sp, const std::vector<Entry*>& live, int thr
     g.streams.push_back(sc);
   };
   block(kFrames);
-  for (Entry* e : live) {
+  for (Entry* e : live) {  // each pipeline under its name, as `include: {as: NAME}` does, reading the shared frames
+    GraphConfig part = subgraph(e->cfg, e->nodes);
+    for (auto& n : part.nodes)
+      for (auto& b : n.inputs)
+        if (b.stream == e->frame_stream) b.stream = kFrames;
+    part.streams.clear();
+    apply_namespace(part, e->name, {kFrames});
     std::set<std::string> streams;
-    for (int i : e->nodes) {
-      NodeConfig n = e->cfg.nodes[static_cast<std::size_t>(i)];
-      n.id = e->name + "/" + n.id;
+    for (auto& n : part.nodes) {
       n.on_error = ErrorPolicy::Skip;  // a failing frame of one pipeline costs the others nothing
       for (auto* v : {&n.inputs, &n.outputs})
-        for (auto& b : *v) {
-          b.stream = b.stream == e->frame_stream ? std::string(kFrames) : e->name + "/" + b.stream;
+        for (auto& b : *v)
           if (b.stream != kFrames) streams.insert(b.stream);
-        }
       g.nodes.push_back(n);
     }
     for (auto& s : streams) block(s);
   }
   return g;
-}
-
-Graph* g_compare = nullptr;
-void on_signal(int) {
-  if (g_compare) g_compare->stop();
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
 }
 
 double rank_of(const ResultRecord& r) { return r.rejected ? 0.5 * r.score : 1.0 + r.score; }
@@ -378,7 +384,7 @@ struct RunOutcome {
   bool stopped = false;
 };
 
-// Runs the merged graph, turning every pipeline's gesture into a ResultRecord (the ResultsWriter's fields).
+// Runs the merged graph, turning every pipeline's gesture into a ResultRecord (a results file's fields).
 RunOutcome run_live(const SourcePlan& sp, std::vector<Entry*>& live, const CompareArgs& a) {
   RunOutcome out;
   GraphConfig g = merge(sp, live, a.threads);
@@ -403,7 +409,8 @@ RunOutcome run_live(const SourcePlan& sp, std::vector<Entry*>& live, const Compa
   std::vector<std::map<std::uint64_t, Partial>> partial(live.size());
   std::size_t records = 0;
   const long long total = sp.folder ? static_cast<long long>(sp.ds.items.size()) : [&]() -> long long {
-    if (sp.kind != "VideoFileSource") return 0;
+    std::error_code ec;  // a video file: its frame count, where OpenCV can tell
+    if (!fs::is_regular_file(sp.path, ec) || lower_ext(sp.path) == ".bag") return 0;
     cv::VideoCapture cap(sp.path);
     return cap.isOpened() ? static_cast<long long>(cap.get(cv::CAP_PROP_FRAME_COUNT)) : 0;
   }();
@@ -525,15 +532,13 @@ RunOutcome run_live(const SourcePlan& sp, std::vector<Entry*>& live, const Compa
     std::error_code ec;
     for (Entry* e : live) fs::create_directories(fs::path(a.overlays) / e->name, ec);
   }
-  g_compare = graph.get();
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
   RunOptions ro_opts;
   if (a.in_flight > 0) ro_opts.max_in_flight = a.in_flight;  // lockstep (Graph's source gate)
-  RunResult rr = graph->run(ro_opts);
-  g_compare = nullptr;
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
+  RunResult rr;
+  {
+    StopOnSignal on_signal(graph.get());
+    rr = graph->run(ro_opts);
+  }
   bar.done();
   const GraphStats st = graph->stats();
   out.wall_s = st.wall_s;
@@ -654,7 +659,7 @@ json figures(const Entry& e, const std::vector<std::string>& classes, const Comp
   for (double v : pipe_ms) mean_pipe += v;
   mean_pipe = pipe_ms.empty() ? 0 : mean_pipe / double(pipe_ms.size());
   j["fps"] = mean_pipe > 0 ? 1000.0 / mean_pipe : 0.0;
-  j["fps_includes_source"] = !e.live && !has_source;  // a ResultsWriter's records do not say which node is the source
+  j["fps_includes_source"] = !e.live && !has_source;  // a results file's records do not say which node is the source
   if (masks)
     j["segmentation"] = {{"frames", masks}, {"iou", iou / double(masks)}, {"pixel_precision", pp / double(masks)},
                          {"pixel_recall", pr / double(masks)}};
@@ -950,8 +955,8 @@ std::function<int()> add_compare_command(CLI::App& app, std::function<bool()> lo
   auto* c = app.add_subcommand("compare", "Run pipelines side by side on one dataset and report every figure");
   c->footer(
       "Every pipeline sees the same frames from one source, in one process. Inputs are pipeline YAML files and/or\n"
-      "results files written earlier by ResultsWriter or by --results (re-reported without re-running).\n"
-      "A pipeline's SvmClassifier/TemplateClassifier uses its model file when it exists; otherwise (or with\n"
+      "results files written earlier by a results sink or by --results (re-reported without re-running).\n"
+      "A pipeline's trainable node (one whose type declares a trainer) uses its artifact when it exists; otherwise (or with\n"
       "--retrain) it is trained on the train part of --train-split first, and the report says which.\n"
       "Example:\n"
       "  gestureflow compare --dataset ../shared/data/sign-language-digits/Dataset --train-split person \\\n"
@@ -960,7 +965,7 @@ std::function<int()> add_compare_command(CLI::App& app, std::function<bool()> lo
       "See docs/compare.md for the figures and the JSON schema.");
   c->add_option("inputs", a->inputs, "pipeline YAML files and/or results files (.jsonl)")->required();
   c->add_option("--dataset", a->dataset,
-                "DIR|MANIFEST (ImageFolderSource), VIDEO (VideoFileSource) or BAG (RosbagSource); default: the first "
+                "DIR|MANIFEST, VIDEO or BAG: whichever loaded source opens it (by extension or folder); default: the first "
                 "pipeline's source");
   c->add_option("--classes", a->classes, "dataset labels to use, comma-separated");
   c->add_option("--labels-map", a->labels_map, "rename dataset labels to the pipelines' names: 'a=b,c=d'");

@@ -30,6 +30,12 @@ static std::string type_text(const ParamSpec& p) {
 
 static std::string default_text(const ParamSpec& p) { return p.required ? "(required)" : yaml_text(p.default_value); }
 
+static std::string join(const std::vector<std::string>& v, const char* sep = ", ") {
+  std::string r;
+  for (auto& x : v) r += (r.empty() ? "" : sep) + x;
+  return r;
+}
+
 static std::string indent(const std::string& text, const std::string& pad) {
   std::string out, line;
   std::istringstream in(text);
@@ -88,6 +94,40 @@ std::string describe_node(const NodeTypeInfo& info) {
     row("name", "type", "default", "range", "doc");
     for (auto& p : s.params) row(p.name, type_text(p), default_text(p), p.range_text(), p.doc);
   }
+  if (s.source_uri) {
+    const auto& u = *s.source_uri;
+    o << "\nopens:";
+    for (auto& sc : u.schemes) o << " " << sc << ":ARG";
+    if (!u.extensions.empty()) o << " *" << join(u.extensions, " *");
+    if (u.directories) o << " FOLDER/";
+    o << "  (--source, --dataset; the argument sets '" << u.arg_param << "')" << (u.dataset ? ", a labeled dataset" : "") << "\n";
+  }
+  if (s.trainer) {
+    const auto& t = *s.trainer;
+    o << "\ntrainer: " << (t.input.empty() ? "reads files (--data): " + t.data_doc : "learns from the " + t.input + " packets of labeled frames")
+      << "; writes param '" << t.artifact_param << "'\n";
+    if (!t.doc.empty()) o << "  " << t.doc << "\n";
+    if (!t.command_aliases.empty()) o << "  also: gestureflow " << join(t.command_aliases, ", gestureflow ") << " FILE\n";
+    o << "trainer options (--opt NAME=VALUE):";
+    if (t.options.empty()) {
+      o << " none\n";
+    } else {
+      o << "\n";
+      std::size_t wn = 4, wt = 4, wd = 7;
+      for (auto& p : t.options) {
+        wn = std::max(wn, p.name.size());
+        wt = std::max(wt, type_text(p).size());
+        wd = std::max(wd, default_text(p).size());
+      }
+      for (auto& p : t.options) {
+        std::string flag;
+        for (auto& [f, n] : t.flag_aliases)
+          if (n == p.name) flag = " (--" + f + ")";
+        o << "  " << std::left << std::setw(static_cast<int>(wn) + 2) << p.name << std::setw(static_cast<int>(wt) + 2)
+          << type_text(p) << std::setw(static_cast<int>(wd) + 2) << default_text(p) << p.doc << flag << "\n";
+      }
+    }
+  }
   if (!s.example.empty()) o << "\nexample:\n" << indent(s.example, "  ");
   return o.str();
 }
@@ -128,6 +168,32 @@ std::string nodes_markdown(const Registry& registry) {
           << p.doc << " |\n";
       }
       o << "\n";
+    }
+    if (s.source_uri) {
+      const auto& u = *s.source_uri;
+      std::vector<std::string> what;
+      for (auto& sc : u.schemes) what.push_back("`" + sc + ":`");
+      for (auto& e : u.extensions) what.push_back("`*" + e + "`");
+      if (u.directories) what.push_back("folders");
+      o << "Opens " << join(what) << " (`--source`, `--dataset`; the argument sets `" << u.arg_param << "`)"
+        << (u.dataset ? "; a labeled dataset" : "") << ".\n\n";
+    }
+    if (s.trainer) {
+      const auto& t = *s.trainer;
+      o << "**Trainer**: " << (t.input.empty() ? "reads files (`--data`): " + t.data_doc : "learns from the `" + t.input + "` packets of labeled frames")
+        << "; writes param `" << t.artifact_param << "`. " << t.doc;
+      if (!t.command_aliases.empty()) o << " Also `gestureflow " << join(t.command_aliases, "`, `gestureflow ") << " FILE`.";
+      o << "\n\n";
+      if (!t.options.empty()) {
+        o << "| trainer option | type | default | range | doc |\n|---|---|---|---|---|\n";
+        for (auto& p : t.options) {
+          std::string tt = type_text(p);
+          for (auto& ch : tt)
+            if (ch == '|') ch = '/';
+          o << "| `" << p.name << "` | " << tt << " | `" << default_text(p) << "` | " << p.range_text() << " | " << p.doc << " |\n";
+        }
+        o << "\n";
+      }
     }
     if (!s.example.empty()) o << "```yaml\n" << s.example << "\n```\n";
   }

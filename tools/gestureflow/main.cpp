@@ -13,7 +13,6 @@
 #include "gf/plugin.hpp"
 #include "gf/version.hpp"
 #include "compare_cmd.hpp"
-#include "fit_skin_cmd.hpp"
 #include "inspect.hpp"
 #include "prepare.hpp"
 #include "synth_cmd.hpp"
@@ -21,7 +20,7 @@
 
 namespace {
 
-constexpr int kExitOk = 0, kExitRuntime = 1, kExitInvalid = 2;
+using gf::cli::kExitOk, gf::cli::kExitRuntime, gf::cli::kExitInvalid;
 
 std::string exe_path(const char* argv0) {
   char buf[4096];
@@ -44,11 +43,15 @@ bool load(Env& env, const std::string& exe, const std::vector<std::string>& extr
   return env.report.errors.empty();
 }
 
-gf::Graph* g_running = nullptr;
-void on_signal(int) {
-  if (g_running) g_running->stop();
-  std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C kills
-  std::signal(SIGTERM, SIG_DFL);
+// --plugin-dir is read before the command line is parsed: the loaded trainers add their flags and commands.
+std::vector<std::string> plugin_dirs_in(int argc, char** argv) {
+  std::vector<std::string> dirs;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--plugin-dir" && i + 1 < argc) dirs.push_back(argv[++i]);
+    else if (a.rfind("--plugin-dir=", 0) == 0) dirs.push_back(a.substr(13));
+  }
+  return dirs;
 }
 
 }  // namespace
@@ -81,7 +84,8 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   std::string run_source;
   run->add_option("--source", run_source,
-                  "replace the pipeline's frame source (same id): synth-sequence, camera[:DEVICE], video:PATH, dataset:PATH");
+                  "replace the pipeline's frame source (same id) by whichever source opens it: synth-sequence, "
+                  "camera[:DEVICE], video:PATH, dataset:PATH, bag:PATH, or a file/folder (gestureflow plugins lists the sources)");
   run->add_flag("--stats", run_stats, "print per-node latency (median, p99) and per-stream drop counts at the end");
 
   // validate
@@ -106,13 +110,12 @@ int main(int argc, char** argv) {
   // synth
   auto run_synth = gf::cli::add_synth_command(app);
   auto* synth = app.get_subcommand("synth");
-  auto run_fit_skin = gf::cli::add_fit_skin_command(app);
-  auto* fit_skin = app.get_subcommand("fit-skin");
   Env env;
   const std::string exe = exe_path(argv[0]);
-  auto run_train = gf::cli::add_train_command(app, [&] { return load(env, exe, extra_dirs); });
-  auto* train = app.get_subcommand("train");
-  auto run_compare = gf::cli::add_compare_command(app, [&] { return load(env, exe, extra_dirs); });
+  // Plugins first: trainers declare their options' flags and their command aliases (e.g. fit-skin).
+  const bool plugins_ok = load(env, exe, plugin_dirs_in(argc, argv));
+  auto run_train = gf::cli::add_train_commands(app);
+  auto run_compare = gf::cli::add_compare_command(app, [&] { return plugins_ok; });
   auto* compare = app.get_subcommand("compare");
 
   try {
@@ -125,26 +128,36 @@ int main(int argc, char** argv) {
     std::cerr << "error: --log-level: unknown level '" << log_level << "'\n";
     return kExitInvalid;
   }
-  if (*synth) return run_synth();  // these need no plugins
-  if (*fit_skin) return run_fit_skin();
-  if (*train) return run_train();  // loads the plugins itself
-  if (*compare) return run_compare();  // likewise
+  if (*synth) return run_synth();  // needs no plugins
+  if (*compare) return run_compare();
+  if (auto train_fn = run_train()) {
+    if (!plugins_ok) {
+      std::cerr << "error: plugins were rejected (above); nothing was started\n";
+      return kExitInvalid;
+    }
+    return train_fn();
+  }
 
   if (*plugins) {
-    bool ok = load(env, exe, extra_dirs);
+    bool ok = plugins_ok;
     std::cout << "plugin search path:\n";
     for (auto& d : env.report.searched) std::cout << "  " << d << "\n";
     std::cout << "\n";
     for (auto& p : env.report.loaded) {
       std::cout << p.name << " " << p.version << "  " << p.path << "\n";
-      for (auto& t : p.types)
-        std::cout << "  " << t << " - " << gf::Registry::global().find(t)->spec.summary << "\n";
+      for (auto& t : p.types) {
+        const auto& spec = gf::Registry::global().find(t)->spec;
+        std::cout << "  " << t << " - " << spec.summary << (spec.trainer ? " [trainable]" : "") << "\n";
+      }
     }
     if (env.report.loaded.empty()) std::cout << "no plugins found\n";
+    std::cout << "\npacket types:";
+    for (auto& n : gf::packet_type_names()) std::cout << " " << n;
+    std::cout << "\n";
     return ok ? kExitOk : kExitRuntime;
   }
 
-  if (!load(env, exe, extra_dirs)) {
+  if (!plugins_ok) {
     std::cerr << "error: plugins were rejected (above); nothing was started\n";
     return kExitInvalid;
   }
@@ -201,12 +214,12 @@ int main(int argc, char** argv) {
     gf::RunOptions opts;
     if (run_threads >= 0) opts.threads = run_threads;
     if (run_stall > 0) opts.stall_timeout_s = run_stall;
-    g_running = graph.get();
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
-    gf::log().info("running {} ({} nodes)", run_file, cfg.nodes.size());
-    gf::RunResult r = graph->run(opts);
-    g_running = nullptr;
+    gf::RunResult r;
+    {
+      gf::cli::StopOnSignal on_signal(graph.get());
+      gf::log().info("running {} ({} nodes)", run_file, cfg.nodes.size());
+      r = graph->run(opts);
+    }
     gf::GraphStats st = graph->stats();
     if (run_stats) std::cout << st.table();
     if (!r.ok) {

@@ -1,60 +1,97 @@
 // Reading a pipeline for the subcommands that run one (run, validate, train): parse, --source, --set, validate.
 #include "prepare.hpp"
 
+#include <algorithm>
+#include <filesystem>
+#include <csignal>
 #include <iostream>
+
+#include "gf/graph.hpp"
 
 #include "gf/log.hpp"
 
 namespace gf::cli {
 
-using gf::GraphConfig, gf::NodeConfig, gf::PortBinding, gf::ParamValue;
+namespace {
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
+}
+}  // namespace
 
-// `run --source KIND`: swaps the pipeline's one frame source (same id and outputs) for another kind of source.
-bool swap_source(gf::GraphConfig& cfg, const std::string& kind) {
+const NodeTypeInfo* source_for(const std::string& uri, std::string& arg, std::string& why) {
+  const Registry& reg = Registry::global();
+  std::vector<std::string> schemes;
+  const auto colon = uri.find(':');
+  const std::string scheme = uri.substr(0, colon);
+  for (auto& t : reg.types()) {
+    const NodeTypeInfo* info = reg.find(t);
+    if (!info->spec.source_uri) continue;
+    for (auto& s : info->spec.source_uri->schemes) {
+      schemes.push_back(s);
+      if (s == scheme) {
+        arg = colon == std::string::npos ? "" : uri.substr(colon + 1);
+        return info;
+      }
+    }
+  }
+  // A path: by its extension, or a folder.
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const bool dir = fs::is_directory(uri, ec);
+  const std::string ext = lower(fs::path(uri).extension().string());
+  for (auto& t : reg.types()) {
+    const NodeTypeInfo* info = reg.find(t);
+    if (!info->spec.source_uri) continue;
+    const auto& u = *info->spec.source_uri;
+    if ((dir && u.directories) ||
+        (!dir && !ext.empty() && std::find(u.extensions.begin(), u.extensions.end(), ext) != u.extensions.end())) {
+      arg = uri;
+      return info;
+    }
+  }
+  std::sort(schemes.begin(), schemes.end());
+  std::string list;
+  for (auto& s : schemes) list += (list.empty() ? "" : ", ") + s + ":";
+  why = "'" + uri + "' is not a scheme a loaded source declares (" + list + ") nor a file or folder one of them opens";
+  return nullptr;
+}
+
+bool swap_source(gf::GraphConfig& cfg, const std::string& uri) {
   gf::NodeConfig* src = nullptr;
   int n = 0;
-  for (auto& node : cfg.nodes)
-    if (node.inputs.empty())
-      for (auto& b : node.outputs)
-        if (b.tag == "FRAME") src = &node, ++n;
+  for (auto& node : cfg.nodes) {
+    const NodeTypeInfo* info = Registry::global().find(node.type);
+    if (!node.inputs.empty() || !info) continue;
+    for (auto& b : node.outputs) {
+      const int k = info->spec.output_index(b.tag);
+      if (k >= 0 && info->spec.outputs[static_cast<std::size_t>(k)].type == PortType::Frame) src = &node, ++n;
+    }
+  }
   if (n != 1) {
     std::cerr << "error: --source: the pipeline has " << n << " frame sources; --source replaces exactly one\n";
     return false;
   }
-  auto set = [&](const std::string& k, const YAML::Node& v) {
-    gf::ParamValue pv;
-    pv.value = v;
-    src->params[k] = pv;
-  };
-  const auto colon = kind.find(':');
-  const std::string what = kind.substr(0, colon), arg = colon == std::string::npos ? "" : kind.substr(colon + 1);
-  if (what == "synth-sequence") {
-    if (src->type != "SynthSource" || !src->params.count("sequence")) {
-      src->params.clear();
-      set("sequence", YAML::Node("5:2,1:2,2:2,3:2,4:2,0:2"));
-    }
-    src->type = "SynthSource";
-  } else if (what == "camera") {
-    src->type = "CameraSource";
-    src->params.clear();
-    if (!arg.empty()) set("device", YAML::Node(arg));
-  } else if (what == "video" && !arg.empty()) {
-    src->type = "VideoFileSource";
-    src->params.clear();
-    set("path", YAML::Node(arg));
-  } else if (what == "dataset" && !arg.empty()) {
-    src->type = "ImageFolderSource";
-    src->params.clear();
-    set("path", YAML::Node(arg));
-  } else {
-    std::cerr << "error: --source: '" << kind << "' is not one of synth-sequence, camera[:DEVICE], video:PATH, dataset:PATH\n";
+  std::string arg, why;
+  const NodeTypeInfo* info = source_for(uri, arg, why);
+  if (!info) {
+    std::cerr << "error: --source: " << why << "\n";
     return false;
   }
-  gf::log().info("--source {}: node '{}' is now a {}", kind, src->id, src->type);
+  const SourceUriSpec& u = *info->spec.source_uri;
+  if (arg.empty() && src->type == info->spec.type && !u.bare_defaults.empty() &&
+      std::all_of(u.bare_defaults.begin(), u.bare_defaults.end(), [&](auto& kv) { return src->params.count(kv.first) != 0; })) {
+    // A bare scheme (e.g. `--source synth-sequence`) on a source of the same type that sets those params: keep them.
+  } else {
+    src->params.clear();
+    for (auto& [k, v] : u.bare_defaults) set_param(*src, k, YAML::Node(v));
+    if (!arg.empty()) set_param(*src, u.arg_param, YAML::Node(arg));
+  }
+  src->type = info->spec.type;
+  gf::log().info("--source {}: node '{}' is now a {}", uri, src->id, src->type);
   return true;
 }
 
-// Parses, swaps the source, applies --set, validates. Prints every error. Returns false on any.
 bool prepare(const std::string& file, const std::vector<std::string>& sets, gf::GraphConfig& cfg,
              const std::string& source) {
   gf::Diagnostics diag;
@@ -72,6 +109,27 @@ bool prepare(const std::string& file, const std::vector<std::string>& sets, gf::
   return true;
 }
 
+namespace {
+gf::Graph* g_stop_target = nullptr;
+void on_stop_signal(int) {
+  if (g_stop_target) g_stop_target->stop();
+  std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C kills
+  std::signal(SIGTERM, SIG_DFL);
+}
+}  // namespace
+
+StopOnSignal::StopOnSignal(gf::Graph* graph) {
+  g_stop_target = graph;
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
+}
+
+StopOnSignal::~StopOnSignal() {
+  g_stop_target = nullptr;
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+}
+
 int guarded(const std::function<int()>& fn) {
   try {
     return fn();
@@ -80,66 +138,8 @@ int guarded(const std::function<int()>& fn) {
     return f.code;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
-    return 1;
+    return kExitRuntime;
   }
-}
-
-// Where a stream comes from.
-std::map<std::string, int> producers(const GraphConfig& cfg) {
-  std::map<std::string, int> p;
-  for (std::size_t i = 0; i < cfg.nodes.size(); ++i)
-    for (auto& b : cfg.nodes[i].outputs) p[b.stream] = static_cast<int>(i);
-  return p;
-}
-
-const PortBinding* binding(const std::vector<PortBinding>& v, const std::string& tag) {
-  for (auto& b : v)
-    if (b.tag == tag) return &b;
-  return nullptr;
-}
-
-std::set<int> upstream(const GraphConfig& cfg, int start) {
-  const auto prod = producers(cfg);
-  std::set<int> seen;
-  std::vector<int> todo{start};
-  while (!todo.empty()) {
-    const int i = todo.back();
-    todo.pop_back();
-    if (!seen.insert(i).second) continue;
-    for (auto& b : cfg.nodes[static_cast<std::size_t>(i)].inputs)
-      if (auto it = prod.find(b.stream); it != prod.end()) todo.push_back(it->second);
-  }
-  return seen;
-}
-
-GraphConfig subgraph(const GraphConfig& cfg, const std::set<int>& keep) {
-  GraphConfig sub;
-  sub.name = cfg.name;
-  sub.file = cfg.file;
-  sub.threads = cfg.threads;
-  sub.stall_timeout_s = cfg.stall_timeout_s;
-  std::set<std::string> used;
-  for (int i : keep) {
-    const auto& n = cfg.nodes[static_cast<std::size_t>(i)];
-    sub.nodes.push_back(n);
-    for (auto& b : n.inputs) used.insert(b.stream);
-    for (auto& b : n.outputs) used.insert(b.stream);
-  }
-  for (auto& s : cfg.streams)
-    if (used.count(s.name)) sub.streams.push_back(s);
-  return sub;
-}
-
-NodeConfig* find(GraphConfig& cfg, const std::string& id) {
-  for (auto& n : cfg.nodes)
-    if (n.id == id) return &n;
-  return nullptr;
-}
-
-void set_param(NodeConfig& n, const std::string& name, YAML::Node v) {
-  ParamValue pv;
-  pv.value = std::move(v);
-  n.params[name] = pv;
 }
 
 }  // namespace gf::cli

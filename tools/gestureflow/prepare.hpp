@@ -1,13 +1,19 @@
 #pragma once
 #include <functional>
-#include <map>
-#include <set>
 #include <string>
 #include <vector>
 
 #include "gf/graph_config.hpp"
+#include "gf/graph_model.hpp"
+
+namespace gf {
+class Graph;
+}
 
 namespace gf::cli {
+/// The command's exit codes, defined once: success, a runtime failure, an invalid pipeline or invalid arguments.
+constexpr int kExitOk = 0, kExitRuntime = 1, kExitInvalid = 2;
+
 /// An error that ends a subcommand: its exit code and the sentence to print after "error: ".
 struct Failure {
   int code;
@@ -16,23 +22,27 @@ struct Failure {
 /// Runs `fn`; a Failure or any other exception becomes "error: ..." on stderr and an exit code (1 for exceptions).
 int guarded(const std::function<int()>& fn);
 
-/// `run --source KIND`: swaps the pipeline's one frame source (same id and outputs) for synth-sequence,
-/// camera[:DEVICE], video:PATH or dataset:PATH. Prints the error and returns false when it cannot.
-bool swap_source(gf::GraphConfig& cfg, const std::string& kind);
+/// The source node type that opens `uri`: "SCHEME:ARG" or a bare "SCHEME" by the schemes sources declare, else a
+/// path by its extension (or a folder). Sets `arg` to the part the source's arg_param takes. Null when none does;
+/// `why` then says what was tried.
+const NodeTypeInfo* source_for(const std::string& uri, std::string& arg, std::string& why);
+
+/// `run --source URI`: swaps the pipeline's one frame source (same id and outputs) for the source that opens URI
+/// (camera:0, video:F, dataset:D, bag:F, synth-sequence, a file or folder: whatever the loaded sources declare).
+/// Prints the error and returns false when it cannot.
+bool swap_source(gf::GraphConfig& cfg, const std::string& uri);
+/// While alive, SIGINT/SIGTERM ask `graph` to stop (queued frames drain); a second signal kills. Defined once for
+/// run, train and compare.
+class StopOnSignal {
+ public:
+  explicit StopOnSignal(class gf::Graph* graph);
+  ~StopOnSignal();
+  StopOnSignal(const StopOnSignal&) = delete;
+  StopOnSignal& operator=(const StopOnSignal&) = delete;
+};
+
 /// Parses `file`, swaps the source (`source` non-empty), applies --set overrides, validates against the global
 /// registry. Prints every error with a count line; returns false on any.
 bool prepare(const std::string& file, const std::vector<std::string>& sets, gf::GraphConfig& cfg,
              const std::string& source = {});
-
-// Graph surgery shared by train and compare.
-/// Stream name -> index of the node that produces it.
-std::map<std::string, int> producers(const gf::GraphConfig& cfg);
-/// The binding of port `tag`, or null.
-const gf::PortBinding* binding(const std::vector<gf::PortBinding>& v, const std::string& tag);
-/// Node `start` and every node upstream of it (indices).
-std::set<int> upstream(const gf::GraphConfig& cfg, int start);
-/// The nodes `keep` with the streams they use.
-gf::GraphConfig subgraph(const gf::GraphConfig& cfg, const std::set<int>& keep);
-gf::NodeConfig* find(gf::GraphConfig& cfg, const std::string& id);
-void set_param(gf::NodeConfig& n, const std::string& name, YAML::Node v);
 }  // namespace gf::cli

@@ -1,5 +1,6 @@
 #pragma once
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -9,18 +10,21 @@ namespace gf::cli {
 
 /// The flags of `gestureflow train` (see its --help).
 struct TrainArgs {
-  std::string pipeline, dataset, classes, split, out, node, export_dir, report, grid = "full", metric = "i1";
-  std::string template_features = "hu1,hu2,hu3,hu4,hu5,hu6,hu7";
+  std::string pipeline, dataset, classes, split, out, node, report, type;
   std::vector<std::string> sets;
-  std::string source;  ///< swap the pipeline's source first, as `run --source` (compare: dataset:PATH)
-  int folds = 5, jobs = 0, templates_per_class = 1;
-  unsigned seed = 1;
+  std::vector<std::string> options;  ///< --opt NAME=VALUE, in command-line order
+  std::vector<std::string> data;     ///< --data FILE: a file trainer's input
+  std::string source;                ///< swap the pipeline's source first, as `run --source` (compare: dataset:PATH)
+  int jobs = 0;
   bool no_evaluate = false;
+  /// Trainers' legacy flags given on the command line (e.g. --folds 5 -> {"folds", "5"}): aliases of --opt.
+  std::map<std::string, std::string> legacy;
 };
 
-/// Adds `gestureflow train`; returns a function that runs it (exit code) once parsed. `load_plugins` loads the
-/// plugins and reports rejections (false: some were rejected).
-std::function<int()> add_train_command(CLI::App& app, std::function<bool()> load_plugins);
+/// Adds `gestureflow train` (and every trainer's command aliases, e.g. `fit-skin`) to `app`, with the flag aliases
+/// the registered trainers declare; the plugins are loaded before. Returns a function that runs whichever of them
+/// was parsed (exit code), or null when none was.
+std::function<std::function<int()>()> add_train_commands(CLI::App& app);
 
 /// Runs `gestureflow train` with these arguments, the plugins being loaded (compare trains through it). Prints
 /// what train prints; returns its exit code.

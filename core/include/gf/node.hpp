@@ -12,7 +12,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "gf/port.hpp"
 #include "gf/status.hpp"
+#include "gf/trainer.hpp"
 #include "gf/types.hpp"
 
 namespace gf {
@@ -48,6 +50,8 @@ struct ParamSpec {
   ParamSpec& open_range(double lo, double hi) { min = lo; max = hi; min_exclusive = max_exclusive = true; return *this; }
   ParamSpec& size(std::size_t n) { length = n; return *this; }
   ParamSpec& describe(std::string d) { doc = std::move(d); return *this; }
+  /// The YAML must set it (the default is dropped).
+  ParamSpec& require() { required = true; default_value = YAML::Node(); return *this; }
   /// The range as text, e.g. "(0, 50]"; empty when unbounded.
   GF_API std::string range_text() const;
 };
@@ -63,12 +67,49 @@ GF_API ParamSpec param_map(std::string name, std::string doc = {});  ///< any YA
 /// A parameter with no default that the YAML must set.
 GF_API ParamSpec param_required(std::string name, ParamType type, std::string doc = {});
 
+/// A node type's trainer (gf/trainer.hpp).
+struct TrainerSpec {
+  /// Input port whose packets form the training set; empty: a file trainer (its data are files, `--data`).
+  std::string input;
+  /// Where labels come from: "frame" (the label of the frame each packet belongs to) is the one source today.
+  std::string labels = "frame";
+  /// The param the node reads its artifact from; train writes the artifact there unless `--out` says otherwise.
+  std::string artifact_param = "model";
+  /// File trainers: what `--data` takes.
+  std::string data_doc;
+  /// Options, validated like node params (`--opt NAME=VALUE`).
+  std::vector<ParamSpec> options;
+  /// Legacy command-line flags kept as aliases of options, e.g. {"folds", "folds"} makes `--folds 5` mean
+  /// `--opt folds=5`. The command registers each flag once, shared by every trainer that names it.
+  std::vector<std::pair<std::string, std::string>> flag_aliases;
+  /// Extra subcommand names that run this trainer on `--data` files (e.g. `fit-skin TABLE`).
+  std::vector<std::string> command_aliases;
+  /// A file trainer may run without an artifact path: it then only reports.
+  bool artifact_optional = false;
+  std::string doc;  ///< one paragraph: what it fits and how
+  TrainFn fit;
+};
+
 struct PortSpec {
   std::string tag;  ///< UPPER_CASE
   PortType type = PortType::Frame;
   bool optional = false;  ///< inputs only: may be left unconnected
   std::string doc;
   std::optional<QueuePolicy> default_policy;  ///< outputs only: policy of streams it produces unless YAML says
+};
+
+/// What a source node opens, so `--source SCHEME:ARG`, `--source FILE` and `--dataset PATH` resolve through the
+/// registry (a user's source plugin can claim `realsense:` without touching the command).
+struct SourceUriSpec {
+  std::vector<std::string> schemes;     ///< e.g. {"video"}: `--source video:clip.avi`
+  std::vector<std::string> extensions;  ///< lower case with the dot, e.g. {".avi", ".mp4"}: `--source clip.avi`
+  bool directories = false;             ///< a folder path is one of this source's inputs
+  std::string arg_param = "path";       ///< the param the part after "SCHEME:" (or the path) sets
+  /// Params set when the scheme is given with no argument (e.g. `--source synth-sequence`).
+  std::map<std::string, std::string> bare_defaults;
+  /// Reads a labeled dataset (classes, aliases, split, split_by, ... as core's dataset_options()): train and
+  /// compare split it and read its labels before the run.
+  bool dataset = false;
 };
 
 /// The static contract of a node type.
@@ -80,6 +121,32 @@ struct NodeSpec {
   std::vector<ParamSpec> params;
   std::string example;    ///< a short YAML example
   bool blocking_io = false;  ///< runs on the I/O thread (camera reads, robot stepping)
+  /// Set for sources: the URIs and files it opens.
+  std::optional<SourceUriSpec> source_uri;
+  /// A sink that records per-frame results (its Gesture input is the pipeline's answer, e.g. for compare).
+  bool results_sink = false;
+  /// Set for trainable nodes: how `gestureflow train` fits the node's artifact (gf/trainer.hpp).
+  std::optional<TrainerSpec> trainer;
+
+  /// Typed ports (gf/port.hpp): the same constants process() uses.
+  template <class T>
+  NodeSpec& input(const In<T>& port) {
+    inputs.push_back({std::string(port.tag), PortTraits<T>::type(), port.optional, std::string(port.doc), std::nullopt});
+    return *this;
+  }
+  template <class T>
+  NodeSpec& output(const Out<T>& port, std::optional<QueuePolicy> pol = std::nullopt) {
+    outputs.push_back({std::string(port.tag), PortTraits<T>::type(), false, std::string(port.doc), pol});
+    return *this;
+  }
+  /// Every param of a ParamSchema (gf/param_schema.hpp), in declaration order.
+  template <class Schema>
+  NodeSpec& params_from(const Schema& schema) {
+    for (auto& p : schema.specs()) params.push_back(p);
+    return *this;
+  }
+  NodeSpec& trainable(TrainerSpec t) { trainer = std::move(t); return *this; }
+  NodeSpec& opens(SourceUriSpec u) { source_uri = std::move(u); return *this; }
 
   NodeSpec& input(std::string tag, PortType t, std::string d = {}) {
     inputs.push_back({std::move(tag), t, false, std::move(d), std::nullopt});
@@ -134,6 +201,23 @@ class GF_API ProcessContext {
   template <class T>
   const T& in(std::string_view tag) const {
     return input(tag).get<T>();
+  }
+  /// Typed access (gf/port.hpp): the type comes from the port constant.
+  template <class T>
+  const T& in(const In<T>& port) const {
+    return input(port.tag).template get<T>();
+  }
+  template <class T>
+  bool has(const In<T>& port) const {
+    return !input(port.tag).empty();
+  }
+  template <class T>
+  const Packet& packet(const In<T>& port) const {
+    return input(port.tag);
+  }
+  template <class T, class V>
+  void emit(const Out<T>& port, V&& value) {
+    emit_packet(port.tag, Packet::make<T>(T(std::forward<V>(value)), seq_, timestamp_));
   }
 
   /// Emit a value on output `tag`, stamped with this call's sequence number and timestamp.

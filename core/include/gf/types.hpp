@@ -14,10 +14,40 @@
 
 namespace gf {
 
-/// Port type tags. Checked when a graph is built, so a mismatch never reaches run time.
-enum class PortType : std::uint8_t { Frame, Mask, HandRegions, Features, Gesture, Command, RobotState };
+/// (Core's public headers stay C++17: the ROS 1 plugins build with it.)
+/// A packet type: the built-in ones (Frame, Mask, HandRegions, Features, Gesture, Command, RobotState) and any a
+/// plugin registers under a name (GF_PACKET_TYPE). Port types are checked when a graph is validated, across
+/// plugins, so a mismatch never reaches run time. Two plugins that name the same type share it: the name is the
+/// contract (put the struct in a header both include).
+class PortType {
+ public:
+  constexpr PortType() = default;
+  constexpr explicit PortType(std::uint16_t id) : id_(id) {}
+  constexpr std::uint16_t id() const { return id_; }
+  constexpr bool operator==(const PortType& o) const { return id_ == o.id_; }
+  constexpr bool operator!=(const PortType& o) const { return id_ != o.id_; }
+  constexpr bool operator<(const PortType& o) const { return id_ < o.id_; }
 
+  static const PortType Frame, Mask, HandRegions, Features, Gesture, Command, RobotState;
+
+ private:
+  std::uint16_t id_ = 0;
+};
+inline constexpr PortType PortType::Frame{0};
+inline constexpr PortType PortType::Mask{1};
+inline constexpr PortType PortType::HandRegions{2};
+inline constexpr PortType PortType::Features{3};
+inline constexpr PortType PortType::Gesture{4};
+inline constexpr PortType PortType::Command{5};
+inline constexpr PortType PortType::RobotState{6};
+
+/// The name of a packet type ("Frame", or the name a plugin registered).
 GF_API const char* port_type_name(PortType t);
+/// The type registered under `name`, registering it on first use (thread-safe; the same name gives the same type
+/// in every plugin). Built-in names give the built-in types.
+GF_API PortType register_packet_type(const std::string& name);
+/// Every packet type known now, built-in first, then in registration order.
+GF_API std::vector<std::string> packet_type_names();
 
 /// A camera or dataset image. Sequence number and timestamp live in the Packet header.
 struct Frame {
@@ -85,10 +115,12 @@ struct TraceEntry {
   float process_us = 0;
 };
 
+/// Which PortType a C++ payload type travels as. Built-in types are fixed; plugins declare theirs with
+/// GF_PACKET_TYPE(MyStruct, "MyStruct") at namespace scope (outside any namespace).
 template <class T> struct PortTraits;
-#define GF_PORT_TRAIT(T)                          \
-  template <> struct PortTraits<T> {              \
-    static constexpr PortType type = PortType::T; \
+#define GF_PORT_TRAIT(T)                                         \
+  template <> struct PortTraits<T> {                             \
+    static constexpr PortType type() { return PortType::T; }     \
   };
 GF_PORT_TRAIT(Frame)
 GF_PORT_TRAIT(Mask)
@@ -99,6 +131,15 @@ GF_PORT_TRAIT(Command)
 GF_PORT_TRAIT(RobotState)
 #undef GF_PORT_TRAIT
 
+/// A plugin's own packet type, registered by name the first time it is used (e.g. by the node spec that names it).
+#define GF_PACKET_TYPE(T, NAME)                                                  \
+  template <> struct gf::PortTraits<T> {                                         \
+    static gf::PortType type() {                                                 \
+      static const gf::PortType t = gf::register_packet_type(NAME);              \
+      return t;                                                                  \
+    }                                                                            \
+  };
+
 /// An immutable, shared value with a header (sequence number, timestamp). Copying a Packet copies a pointer:
 /// one camera frame feeds any number of consumers without copying pixels.
 class Packet {
@@ -108,7 +149,7 @@ class Packet {
   template <class T>
   static Packet make(T value, std::uint64_t seq, double timestamp) {
     Packet p;
-    p.type_ = PortTraits<T>::type;
+    p.type_ = PortTraits<T>::type();
     p.seq_ = seq;
     p.timestamp_ = timestamp;
     p.data_ = std::make_shared<const T>(std::move(value));
@@ -123,7 +164,7 @@ class Packet {
   /// The payload; throws std::logic_error when the packet is empty or holds another type.
   template <class T>
   const T& get() const {
-    if (!data_ || type_ != PortTraits<T>::type) bad_get(PortTraits<T>::type);
+    if (!data_ || type_ != PortTraits<T>::type()) bad_get(PortTraits<T>::type());
     return *static_cast<const T*>(data_.get());
   }
 

@@ -19,6 +19,7 @@ if(GF_WERROR)
 endif()
 
 include(GNUInstallDirs)
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/core/cmake)  # FindROS1.cmake
 # The build tree mirrors the install tree: bin/gestureflow finds its plugins in ../lib/gestureflow/plugins
 # in both, so one search rule serves a build and an install.
 set(GF_PLUGIN_SUBDIR ${CMAKE_INSTALL_LIBDIR}/gestureflow/plugins)

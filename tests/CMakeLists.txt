@@ -187,3 +187,17 @@ file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/link_lists.txt CONTENT
   "$<JOIN:$<TARGET_PROPERTY:gestureflow,LINK_LIBRARIES>,,>\n$<JOIN:${GF_PLUGIN_LINKS},,>\n")
 add_dependencies(sdk_tests gestureflow gf_test_knn gf_test_neighbour_vote ${GF_ALL_PLUGINS})
 gtest_discover_tests(sdk_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# Typed ports: a wrong payload type does not compile (and the right one does, with the same flags).
+get_target_property(GF_CORE_INCLUDES gestureflow_core INTERFACE_INCLUDE_DIRECTORIES)
+set(GF_CHECK_FLAGS "-std=c++20")
+foreach(d ${GF_CORE_INCLUDES} ${OpenCV_INCLUDE_DIRS})
+  string(REGEX REPLACE "^\\$<BUILD_INTERFACE:(.*)>$" "\\1" d "${d}")
+  if(NOT d MATCHES "^\\$<")
+    string(APPEND GF_CHECK_FLAGS " -I${d}")
+  endif()
+endforeach()
+add_test(NAME TypedPorts.AWrongPayloadTypeDoesNotCompile
+  COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER} "-DFLAGS=${GF_CHECK_FLAGS}"
+          -DGOOD=${CMAKE_CURRENT_SOURCE_DIR}/sdk/typed_ports_good.cpp -DBAD=${CMAKE_CURRENT_SOURCE_DIR}/sdk/typed_ports_bad.cpp
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/sdk/compile_check.cmake)

@@ -584,24 +584,24 @@ void check_node_params(const NodeConfig& n, const NodeSpec& spec, Diagnostics& d
       diag.error(n.loc, who + ": missing required param '" + ps.name + "' (" + param_type_name(ps.type) + ")");
 }
 
-void validate_graph(const GraphConfig& cfg, const Registry& registry, Diagnostics& diag) {
-  if (cfg.nodes.empty()) {
-    diag.error({cfg.file, 1, 1}, "pipeline has no nodes");
-    return;
-  }
+namespace {
+
+struct Producer {
+  int node;
+  std::string tag;
+  const NodeSpec* spec;
+  const PortSpec* port;
+  SourceLoc loc;
+};
+
+using Producers = std::map<std::string, Producer>;
+
+// Ids, types, params and ports of every node; each stream's producer (two producers are an error).
+void check_nodes(const GraphConfig& cfg, const Registry& registry, Diagnostics& diag, Producers& producers,
+                 std::vector<const NodeSpec*>& specs) {
   const auto all_types = registry.types();
-
-  struct Producer {
-    int node;
-    std::string tag;
-    const NodeSpec* spec;
-    const PortSpec* port;
-    SourceLoc loc;
-  };
-  std::map<std::string, Producer> producers;
   std::map<std::string, SourceLoc> ids;
-  std::vector<const NodeSpec*> specs(cfg.nodes.size(), nullptr);
-
+  specs.assign(cfg.nodes.size(), nullptr);
   for (std::size_t i = 0; i < cfg.nodes.size(); ++i) {
     const NodeConfig& n = cfg.nodes[i];
     if (!n.id.empty()) {
@@ -662,8 +662,11 @@ void validate_graph(const GraphConfig& cfg, const Registry& registry, Diagnostic
       producers.emplace(b.stream, Producer{static_cast<int>(i), b.tag, spec, port, b.stream_loc});
     }
   }
+}
 
-  // Consumers: every input stream must have a producer of the same type.
+// Every input stream must have a producer of the same type; returns the streams read.
+std::set<std::string> check_inputs(const GraphConfig& cfg, const std::vector<const NodeSpec*>& specs,
+                                   const Producers& producers, Diagnostics& diag) {
   std::vector<std::string> produced;
   for (auto& [s, _] : producers) produced.push_back(s);
   std::set<std::string> consumed;
@@ -690,16 +693,24 @@ void validate_graph(const GraphConfig& cfg, const Registry& registry, Diagnostic
       }
     }
   }
+  return consumed;
+}
 
-  // Stream settings must name a stream that exists.
+// Stream settings must name a stream that exists.
+void check_stream_settings(const GraphConfig& cfg, const Producers& producers, const std::set<std::string>& consumed,
+                           Diagnostics& diag) {
+  std::vector<std::string> produced;
+  for (auto& [s, _] : producers) produced.push_back(s);
   std::vector<std::string> used(produced);
   used.insert(used.end(), consumed.begin(), consumed.end());
   for (auto& s : cfg.streams)
     if (!producers.count(s.name) && !consumed.count(s.name))
       diag.error(s.loc, "stream '" + s.name + "' in 'streams:' is not produced or read by any node" +
                             did_you_mean(s.name, used));
+}
 
-  // Cycles, through the streams (the graph model's edges, with the stream of each).
+// Cycles, through the streams (the graph model's edges, with the stream of each).
+void check_cycles(const GraphConfig& cfg, Diagnostics& diag) {
   const std::size_t N = cfg.nodes.size();
   const GraphModel model = GraphModel::build(cfg);
   std::vector<std::vector<std::pair<int, std::string>>> succ(N);
@@ -738,6 +749,21 @@ void validate_graph(const GraphConfig& cfg, const Registry& registry, Diagnostic
   };
   for (std::size_t i = 0; i < N; ++i)
     if (color[i] == 0) dfs(static_cast<int>(i));
+}
+
+}  // namespace
+
+void validate_graph(const GraphConfig& cfg, const Registry& registry, Diagnostics& diag) {
+  if (cfg.nodes.empty()) {
+    diag.error({cfg.file, 1, 1}, "pipeline has no nodes");
+    return;
+  }
+  Producers producers;
+  std::vector<const NodeSpec*> specs;
+  check_nodes(cfg, registry, diag, producers, specs);
+  const std::set<std::string> consumed = check_inputs(cfg, specs, producers, diag);
+  check_stream_settings(cfg, producers, consumed, diag);
+  check_cycles(cfg, diag);
 
   bool all_known = std::all_of(specs.begin(), specs.end(), [](auto* s) { return s != nullptr; });
   bool any_source = std::any_of(specs.begin(), specs.end(), [](auto* s) { return s && s->is_source(); });

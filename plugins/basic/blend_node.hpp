@@ -11,18 +11,26 @@
 //     type: Blend
 //     inputs: {A: left, B: right}
 //     outputs: {OUT: mixed}
-#include "gf/node.hpp"
+#include "gf/param_schema.hpp"
 
 namespace gf {
 
+struct BlendParams {
+  double alpha = 0.5;
+  static const ParamSchema<BlendParams>& schema();
+};
+
 class BlendNode : public Node {
  public:
+  static constexpr In<Frame> kA{"A", "first frame"};
+  static constexpr In<Frame> kB{"B", "second frame, same size"};
+  static constexpr Out<Frame> kOut{"OUT", "blended frame"};
   static NodeSpec spec();
   Status open(const Params& p) override;
   Status process(ProcessContext& ctx) override;
 
  private:
-  double alpha_ = 0.5;
+  BlendParams p_;
 };
 
 }  // namespace gf

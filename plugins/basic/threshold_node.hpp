@@ -9,19 +9,26 @@
 //     type: Threshold
 //     inputs: {FRAME: frames}
 //     outputs: {MASK: mask}
-#include "gf/node.hpp"
+#include "gf/param_schema.hpp"
 
 namespace gf {
 
+struct ThresholdParams {
+  double threshold = 128;
+  bool invert = false;
+  static const ParamSchema<ThresholdParams>& schema();
+};
+
 class ThresholdNode : public Node {
  public:
+  static constexpr In<Frame> kFrame{"FRAME", "BGR frame"};
+  static constexpr Out<Mask> kMask{"MASK", "0/255 mask"};
   static NodeSpec spec();
   Status open(const Params& p) override;
   Status process(ProcessContext& ctx) override;
 
  private:
-  double threshold_ = 128;
-  bool invert_ = false;
+  ThresholdParams p_;
 };
 
 }  // namespace gf

@@ -5,28 +5,35 @@
 
 namespace gf {
 
+const ParamSchema<FingerCountRuleParams>& FingerCountRuleParams::schema() {
+  static const auto s = ParamSchema<FingerCountRuleParams>::build([](auto& d) {
+    using P = FingerCountRuleParams;
+    d.field(&P::feature, "feature", "name of the count feature");
+    d.field(&P::min_count, "min_count", "smallest count that is a gesture").range(0, 100);
+    d.field(&P::max_count, "max_count", "largest count that is a gesture").range(0, 100);
+    d.field(&P::labels, "labels", "count -> label (empty: the count itself)");
+  });
+  return s;
+}
+
 NodeSpec FingerCountRuleNode::spec() {
   NodeSpec s;
   s.type = "FingerCountRule";
   s.summary = "P2 classifier: finger count -> gesture label (same outputs as the SVM)";
   s.doc = "Reads the count from the named feature. Rejects with the features' reason, count_out_of_range, or "
           "no_label. labels maps counts to names; empty means the count itself.";
-  s.input("FEATURES", PortType::Features, "features with a finger count");
-  s.output("GESTURE", PortType::Gesture, "label with score 1, or a rejection");
-  s.param(param_string("feature", "fingers", "name of the count feature"));
-  s.param(param_int("min_count", 1, "smallest count that is a gesture").range(0, 100));
-  s.param(param_int("max_count", 5, "largest count that is a gesture").range(0, 100));
-  s.param(param_map("labels", "count -> label (empty: the count itself)"));
+  s.input(kFeatures).output(kGesture).params_from(FingerCountRuleParams::schema());
   s.example = "- id: rule\n  type: FingerCountRule\n  inputs: {FEATURES: features}\n  outputs: {GESTURE: gesture}";
   return s;
 }
 
 Status FingerCountRuleNode::open(const Params& p) {
-  feature_ = p.get<std::string>("feature");
-  min_ = p.get<int>("min_count");
-  max_ = p.get<int>("max_count");
+  const FingerCountRuleParams cfg = FingerCountRuleParams::schema().read(p);
+  feature_ = cfg.feature;
+  min_ = cfg.min_count;
+  max_ = cfg.max_count;
   if (min_ > max_) return Status::error("min_count must not exceed max_count");
-  const YAML::Node& m = p.raw("labels");
+  const YAML::Node& m = cfg.labels;
   for (auto it = m.begin(); it != m.end(); ++it) {
     int k = 0;
     try {
@@ -41,7 +48,7 @@ Status FingerCountRuleNode::open(const Params& p) {
 }
 
 Status FingerCountRuleNode::process(ProcessContext& ctx) {
-  const Features& f = ctx.in<Features>("FEATURES");
+  const Features& f = ctx.in(kFeatures);
   Gesture g;
   auto it = std::find(f.names.begin(), f.names.end(), feature_);
   if (!f.reject_reason.empty()) {
@@ -62,7 +69,7 @@ Status FingerCountRuleNode::process(ProcessContext& ctx) {
       g.score = 1.0;
     }
   }
-  ctx.emit("GESTURE", std::move(g));
+  ctx.emit(kGesture, std::move(g));
   return Status::ok();
 }
 

@@ -17,12 +17,21 @@
 //     outputs: {GESTURE: gesture}
 #include <map>
 
-#include "gf/node.hpp"
+#include "gf/param_schema.hpp"
 
 namespace gf {
 
+struct FingerCountRuleParams {
+  std::string feature = "fingers";
+  int min_count = 1, max_count = 5;
+  YAML::Node labels;
+  static const ParamSchema<FingerCountRuleParams>& schema();
+};
+
 class FingerCountRuleNode : public Node {
  public:
+  static constexpr In<Features> kFeatures{"FEATURES", "features with a finger count"};
+  static constexpr Out<Gesture> kGesture{"GESTURE", "label with score 1, or a rejection"};
   static NodeSpec spec();
   Status open(const Params& p) override;
   Status process(ProcessContext& ctx) override;

@@ -24,7 +24,7 @@ Status TrainedClassifierBase::open_common(const Params& p) {
 Status TrainedClassifierBase::classify(ProcessContext& ctx, const learn::ModelHeader& h,
                                        const std::function<learn::Prediction(const std::vector<double>&)>& predict,
                                        double max_distance) {
-  const Features& f = ctx.in<Features>("FEATURES");
+  const Features& f = ctx.in(kFeatures);
   Gesture g;
   if (!f.reject_reason.empty()) {
     g.rejected = true;
@@ -61,8 +61,7 @@ NodeSpec SvmClassifierNode::spec() {
           "probability estimates). Label = the most probable class, score = its probability. Rejects with the "
           "features' reason, or low_score below min_score. The model's feature layout must match the stream's "
           "(checked on the first frame). See docs/models.md.";
-  s.input("FEATURES", PortType::Features, "the feature vector the model was trained on");
-  s.output("GESTURE", PortType::Gesture, "label with its probability, or a rejection");
+  s.input(kFeatures).output(kGesture);
   s.param(param_required("model", ParamType::String, "model file written by gestureflow train"));
   s.param(param_double("min_score", 0.0, "reject (low_score) when the probability is below this").range(0, 1));
   s.trainable(svm_trainer());
@@ -94,8 +93,7 @@ NodeSpec TemplateClassifierNode::spec() {
           "cv::matchShapes on the log-scaled Hu moments). Label = the nearest template's class, score = 1 - d1/d2 "
           "(d2: the nearest template of another class). Rejects with the features' reason, too_far beyond "
           "max_distance, or low_score below min_score. See docs/models.md.";
-  s.input("FEATURES", PortType::Features, "the feature vector the model was trained on");
-  s.output("GESTURE", PortType::Gesture, "label with its margin score, or a rejection");
+  s.input(kFeatures).output(kGesture);
   s.param(param_required("model", ParamType::String, "model file written by gestureflow train"));
   s.param(param_double("min_score", 0.0, "reject (low_score) when the margin 1 - d1/d2 is below this").range(0, 1));
   s.param(param_double("max_distance", 0.0, "reject (too_far) when the nearest template is farther (0 = off)").at_least(0));

@@ -14,6 +14,9 @@ namespace gf {
 /// What the two nodes share: upstream rejections pass through, the model's feature layout is checked against the
 /// stream's on the first frame, a score under `min_score` rejects with `low_score` (the label is kept).
 class TrainedClassifierBase : public Node {
+ public:
+  static constexpr In<Features> kFeatures{"FEATURES", "the feature vector the model was trained on"};
+
  protected:
   Status open_common(const Params& p);
   Status classify(ProcessContext& ctx, const learn::ModelHeader& h, const std::function<learn::Prediction(const std::vector<double>&)>& predict,
@@ -26,6 +29,7 @@ class TrainedClassifierBase : public Node {
 /// P1's classifier (paper: libsvm SVM, RBF kernel, svm-scale to [-1, 1], grid-searched C/gamma).
 class SvmClassifierNode : public TrainedClassifierBase {
  public:
+  static constexpr Out<Gesture> kGesture{"GESTURE", "label with its probability, or a rejection"};
   static NodeSpec spec();
   Status open(const Params& p) override;
   Status process(ProcessContext& ctx) override;
@@ -37,6 +41,7 @@ class SvmClassifierNode : public TrainedClassifierBase {
 /// P1's baseline (paper: template matching): nearest per-class template by a Hu-moment shape distance.
 class TemplateClassifierNode : public TrainedClassifierBase {
  public:
+  static constexpr Out<Gesture> kGesture{"GESTURE", "label with its margin score, or a rejection"};
   static NodeSpec spec();
   Status open(const Params& p) override;
   Status process(ProcessContext& ctx) override;

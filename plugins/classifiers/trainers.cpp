@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "gf/dataset.hpp"
+#include "gf/text.hpp"
 #include "gf/param_schema.hpp"
 #include "svm_model.hpp"
 #include "template_model.hpp"
@@ -19,17 +20,7 @@ namespace gf {
 
 namespace {
 
-std::string pct(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.1f%%", 100.0 * v);
-  return b;
-}
-
-std::string join(const std::vector<std::string>& v, const char* sep = ", ") {
-  std::string r;
-  for (auto& s : v) r += (r.empty() ? "" : sep) + s;
-  return r;
-}
+std::string pct(double v) { return percent(v); }
 
 void write_text(const std::filesystem::path& p, const std::string& s) {
   std::ofstream f(p, std::ios::binary);

@@ -115,7 +115,7 @@ Features contour_hu_fingertips(const HandRegions& regions, const HuTipParams& p)
     return f;
   }
   const HandRegion& r = regions.regions.front();
-  const auto hu = contour_hu(r.contour, p.boundary);
+  const auto hu = contour_hu(r.contour, p.boundary());
   for (int i = 0; i < 7; ++i) {
     const double h = hu[static_cast<std::size_t>(i)];
     f.values[static_cast<std::size_t>(i)] = p.log ? (h == 0 ? 0.0 : -std::copysign(1.0, h) * std::log10(std::abs(h))) : h;
@@ -125,6 +125,19 @@ Features contour_hu_fingertips(const HandRegions& regions, const HuTipParams& p)
   return f;
 }
 
+const ParamSchema<HuTipParams>& HuTipParams::schema() {
+  static const auto s = ParamSchema<HuTipParams>::build([](auto& d) {
+    using P = HuTipParams;
+    d.choice(&P::moments, "moments", {"boundary", "region"}, "moments of the contour pixels or of the enclosed polygon");
+    d.field(&P::log, "log", "log-scale the moments: -sign(h) log10|h|");
+    d.field(&P::k_ratio, "k_ratio", "k of the k-cosine, as a share of the contour length").above(0).at_most(0.5);
+    d.field(&P::angle_max_deg, "angle_max", "a tip's k-cosine angle is below this (degrees)").open_range(0, 180);
+    d.field(&P::hull_tolerance, "hull_tolerance", "a tip lies this close to a hull vertex (share of the box diagonal)").range(0, 1);
+    d.field(&P::wrist_margin, "wrist_margin", "tips may lie this share of the box height below the centroid").range(0, 1);
+  });
+  return s;
+}
+
 NodeSpec ContourHuFingertipsNode::spec() {
   NodeSpec s;
   s.type = "ContourHuFingertips";
@@ -132,30 +145,18 @@ NodeSpec ContourHuFingertipsNode::spec() {
   s.doc = "Hu moments of the contour's pixels (boundary, as the paper, normalised by mu00^(p+q+1) so they are scale invariant) or of its polygon (region), log-scaled by "
           "default; fingertips = sharp convex k-cosine peaks confirmed by a hull vertex, above the centroid, off "
           "the image border. Features: hu1..hu7, fingertips; points = the tips.";
-  s.input("REGIONS", PortType::HandRegions, "the hand region with its contour (RegionGateP1, or RegionGateP2 with contour: true)");
-  s.output("FEATURES", PortType::Features, "hu1..hu7, fingertips");
-  s.param(param_enum("moments", "boundary", {"boundary", "region"}, "moments of the contour pixels or of the enclosed polygon"));
-  s.param(param_bool("log", true, "log-scale the moments: -sign(h) log10|h|"));
-  s.param(param_double("k_ratio", 0.05, "k of the k-cosine, as a share of the contour length").above(0).at_most(0.5));
-  s.param(param_double("angle_max", 60, "a tip's k-cosine angle is below this (degrees)").open_range(0, 180));
-  s.param(param_double("hull_tolerance", 0.04, "a tip lies this close to a hull vertex (share of the box diagonal)").range(0, 1));
-  s.param(param_double("wrist_margin", 0.15, "tips may lie this share of the box height below the centroid").range(0, 1));
+  s.input(kRegions).output(kFeatures).params_from(HuTipParams::schema());
   s.example = "- id: features\n  type: ContourHuFingertips\n  inputs: {REGIONS: regions}\n  outputs: {FEATURES: features}";
   return s;
 }
 
 Status ContourHuFingertipsNode::open(const Params& p) {
-  p_.boundary = p.get<std::string>("moments") == "boundary";
-  p_.log = p.get<bool>("log");
-  p_.k_ratio = p.get<double>("k_ratio");
-  p_.angle_max_deg = p.get<double>("angle_max");
-  p_.hull_tolerance = p.get<double>("hull_tolerance");
-  p_.wrist_margin = p.get<double>("wrist_margin");
+  p_ = HuTipParams::schema().read(p);
   return Status::ok();
 }
 
 Status ContourHuFingertipsNode::process(ProcessContext& ctx) {
-  ctx.emit("FEATURES", contour_hu_fingertips(ctx.in<HandRegions>("REGIONS"), p_));
+  ctx.emit(kFeatures, contour_hu_fingertips(ctx.in(kRegions), p_));
   return Status::ok();
 }
 

@@ -24,14 +24,17 @@
 //     outputs: {FEATURES: features}
 #include <array>
 
-#include "gf/node.hpp"
+#include "gf/param_schema.hpp"
 
 namespace gf {
 
 struct HuTipParams {
-  bool boundary = true, log = true;
+  std::string moments = "boundary";  // boundary (the contour's pixels) | region (the polygon it encloses)
+  bool log = true;
   double k_ratio = 0.05, angle_max_deg = 60, hull_tolerance = 0.04;
   double wrist_margin = 0.15;  // tips may lie this share of the box height below the centroid, not lower
+  bool boundary() const { return moments == "boundary"; }
+  static const ParamSchema<HuTipParams>& schema();  ///< the node's params: these members, declared once
 };
 
 /// The 7 Hu moments of a contour: of its pixels (boundary) or of the polygon it encloses (region).
@@ -44,6 +47,8 @@ Features contour_hu_fingertips(const HandRegions& regions, const HuTipParams& p)
 
 class ContourHuFingertipsNode : public Node {
  public:
+  static constexpr In<HandRegions> kRegions{"REGIONS", "the hand region with its contour (RegionGateP1, or RegionGateP2 with contour: true)"};
+  static constexpr Out<Features> kFeatures{"FEATURES", "hu1..hu7, fingertips"};
   static NodeSpec spec();
   Status open(const Params& p) override;
   Status process(ProcessContext& ctx) override;

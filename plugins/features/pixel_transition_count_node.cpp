@@ -54,6 +54,19 @@ Features pixel_transition_count(const cv::Mat& hand, const HandRegions& regions,
   return f;
 }
 
+const ParamSchema<TransitionParams>& TransitionParams::schema() {
+  static const auto s = ParamSchema<TransitionParams>::build([](auto& d) {
+    using P = TransitionParams;
+    d.field(&P::band, "band", "top share of the rectangle that is scanned").above(0).at_most(1);
+    d.field(&P::min_run, "min_run", "shortest run of hand pixels that counts as a finger").range(1, 100);
+    d.field(&P::min_rows, "min_rows", "a count must be reached on at least this many rows").range(1, 100);
+    d.field(&P::five_distance, "five_distance", "five needs centre-centroid distance below this (px)").range(0, 10000);
+    d.field(&P::scale_distance, "scale_distance", "use five_distance_ratio x rectangle height instead");
+    d.field(&P::five_distance_ratio, "five_distance_ratio", "with scale_distance: the threshold per pixel of height").range(0, 1);
+  });
+  return s;
+}
+
 NodeSpec PixelTransitionCountNode::spec() {
   NodeSpec s;
   s.type = "PixelTransitionCount";
@@ -61,31 +74,18 @@ NodeSpec PixelTransitionCountNode::spec() {
   s.doc = "fingers = the largest per-row count of 0->1 transitions (runs of at least min_run px) that at least "
           "min_rows rows of the band reach. Five also needs centre-centroid distance < five_distance (px), or "
           "< five_distance_ratio x rectangle height with scale_distance; else rejected as five_off_centre.";
-  s.input("MASK", PortType::Mask, "the hand region mask");
-  s.input("REGIONS", PortType::HandRegions, "the hand rectangle and centroid");
-  s.output("FEATURES", PortType::Features, "fingers, transitions, centre_distance, band_rows; finger centres");
-  s.param(param_double("band", 7.0 / 24.0, "top share of the rectangle that is scanned").above(0).at_most(1));
-  s.param(param_int("min_run", 2, "shortest run of hand pixels that counts as a finger").range(1, 100));
-  s.param(param_int("min_rows", 3, "a count must be reached on at least this many rows").range(1, 100));
-  s.param(param_double("five_distance", 16, "five needs centre-centroid distance below this (px)").range(0, 10000));
-  s.param(param_bool("scale_distance", false, "use five_distance_ratio x rectangle height instead"));
-  s.param(param_double("five_distance_ratio", 0.1, "with scale_distance: the threshold per pixel of height").range(0, 1));
+  s.input(kMask).input(kRegions).output(kFeatures).params_from(TransitionParams::schema());
   s.example = "- id: count\n  type: PixelTransitionCount\n  inputs: {MASK: hand, REGIONS: regions}\n  outputs: {FEATURES: features}";
   return s;
 }
 
 Status PixelTransitionCountNode::open(const Params& p) {
-  p_.band = p.get<double>("band");
-  p_.min_run = p.get<int>("min_run");
-  p_.min_rows = p.get<int>("min_rows");
-  p_.five_distance = p.get<double>("five_distance");
-  p_.scale_distance = p.get<bool>("scale_distance");
-  p_.five_distance_ratio = p.get<double>("five_distance_ratio");
+  p_ = TransitionParams::schema().read(p);
   return Status::ok();
 }
 
 Status PixelTransitionCountNode::process(ProcessContext& ctx) {
-  ctx.emit("FEATURES", pixel_transition_count(ctx.in<Mask>("MASK").mask, ctx.in<HandRegions>("REGIONS"), p_));
+  ctx.emit(kFeatures, pixel_transition_count(ctx.in(kMask).mask, ctx.in(kRegions), p_));
   return Status::ok();
 }
 

@@ -22,7 +22,7 @@
 //     type: PixelTransitionCount
 //     inputs: {MASK: hand, REGIONS: regions}
 //     outputs: {FEATURES: features}
-#include "gf/node.hpp"
+#include "gf/param_schema.hpp"
 
 namespace gf {
 
@@ -31,6 +31,7 @@ struct TransitionParams {
   int min_run = 2, min_rows = 3;
   double five_distance = 16, five_distance_ratio = 0.1;
   bool scale_distance = false;
+  static const ParamSchema<TransitionParams>& schema();  ///< the node's params: these members, declared once
 };
 
 /// The count on one hand (also the straight-line reference's call).
@@ -38,6 +39,9 @@ Features pixel_transition_count(const cv::Mat& hand, const HandRegions& regions,
 
 class PixelTransitionCountNode : public Node {
  public:
+  static constexpr In<Mask> kMask{"MASK", "the hand region mask"};
+  static constexpr In<HandRegions> kRegions{"REGIONS", "the hand rectangle and centroid"};
+  static constexpr Out<Features> kFeatures{"FEATURES", "fingers, transitions, centre_distance, band_rows; finger centres"};
   static NodeSpec spec();
   Status open(const Params& p) override;
   Status process(ProcessContext& ctx) override;

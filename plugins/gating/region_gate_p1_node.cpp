@@ -30,7 +30,7 @@ void region_gate_p1(const cv::Mat& skin, const GateP1Params& p, cv::Mat& hand, H
     if (k < p.aspect_min || k > p.aspect_max) continue;
     any_shaped = true;
     const bool touches = x == 0 || y == 0 || x + w == skin.cols || y + h == skin.rows;
-    if (touches && p.ignore_border) continue;
+    if (touches && p.ignores_border()) continue;
     if (!best || area > stats.at<int>(best, cv::CC_STAT_AREA)) best = i;
   }
   if (!best) {
@@ -47,38 +47,39 @@ void region_gate_p1(const cv::Mat& skin, const GateP1Params& p, cv::Mat& hand, H
   regions.regions.push_back(std::move(r));
 }
 
+const ParamSchema<GateP1Params>& GateP1Params::schema() {
+  static const auto s = ParamSchema<GateP1Params>::build([](auto& d) {
+    d.field(&GateP1Params::min_area_ratio, "min_area_ratio", "drop regions smaller than this share of the image").range(0, 1);
+    d.field(&GateP1Params::aspect_min, "aspect_min", "smallest height/width ratio").above(0).at_most(100);
+    d.field(&GateP1Params::aspect_max, "aspect_max", "largest height/width ratio").above(0).at_most(100);
+    d.choice(&GateP1Params::border, "border", {"ignore", "keep"}, "regions touching the image border: ignore (paper) or keep");
+  });
+  return s;
+}
+
 NodeSpec RegionGateP1Node::spec() {
   NodeSpec s;
   s.type = "RegionGateP1";
   s.summary = "P1 gating: regions >= 2% of the image, height/width in [0.7, 3.0], border regions ignored or kept";
   s.doc = "Pipeline P1's hand region step. The largest region that passes is the hand; its outer contour is traced. "
           "Rejects with no_skin, too_small, aspect or touches_border (the gate that removed the last candidates).";
-  s.input("MASK", PortType::Mask, "skin mask");
-  s.output("MASK", PortType::Mask, "the hand region");
-  s.output("REGIONS", PortType::HandRegions, "contour, box, centroid, area; or the rejection");
-  s.param(param_double("min_area_ratio", 0.02, "drop regions smaller than this share of the image").range(0, 1));
-  s.param(param_double("aspect_min", 0.7, "smallest height/width ratio").above(0).at_most(100));
-  s.param(param_double("aspect_max", 3.0, "largest height/width ratio").above(0).at_most(100));
-  s.param(param_enum("border", "ignore", {"ignore", "keep"}, "regions touching the image border: ignore (paper) or keep"));
+  s.input(kMask).output(kHand).output(kRegions).params_from(GateP1Params::schema());
   s.example = "- id: gate\n  type: RegionGateP1\n  params: {border: keep}\n  inputs: {MASK: skin}\n  outputs: {MASK: hand, REGIONS: regions}";
   return s;
 }
 
 Status RegionGateP1Node::open(const Params& p) {
-  p_.min_area_ratio = p.get<double>("min_area_ratio");
-  p_.aspect_min = p.get<double>("aspect_min");
-  p_.aspect_max = p.get<double>("aspect_max");
+  p_ = GateP1Params::schema().read(p);
   if (p_.aspect_min > p_.aspect_max) return Status::error("aspect_min must not exceed aspect_max");
-  p_.ignore_border = p.get<std::string>("border") == "ignore";
   return Status::ok();
 }
 
 Status RegionGateP1Node::process(ProcessContext& ctx) {
   Mask hand;
   HandRegions regions;
-  region_gate_p1(ctx.in<Mask>("MASK").mask, p_, hand.mask, regions);
-  ctx.emit("MASK", std::move(hand));
-  ctx.emit("REGIONS", std::move(regions));
+  region_gate_p1(ctx.in(kMask).mask, p_, hand.mask, regions);
+  ctx.emit(kHand, std::move(hand));
+  ctx.emit(kRegions, std::move(regions));
   return Status::ok();
 }
 

@@ -18,13 +18,16 @@
 //     params: {border: keep}
 //     inputs: {MASK: skin}
 //     outputs: {MASK: hand, REGIONS: regions}
-#include "gf/node.hpp"
+#include "gf/param_schema.hpp"
 
 namespace gf {
 
+/// The node's params and the algorithm's, declared once (the schema names, documents and bounds each member).
 struct GateP1Params {
   double min_area_ratio = 0.02, aspect_min = 0.7, aspect_max = 3.0;
-  bool ignore_border = true;
+  std::string border = "ignore";  ///< ignore (paper) | keep
+  bool ignores_border() const { return border == "ignore"; }
+  static const ParamSchema<GateP1Params>& schema();
 };
 
 /// The whole step on one mask.
@@ -32,6 +35,9 @@ void region_gate_p1(const cv::Mat& skin, const GateP1Params& p, cv::Mat& hand, H
 
 class RegionGateP1Node : public Node {
  public:
+  static constexpr In<Mask> kMask{"MASK", "skin mask"};
+  static constexpr Out<Mask> kHand{"MASK", "the hand region"};
+  static constexpr Out<HandRegions> kRegions{"REGIONS", "contour, box, centroid, area; or the rejection"};
   static NodeSpec spec();
   Status open(const Params& p) override;
   Status process(ProcessContext& ctx) override;

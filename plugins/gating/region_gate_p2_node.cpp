@@ -34,42 +34,42 @@ void region_gate_p2(const cv::Mat& skin, const GateP2Params& p, cv::Mat& hand, H
   regions.regions.push_back(std::move(r));
 }
 
+const ParamSchema<GateP2Params>& GateP2Params::schema() {
+  static const auto s = ParamSchema<GateP2Params>::build([](auto& d) {
+    using P = GateP2Params;
+    d.field(&P::median, "median", "median filter size (odd; 1 = off)").range(1, 31);
+    d.field(&P::min_area_ratio, "min_area_ratio", "drop regions smaller than this share of the image").range(0, 1);
+    d.field(&P::morph_kernel, "morph_kernel", "dilate/erode kernel size (elliptic)").range(1, 31);
+    d.field(&P::morph_iterations, "morph_iterations", "dilate then erode this many times (0 = off)").range(0, 10);
+    d.field(&P::margin, "margin", "pixels added to each side of the rectangle").range(0, 100);
+    d.field(&P::contour, "contour", "also trace the region's outer contour (for overlays)");
+  });
+  return s;
+}
+
 NodeSpec RegionGateP2Node::spec() {
   NodeSpec s;
   s.type = "RegionGateP2";
   s.summary = "P2 gating: median, drop regions < 6% of the image, dilate/erode, rectangle + 5 px margin";
   s.doc = "Pipeline P2's hand segmentation. The largest region that passes is the hand. Rejects with no_skin or "
           "too_small. The rectangle comes from row/column scans of the cleaned region, widened by margin.";
-  s.input("MASK", PortType::Mask, "skin mask");
-  s.output("MASK", PortType::Mask, "the hand region, cleaned");
-  s.output("REGIONS", PortType::HandRegions, "rectangle (with margin), centroid, area; or the rejection");
-  s.param(param_int("median", 5, "median filter size (odd; 1 = off)").range(1, 31));
-  s.param(param_double("min_area_ratio", 0.06, "drop regions smaller than this share of the image").range(0, 1));
-  s.param(param_int("morph_kernel", 5, "dilate/erode kernel size (elliptic)").range(1, 31));
-  s.param(param_int("morph_iterations", 1, "dilate then erode this many times (0 = off)").range(0, 10));
-  s.param(param_int("margin", 5, "pixels added to each side of the rectangle").range(0, 100));
-  s.param(param_bool("contour", false, "also trace the region's outer contour (for overlays)"));
+  s.input(kMask).output(kHand).output(kRegions).params_from(GateP2Params::schema());
   s.example = "- id: gate\n  type: RegionGateP2\n  inputs: {MASK: skin}\n  outputs: {MASK: hand, REGIONS: regions}";
   return s;
 }
 
 Status RegionGateP2Node::open(const Params& p) {
-  p_.median = p.get<int>("median");
+  p_ = GateP2Params::schema().read(p);
   if (p_.median % 2 == 0) return Status::error("median must be odd, got " + std::to_string(p_.median));
-  p_.min_area_ratio = p.get<double>("min_area_ratio");
-  p_.morph_kernel = p.get<int>("morph_kernel");
-  p_.morph_iterations = p.get<int>("morph_iterations");
-  p_.margin = p.get<int>("margin");
-  p_.contour = p.get<bool>("contour");
   return Status::ok();
 }
 
 Status RegionGateP2Node::process(ProcessContext& ctx) {
   Mask hand;
   HandRegions regions;
-  region_gate_p2(ctx.in<Mask>("MASK").mask, p_, hand.mask, regions);
-  ctx.emit("MASK", std::move(hand));
-  ctx.emit("REGIONS", std::move(regions));
+  region_gate_p2(ctx.in(kMask).mask, p_, hand.mask, regions);
+  ctx.emit(kHand, std::move(hand));
+  ctx.emit(kRegions, std::move(regions));
   return Status::ok();
 }
 

@@ -18,7 +18,7 @@
 //     type: RegionGateP2
 //     inputs: {MASK: skin}
 //     outputs: {MASK: hand, REGIONS: regions}
-#include "gf/node.hpp"
+#include "gf/param_schema.hpp"
 
 namespace gf {
 
@@ -27,6 +27,7 @@ struct GateP2Params {
   double min_area_ratio = 0.06;
   int morph_kernel = 5, morph_iterations = 1, margin = 5;
   bool contour = false;
+  static const ParamSchema<GateP2Params>& schema();  ///< the node's params: these members, declared once
 };
 
 /// The whole step on one mask (also the straight-line reference's call).
@@ -34,6 +35,9 @@ void region_gate_p2(const cv::Mat& skin, const GateP2Params& p, cv::Mat& hand, H
 
 class RegionGateP2Node : public Node {
  public:
+  static constexpr In<Mask> kMask{"MASK", "skin mask"};
+  static constexpr Out<Mask> kHand{"MASK", "the hand region, cleaned"};
+  static constexpr Out<HandRegions> kRegions{"REGIONS", "rectangle (with margin), centroid, area; or the rejection"};
   static NodeSpec spec();
   Status open(const Params& p) override;
   Status process(ProcessContext& ctx) override;

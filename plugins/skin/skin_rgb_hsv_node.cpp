@@ -28,6 +28,17 @@ void skin_rgb_hsv(const cv::Mat& bgr, cv::Mat& mask, double h_min, double h_max,
   }
 }
 
+const ParamSchema<SkinRgbHsvParams>& SkinRgbHsvParams::schema() {
+  static const auto s = ParamSchema<SkinRgbHsvParams>::build([](auto& d) {
+    using P = SkinRgbHsvParams;
+    d.field(&P::h_min, "h_min", "hue lower bound, degrees (exclusive)").range(0, 60);
+    d.field(&P::h_max, "h_max", "hue upper bound, degrees (exclusive)").range(0, 60);
+    d.field(&P::s_min, "s_min", "saturation lower bound, 0-255 (exclusive)").range(0, 255);
+    d.field(&P::s_max, "s_max", "saturation upper bound, 0-255 (exclusive)").range(0, 255);
+  });
+  return s;
+}
+
 NodeSpec SkinRgbHsvNode::spec() {
   NodeSpec s;
   s.type = "SkinRgbHsv";
@@ -35,30 +46,22 @@ NodeSpec SkinRgbHsvNode::spec() {
   s.doc = "Pipeline P2's skin detection. H in degrees (OpenCV 8-bit HSV stores H/2: the paper's (2°,28°) is (1,14) "
           "there), S on 0-255. With R>G>B, H = 60(G-B)/(R-B) and S = 255(R-B)/R, so no HSV image is built. "
           "All bounds are exclusive.";
-  s.input("FRAME", PortType::Frame, "BGR frame");
-  s.output("MASK", PortType::Mask, "skin mask, 0/255");
-  s.param(param_double("h_min", 2, "hue lower bound, degrees (exclusive)").range(0, 60));
-  s.param(param_double("h_max", 28, "hue upper bound, degrees (exclusive)").range(0, 60));
-  s.param(param_double("s_min", 50, "saturation lower bound, 0-255 (exclusive)").range(0, 255));
-  s.param(param_double("s_max", 200, "saturation upper bound, 0-255 (exclusive)").range(0, 255));
+  s.input(kFrame).output(kMask).params_from(SkinRgbHsvParams::schema());
   s.example = "- id: skin\n  type: SkinRgbHsv\n  inputs: {FRAME: frames}\n  outputs: {MASK: skin}";
   return s;
 }
 
 Status SkinRgbHsvNode::open(const Params& p) {
-  h_min_ = p.get<double>("h_min");
-  h_max_ = p.get<double>("h_max");
-  s_min_ = p.get<double>("s_min");
-  s_max_ = p.get<double>("s_max");
-  if (h_min_ >= h_max_) return Status::error("h_min must be below h_max");
-  if (s_min_ >= s_max_) return Status::error("s_min must be below s_max");
+  p_ = SkinRgbHsvParams::schema().read(p);
+  if (p_.h_min >= p_.h_max) return Status::error("h_min must be below h_max");
+  if (p_.s_min >= p_.s_max) return Status::error("s_min must be below s_max");
   return Status::ok();
 }
 
 Status SkinRgbHsvNode::process(ProcessContext& ctx) {
   Mask m;
-  skin_rgb_hsv(ctx.in<Frame>("FRAME").bgr, m.mask, h_min_, h_max_, s_min_, s_max_);
-  ctx.emit("MASK", std::move(m));
+  skin_rgb_hsv(ctx.in(kFrame).bgr, m.mask, p_.h_min, p_.h_max, p_.s_min, p_.s_max);
+  ctx.emit(kMask, std::move(m));
   return Status::ok();
 }
 

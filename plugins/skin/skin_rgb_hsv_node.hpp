@@ -19,21 +19,28 @@
 //     outputs: {MASK: skin}
 #include <opencv2/core.hpp>
 
-#include "gf/node.hpp"
+#include "gf/param_schema.hpp"
 
 namespace gf {
 
 /// The rule on one image (exposed for benchmarks and the straight-line reference).
 void skin_rgb_hsv(const cv::Mat& bgr, cv::Mat& mask, double h_min, double h_max, double s_min, double s_max);
 
+struct SkinRgbHsvParams {
+  double h_min = 2, h_max = 28, s_min = 50, s_max = 200;
+  static const ParamSchema<SkinRgbHsvParams>& schema();
+};
+
 class SkinRgbHsvNode : public Node {
  public:
+  static constexpr In<Frame> kFrame{"FRAME", "BGR frame"};
+  static constexpr Out<Mask> kMask{"MASK", "skin mask, 0/255"};
   static NodeSpec spec();
   Status open(const Params& p) override;
   Status process(ProcessContext& ctx) override;
 
  private:
-  double h_min_ = 2, h_max_ = 28, s_min_ = 50, s_max_ = 200;
+  SkinRgbHsvParams p_;
 };
 
 }  // namespace gf

@@ -37,7 +37,7 @@ std::map<std::string, std::vector<double>> g_ms;
 
 gf::GateP1Params gate_params() {
   gf::GateP1Params gp;
-  gp.ignore_border = false;  // the forearm enters from the image edge
+  gp.border = "keep";  // the forearm enters from the image edge
   return gp;
 }
 

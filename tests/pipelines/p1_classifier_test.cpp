@@ -413,7 +413,7 @@ TEST_F(TrainCli, TrainsTheTemplateBaseline) {
 TEST_F(TrainCli, ClearErrorsForWhatCannotBeTrained) {
   std::string out;
   EXPECT_EQ(test::shell(cli() + "train " + pipe("p2_rules.yaml") + " 2>&1", out), 2);
-  EXPECT_NE(out.find("no trainable classifier (SvmClassifier or TemplateClassifier) in the pipeline"), std::string::npos) << out;
+  EXPECT_NE(out.find("no trainable node in the pipeline (no node type there declares a trainer"), std::string::npos) << out;
   // A folder of synth images has no person groups (those are in the manifest).
   EXPECT_EQ(test::shell(cli() + "train " + pipe("p1_svm.yaml") + " --dataset " + dir_->str("data") +
                             " --split person --set \"data.group_regex=''\" 2>&1",

@@ -59,7 +59,7 @@ TEST(ContourHu, BoundaryMomentsDoNotChangeWithTheShapesSize) {
 TEST(Fingertips, CountsOnRenderedHandsAtManyRotations) {
   HuTipParams tp;
   GateP1Params gp;
-  gp.ignore_border = false;  // the forearm runs off the image
+  gp.border = "keep";  // the forearm runs off the image
   gp.aspect_max = 100;       // rotated hands with their forearm are any shape
   gp.aspect_min = 0.01;
   std::map<int, std::pair<int, int>> per_count;  // count -> (exact, total)

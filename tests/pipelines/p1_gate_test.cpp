@@ -30,7 +30,7 @@ TEST(RegionGateP1, EachGateAndItsReason) {
   cv::rectangle(m, cv::Rect(250, 120, 50, 120), cv::Scalar(255), cv::FILLED);  // K = 2.4, touches the bottom
   EXPECT_EQ(gate(m).reject_reason, "touches_border");
   GateP1Params keep;
-  keep.ignore_border = false;
+  keep.border = "keep";
   HandRegions r = gate(m, keep);
   ASSERT_TRUE(r.reject_reason.empty());
   EXPECT_EQ(r.regions[0].box, cv::Rect(250, 120, 50, 120));

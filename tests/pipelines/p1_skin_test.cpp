@@ -94,6 +94,28 @@ TEST(FitSkin, RecoversTheStatisticsOfATable) {
   std::string out;
   EXPECT_EQ(test::shell(std::string(GF_CLI) + " fit-skin " + d.str("none.txt") + " 2>&1", out), 2);
   EXPECT_EQ(out, "error: " + d.str("none.txt") + ": cannot open the pixel table\n");
+
+  // The trainer's model file: `fit-skin --out` (= train --type SkinYCbCrOtsu) and the node's `model` param give
+  // the same mask as the fitted mean/cov pasted as params.
+  ASSERT_EQ(test::shell(std::string(GF_CLI) + " fit-skin " + d.str("t.txt") + " --out " + d.str("skin.model") + " 2>&1", out), 0)
+      << out;
+  EXPECT_NE(out.find("model: " + d.str("skin.model") + " (skin_gaussian"), std::string::npos) << out;
+  ASSERT_EQ(test::shell(std::string(GF_CLI) + " train --type SkinYCbCrOtsu --data " + d.str("t.txt") + " 2>&1", out), 0) << out;
+  EXPECT_NE(out.find("params:\n  mean: ["), std::string::npos) << out;
+  test::load_plugins();
+  char params[256];
+  std::snprintf(params, sizeof params, "{mean: [%.17g, %.17g], cov: [%.17g, %.17g, %.17g, %.17g]}", f.model.mean[0],
+                f.model.mean[1], f.model.cov[0], f.model.cov[1], f.model.cov[2], f.model.cov[3]);
+  gf::testing::NodeRunner by_params("SkinYCbCrOtsu", params), by_file("SkinYCbCrOtsu", "{model: '" + d.str("skin.model") + "'}");
+  ASSERT_TRUE(by_params.ok() && by_file.ok()) << by_params.error() << by_file.error();
+  cv::Mat img(60, 80, CV_8UC3);
+  cv::randu(img, 0, 256);
+  by_params.push("FRAME", Frame{img, "t", std::nullopt, {}});
+  by_file.push("FRAME", Frame{img, "t", std::nullopt, {}});
+  ASSERT_TRUE(by_params.run().is_ok() && by_file.run().is_ok());
+  EXPECT_EQ(cv::norm(by_params.last<Mask>("MASK").mask, by_file.last<Mask>("MASK").mask, cv::NORM_INF), 0);
+  gf::testing::NodeRunner missing("SkinYCbCrOtsu", "{model: '" + d.str("none.model") + "'}");
+  EXPECT_NE(missing.error().find("none.model: not a skin model file"), std::string::npos) << missing.error();
 }
 
 TEST(RealData, FitSkinOnTheUciTable) {

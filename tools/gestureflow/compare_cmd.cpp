@@ -19,6 +19,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "gf/dataset.hpp"
+#include "gf/text.hpp"
 #include "gf/graph.hpp"
 #include "gf/log.hpp"
 #include "gf/metrics.hpp"
@@ -78,11 +79,6 @@ struct Entry {
   std::vector<Worst> worst;
 };
 
-std::string join(const std::vector<std::string>& v, const char* sep = ", ") {
-  std::string r;
-  for (auto& s : v) r += (r.empty() ? "" : sep) + s;
-  return r;
-}
 
 std::string lower_ext(const std::string& p) {
   std::string e = fs::path(p).extension().string();
@@ -352,11 +348,11 @@ GraphConfig merge(const SourcePlan& sp, const std::vector<Entry*>& live, int thr
   block(kFrames);
   for (Entry* e : live) {  // each pipeline under its name, as `include: {as: NAME}` does, reading the shared frames
     GraphConfig part = subgraph(e->cfg, e->nodes);
+    part.streams.clear();
+    apply_namespace(part, e->name, {e->frame_stream});  // its own streams under its name, even one named `frames`
     for (auto& n : part.nodes)
       for (auto& b : n.inputs)
         if (b.stream == e->frame_stream) b.stream = kFrames;
-    part.streams.clear();
-    apply_namespace(part, e->name, {kFrames});
     std::set<std::string> streams;
     for (auto& n : part.nodes) {
       n.on_error = ErrorPolicy::Skip;  // a failing frame of one pipeline costs the others nothing
@@ -384,6 +380,80 @@ struct RunOutcome {
   bool stopped = false;
 };
 
+// A pipeline's gesture packet as a results record (the frame's own fields come later).
+ResultRecord record_of(const Packet& p, const std::string& pipeline) {
+  const std::string pre = pipeline + "/";
+  const Gesture& gs = p.get<Gesture>();
+  ResultRecord r;
+  r.frame = p.seq();
+  r.t = p.timestamp();
+  r.pipeline = pipeline;
+  if (p.origin() > 0) r.e2e_ms = (steady_seconds() - p.origin()) * 1000.0;
+  for (const auto& t : p.trace())
+    r.node_ms[t.node.rfind(pre, 0) == 0 ? t.node.substr(pre.size()) : t.node] = t.process_us / 1000.0;
+  if (!gs.label.empty()) r.gesture = gs.label;
+  r.score = gs.score;
+  r.rejected = gs.rejected;
+  r.reason = gs.reason;
+  return r;
+}
+
+// The packets of a frame a pipeline made on its way to the gesture (for the mask scores and the overlays).
+struct Partial {
+  Packet mask, regions, features;
+};
+
+// The frame's overlay as PNG bytes in w.png, also written to --overlays DIR/PIPELINE/ when asked.
+void draw_worst(Worst& w, const Frame& frame, const Gesture& gs, const Partial& part, const std::string& overlays,
+                const std::string& pipeline) {
+  OverlayInputs oi;
+  oi.frame = &frame;
+  oi.gesture = &gs;
+  if (!part.mask.empty()) oi.mask = &part.mask.get<Mask>();
+  if (!part.regions.empty()) oi.regions = &part.regions.get<HandRegions>();
+  if (!part.features.empty()) oi.features = &part.features.get<Features>();
+  cv::Mat img = draw_overlay(oi);
+  std::vector<uchar> png;
+  cv::imencode(".png", img, png);
+  w.png.assign(png.begin(), png.end());
+  if (overlays.empty()) return;
+  const ResultRecord& r = w.rec;
+  char name[96];
+  std::snprintf(name, sizeof name, "%06llu_%s_as_%s.png", static_cast<unsigned long long>(r.frame), truth_of(r).c_str(),
+                r.rejected ? ("rejected-" + r.reason).c_str() : r.gesture.value_or("none").c_str());
+  const fs::path file = fs::path(overlays) / pipeline / name;
+  std::ofstream o(file, std::ios::binary);
+  o.write(w.png.data(), static_cast<std::streamsize>(w.png.size()));
+  if (o.flush()) w.file = file.string();
+  else log().warn("{}: cannot write the overlay", file.string());
+}
+
+// Node failures of the run, to the pipeline they belong to (by the namespace of the node id), or the source's.
+void collect_failures(const RunResult& rr, const SourcePlan& sp, std::vector<Entry*>& live,
+                      const std::map<std::uint64_t, std::string>& sources, RunOutcome& out) {
+  for (auto& ne : rr.node_errors) {
+    const auto slash = ne.node.find('/');
+    if (slash == std::string::npos) {
+      out.errors.push_back("source (" + sp.kind + ") failed on frame " + std::to_string(ne.frame) + ": " + ne.message);
+      continue;
+    }
+    for (Entry* e : live)
+      if (e->name == ne.node.substr(0, slash)) {
+        auto it = sources.find(ne.frame);
+        e->failed.push_back({ne.frame, it == sources.end() ? "" : it->second, ne.node.substr(slash + 1), ne.message});
+      }
+  }
+  if (rr.stalled || (!rr.ok && out.errors.empty())) out.errors.push_back(rr.stop_reason);
+  out.stopped = !rr.ok;
+  if (sp.folder)
+    for (std::size_t i = 0; i < sp.ds.items.size(); ++i)
+      if (!sources.count(i) && !out.stopped) out.unreadable.push_back(sp.ds.items[i].path);
+  for (Entry* e : live) {
+    std::sort(e->records.begin(), e->records.end(), [](auto& x, auto& y) { return x.frame < y.frame; });
+    std::sort(e->failed.begin(), e->failed.end(), [](auto& x, auto& y) { return x.frame < y.frame; });
+  }
+}
+
 // Runs the merged graph, turning every pipeline's gesture into a ResultRecord (a results file's fields).
 RunOutcome run_live(const SourcePlan& sp, std::vector<Entry*>& live, const CompareArgs& a) {
   RunOutcome out;
@@ -399,9 +469,6 @@ RunOutcome run_live(const SourcePlan& sp, std::vector<Entry*>& live, const Compa
     std::optional<std::string> label;
     cv::Mat bgr, truth;
     std::size_t pending = 0;
-  };
-  struct Partial {
-    Packet mask, regions, features;
   };
   std::mutex mu;
   std::map<std::uint64_t, FrameInfo> frames;
@@ -446,20 +513,10 @@ RunOutcome run_live(const SourcePlan& sp, std::vector<Entry*>& live, const Compa
       keep(e.regions_stream, &Partial::regions);
       keep(e.features_stream, &Partial::features);
     }
-    graph->observe(pre + e.gesture_stream, [&, k, pre](const Packet& p) {
+    graph->observe(pre + e.gesture_stream, [&, k](const Packet& p) {
       Entry& en = *live[k];
       const Gesture& gs = p.get<Gesture>();
-      ResultRecord r;
-      r.frame = p.seq();
-      r.t = p.timestamp();
-      r.pipeline = en.name;
-      if (p.origin() > 0) r.e2e_ms = (steady_seconds() - p.origin()) * 1000.0;
-      for (const auto& t : p.trace())
-        r.node_ms[t.node.rfind(pre, 0) == 0 ? t.node.substr(pre.size()) : t.node] = t.process_us / 1000.0;
-      if (!gs.label.empty()) r.gesture = gs.label;
-      r.score = gs.score;
-      r.rejected = gs.rejected;
-      r.reason = gs.reason;
+      ResultRecord r = record_of(p, en.name);
       Frame frame;
       Partial part;
       {
@@ -496,28 +553,7 @@ RunOutcome run_live(const SourcePlan& sp, std::vector<Entry*>& live, const Compa
         draw = !a.overlays.empty() || static_cast<int>(en.worst.size()) < a.gallery ||
                (a.gallery > 0 && worse(w, en.worst.back()));
       }
-      if (draw) {
-        OverlayInputs oi;
-        oi.frame = &frame;
-        oi.gesture = &gs;
-        if (!part.mask.empty()) oi.mask = &part.mask.get<Mask>();
-        if (!part.regions.empty()) oi.regions = &part.regions.get<HandRegions>();
-        if (!part.features.empty()) oi.features = &part.features.get<Features>();
-        cv::Mat img = draw_overlay(oi);
-        std::vector<uchar> png;
-        cv::imencode(".png", img, png);
-        w.png.assign(png.begin(), png.end());
-        if (!a.overlays.empty()) {
-          char name[96];
-          std::snprintf(name, sizeof name, "%06llu_%s_as_%s.png", static_cast<unsigned long long>(r.frame),
-                        truth_of(r).c_str(), r.rejected ? ("rejected-" + r.reason).c_str() : r.gesture.value_or("none").c_str());
-          const fs::path file = fs::path(a.overlays) / en.name / name;
-          std::ofstream o(file, std::ios::binary);
-          o.write(w.png.data(), static_cast<std::streamsize>(w.png.size()));
-          if (o.flush()) w.file = file.string();
-          else log().warn("{}: cannot write the overlay", file.string());
-        }
-      }
+      if (draw) draw_worst(w, frame, gs, part, a.overlays, en.name);
       std::lock_guard<std::mutex> lk(mu);
       if (draw && a.gallery > 0) {
         auto& v = en.worst;
@@ -544,27 +580,7 @@ RunOutcome run_live(const SourcePlan& sp, std::vector<Entry*>& live, const Compa
   out.wall_s = st.wall_s;
   for (auto& n : st.nodes)
     if (n.id == kSourceId) out.source_ms = n.latency;
-  for (auto& ne : rr.node_errors) {
-    const auto slash = ne.node.find('/');
-    if (slash == std::string::npos) {
-      out.errors.push_back("source (" + sp.kind + ") failed on frame " + std::to_string(ne.frame) + ": " + ne.message);
-      continue;
-    }
-    for (Entry* e : live)
-      if (e->name == ne.node.substr(0, slash)) {
-        auto it = sources.find(ne.frame);
-        e->failed.push_back({ne.frame, it == sources.end() ? "" : it->second, ne.node.substr(slash + 1), ne.message});
-      }
-  }
-  if (rr.stalled || (!rr.ok && out.errors.empty())) out.errors.push_back(rr.stop_reason);
-  out.stopped = !rr.ok;
-  if (sp.folder)
-    for (std::size_t i = 0; i < sp.ds.items.size(); ++i)
-      if (!sources.count(i) && !out.stopped) out.unreadable.push_back(sp.ds.items[i].path);
-  for (Entry* e : live) {
-    std::sort(e->records.begin(), e->records.end(), [](auto& x, auto& y) { return x.frame < y.frame; });
-    std::sort(e->failed.begin(), e->failed.end(), [](auto& x, auto& y) { return x.frame < y.frame; });
-  }
+  collect_failures(rr, sp, live, sources, out);
   return out;
 }
 
@@ -725,23 +741,23 @@ std::string now_iso() {
   return b;
 }
 
-int run_compare(const CompareArgs& a) {
-  const auto t0 = std::chrono::steady_clock::now();
-  std::vector<Entry> entries;
-  entries.reserve(a.inputs.size() * 2);
-  std::vector<std::string> warnings;
-  int bad = 0;
-  std::set<std::string> names;
-  std::set<std::size_t> set_used;
-  auto unique_name = [&](std::string n) {
+// Unique display names for the pipelines being compared.
+struct Names {
+  std::set<std::string> used;
+  std::string unique(std::string n) {
     if (n.empty()) n = "pipeline";
     std::string u = n;
-    for (int k = 2; names.count(u); ++k) u = n + "-" + std::to_string(k);
-    names.insert(u);
+    for (int k = 2; used.count(u); ++k) u = n + "-" + std::to_string(k);
+    used.insert(u);
     return u;
-  };
-  // Pipelines first (validated, every error listed), then results files.
-  std::vector<std::string> results_files;
+  }
+};
+
+// The pipeline inputs (validated, every error listed, with the --set flags that apply to each) and the names of
+// the results files. Returns the count of rejected inputs.
+int read_pipelines(const CompareArgs& a, Names& names, std::vector<Entry>& entries, std::vector<std::string>& results_files) {
+  int bad = 0;
+  std::set<std::size_t> set_used;
   for (auto& in : a.inputs) {
     std::error_code ec;
     if (!fs::exists(in, ec)) {
@@ -762,23 +778,21 @@ int run_compare(const CompareArgs& a) {
       Diagnostics d;
       probe = parse_graph_file(in, d);
     }
-    e.name = unique_name(probe.name.empty() ? fs::path(in).stem().string() : probe.name);
+    e.name = names.unique(probe.name.empty() ? fs::path(in).stem().string() : probe.name);
     // --set node.param=value goes to every pipeline with that node; NAME:node.param=value to one.
-    std::vector<std::string> own;
     for (std::size_t k = 0; k < a.sets.size(); ++k) {
       const std::string& s = a.sets[k];
       const auto colon = s.find(':'), eq = s.find('='), dot = s.find('.');
       if (colon != std::string::npos && colon < eq && colon < dot) {
-        if (s.substr(0, colon) == e.name) own.push_back(s.substr(colon + 1)), set_used.insert(k);
+        if (s.substr(0, colon) == e.name) e.sets.push_back(s.substr(colon + 1)), set_used.insert(k);
       } else if (s.rfind("source.", 0) == 0) {
         set_used.insert(k);  // the compare source's (plan_source)
       } else if (dot != std::string::npos && probe.find_node(s.substr(0, dot))) {
-        own.push_back(s);
+        e.sets.push_back(s);
         set_used.insert(k);
       }
     }
-    e.sets = own;
-    if (!prepare(in, own, e.cfg)) {
+    if (!prepare(in, e.sets, e.cfg)) {
       ++bad;
       continue;
     }
@@ -796,75 +810,53 @@ int run_compare(const CompareArgs& a) {
       std::cerr << "error: --set " << a.sets[k] << ": no pipeline has that node (or that NAME:)\n";
       ++bad;
     }
-  if (bad) {
-    std::cerr << "compare: " << bad << " input(s) rejected (above); nothing was run\n";
-    return kInvalid;
-  }
-  for (auto& in : results_files) {
+  return bad;
+}
+
+// One Entry per pipeline named in each results file, in the order the file names them.
+void read_results_files(const std::vector<std::string>& files, Names& names, std::vector<Entry>& entries,
+                        std::vector<std::string>& warnings) {
+  for (auto& in : files) {
     ResultsFile rf;
     try {
       rf = read_results(in);
     } catch (const std::exception& ex) {
-      std::cerr << "error: " << ex.what() << "\n";
-      return kInvalid;
+      throw Failure{kInvalid, ex.what()};
     }
     for (auto& w : rf.warnings) warnings.push_back(w);
-    std::vector<std::pair<std::string, std::vector<ResultRecord>>> by;  // in the order the file names them
+    std::vector<std::pair<std::string, std::vector<ResultRecord>>> by;
     for (auto& r : rf.records) {
       auto it = std::find_if(by.begin(), by.end(), [&](auto& x) { return x.first == r.pipeline; });
       if (it == by.end()) it = by.insert(by.end(), {r.pipeline, {}});
       it->second.push_back(r);
     }
-    if (by.empty()) {
-      std::cerr << "error: " << in << ": no records\n";
-      return kInvalid;
-    }
+    if (by.empty()) throw Failure{kInvalid, in + ": no records"};
     for (auto& [p, recs] : by) {
       Entry e;
-      e.name = unique_name(p);
+      e.name = names.unique(p);
       e.file = in;
       e.records = std::move(recs);
       entries.push_back(std::move(e));
     }
   }
-  if (entries.empty()) {
-    std::cerr << "error: nothing to compare: give pipeline YAML files and/or results files\n";
-    return kInvalid;
-  }
-  std::vector<Entry*> live;
+}
+
+// Classes: the dataset's, else every truth label seen.
+std::vector<std::string> classes_of(const CompareArgs& a, const std::optional<SourcePlan>& sp, const std::vector<Entry>& entries) {
+  if (sp && sp->folder) return sp->ds.labels;
+  if (sp && !sp->post_classes.empty()) return sp->post_classes;
+  if (!a.classes.empty()) return split_list(a.classes);
+  std::set<std::string> seen;
   for (auto& e : entries)
-    if (e.live) live.push_back(&e);
-  std::optional<SourcePlan> sp;
-  RunOutcome ro;
-  if (!live.empty()) {
-    sp = plan_source(a, live[0]);
-    for (Entry* e : live) provide_models(*e, a, *sp);
-    std::cout << "compare: " << live.size() << " pipeline(s) on "
-              << (sp->path == sp->kind ? sp->kind : sp->path + " (" + sp->kind)
-              << (sp->folder ? ", " + std::to_string(sp->ds.items.size()) + " images, " + sp->part : std::string())
-              << (sp->path == sp->kind ? "" : ")") << "\n";
-    if (!a.overlays.empty()) {
-      std::error_code ec;
-      fs::create_directories(a.overlays, ec);
-    }
-    ro = run_live(*sp, live, a);
-  } else if (!a.dataset.empty()) {
-    warnings.push_back("--dataset is ignored: every input is a results file");
-  }
+    for (auto& r : e.records)
+      if (r.truth) seen.insert(*r.truth);
+  return {seen.begin(), seen.end()};
+}
 
-  // Classes: the dataset's, else every truth label seen.
-  std::vector<std::string> classes;
-  if (sp && sp->folder) classes = sp->ds.labels;
-  else if (sp && !sp->post_classes.empty()) classes = sp->post_classes;
-  else if (!a.classes.empty()) classes = split_list(a.classes);
-  else {
-    std::set<std::string> seen;
-    for (auto& e : entries)
-      for (auto& r : e.records)
-        if (r.truth) seen.insert(*r.truth);
-    classes.assign(seen.begin(), seen.end());
-  }
-
+// The whole report (the --json document).
+json build_report(const CompareArgs& a, const std::optional<SourcePlan>& sp, const RunOutcome& ro,
+                  std::vector<Entry>& entries, const std::vector<std::string>& classes,
+                  const std::vector<std::string>& warnings, std::chrono::steady_clock::time_point t0) {
   json rep;
   rep["gestureflow_compare"] = 1;
   rep["created"] = now_iso();
@@ -903,7 +895,11 @@ int run_compare(const CompareArgs& a) {
   rep["mcnemar"] = mc;
   rep["warnings"] = warnings;
   rep["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return rep;
+}
 
+// The table on the terminal, then --results, --json and --html.
+void write_outputs(const CompareArgs& a, const json& rep, const std::vector<Entry>& entries, bool any_live) {
   std::cout << render_compare_table(rep);
   if (!a.results_out.empty()) {
     std::string text;
@@ -923,8 +919,11 @@ int run_compare(const CompareArgs& a) {
     write_file(a.html_out, render_compare_html(rep, images), "HTML report");
     std::cout << "html: " << a.html_out << "\n";
   }
-  if (!a.overlays.empty() && !live.empty()) std::cout << "overlays: " << a.overlays << "/<pipeline>/\n";
-  for (auto& w : warnings) std::cerr << "warning: " << w << "\n";
+  if (!a.overlays.empty() && any_live) std::cout << "overlays: " << a.overlays << "/<pipeline>/\n";
+}
+
+// Failed frames, unreadable images and run errors: printed, and the exit code they make.
+int report_failures(const std::vector<Entry>& entries, const RunOutcome& ro) {
   int rc = kOk;
   for (auto& e : entries)
     if (!e.failed.empty()) {
@@ -946,6 +945,45 @@ int run_compare(const CompareArgs& a) {
   }
   if (ro.stopped) std::cerr << "compare: the run stopped early; the reports hold the frames done so far\n";
   return rc;
+}
+
+int run_compare(const CompareArgs& a) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<Entry> entries;
+  entries.reserve(a.inputs.size() * 2);
+  std::vector<std::string> warnings, results_files;
+  Names names;
+  // Pipelines first (validated, every error listed), then results files.
+  if (const int bad = read_pipelines(a, names, entries, results_files)) {
+    std::cerr << "compare: " << bad << " input(s) rejected (above); nothing was run\n";
+    return kInvalid;
+  }
+  read_results_files(results_files, names, entries, warnings);
+  if (entries.empty()) throw Failure{kInvalid, "nothing to compare: give pipeline YAML files and/or results files"};
+  std::vector<Entry*> live;
+  for (auto& e : entries)
+    if (e.live) live.push_back(&e);
+  std::optional<SourcePlan> sp;
+  RunOutcome ro;
+  if (!live.empty()) {
+    sp = plan_source(a, live[0]);
+    for (Entry* e : live) provide_models(*e, a, *sp);
+    std::cout << "compare: " << live.size() << " pipeline(s) on "
+              << (sp->path == sp->kind ? sp->kind : sp->path + " (" + sp->kind)
+              << (sp->folder ? ", " + std::to_string(sp->ds.items.size()) + " images, " + sp->part : std::string())
+              << (sp->path == sp->kind ? "" : ")") << "\n";
+    if (!a.overlays.empty()) {
+      std::error_code ec;
+      fs::create_directories(a.overlays, ec);
+    }
+    ro = run_live(*sp, live, a);
+  } else if (!a.dataset.empty()) {
+    warnings.push_back("--dataset is ignored: every input is a results file");
+  }
+  const json rep = build_report(a, sp, ro, entries, classes_of(a, sp, entries), warnings, t0);
+  write_outputs(a, rep, entries, !live.empty());
+  for (auto& w : warnings) std::cerr << "warning: " << w << "\n";
+  return report_failures(entries, ro);
 }
 
 }  // namespace

@@ -6,6 +6,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "gf/text.hpp"
+
 namespace gf::cli {
 
 static std::string yaml_text(const YAML::Node& n) {
@@ -29,12 +31,6 @@ static std::string type_text(const ParamSpec& p) {
 }
 
 static std::string default_text(const ParamSpec& p) { return p.required ? "(required)" : yaml_text(p.default_value); }
-
-static std::string join(const std::vector<std::string>& v, const char* sep = ", ") {
-  std::string r;
-  for (auto& x : v) r += (r.empty() ? "" : sep) + x;
-  return r;
-}
 
 static std::string indent(const std::string& text, const std::string& pad) {
   std::string out, line;

@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "gf/dataset.hpp"
+#include "gf/text.hpp"
 #include "gf/graph.hpp"
 #include "gf/graph_model.hpp"
 #include "gf/log.hpp"
@@ -36,17 +37,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-std::string pct(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.1f%%", 100.0 * v);
-  return b;
-}
-
-std::string join(const std::vector<std::string>& v, const char* sep = ", ") {
-  std::string r;
-  for (auto& s : v) r += (r.empty() ? "" : sep) + s;
-  return r;
-}
+std::string pct(double v) { return percent(v); }
 
 // YAML figures (what a trainer reports) as JSON, numbers as numbers.
 json to_json(const YAML::Node& n) {
@@ -121,7 +112,8 @@ Params trainer_options(const TrainerSpec& t, const TrainArgs& a, const std::stri
   return resolve_params(opts, schema);
 }
 
-// Runs fit() with a progress bar per stage; prints its lines. Throws Failure on an error status.
+// Runs fit() with a progress bar per stage; prints its lines. Throws Failure on an error status: exit 1 with `who`
+// before the message; for a file trainer (whose errors are about its input file, which they name) exit 2, as is.
 TrainReport run_fit(const TrainerSpec& t, TrainContext& ctx, const std::string& who) {
   std::mutex mu;
   std::unique_ptr<Progress> bar;
@@ -139,7 +131,10 @@ TrainReport run_fit(const TrainerSpec& t, TrainContext& ctx, const std::string& 
   Status st = t.fit(ctx, report);
   if (bar) bar->done();
   for (auto& l : report.lines) std::cout << l << "\n";
-  if (!st.is_ok()) throw Failure{kExitRuntime, who + ": " + st.message()};
+  if (!st.is_ok()) {
+    if (t.input.empty()) throw Failure{kExitInvalid, st.message()};
+    throw Failure{kExitRuntime, who + ": " + st.message()};
+  }
   return report;
 }
 

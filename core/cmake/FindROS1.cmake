@@ -1,0 +1,47 @@
+# FindROS1 — the ROS 1 (Noetic, Debian's packages) parts gestureflow's optional plugins use, as imported targets:
+#   find_package(ROS1 COMPONENTS roscpp rosbag)
+#   ROS1::roscpp   roscpp + geometry_msgs (RosTwistPublisher)      ROS1_roscpp_FOUND
+#   ROS1::rosbag   rosbag + sensor_msgs (the bag source)            ROS1_rosbag_FOUND
+# Debian ships no usable CMake config for them (rosbag_storage.pc asks for a pluginlib .pc Debian lacks), so the
+# headers and libraries are found here, once, for both targets. tools/install_deps.sh --with-ros installs them.
+set(_ros1_roscpp_libs roscpp rosconsole roscpp_serialization rostime xmlrpcpp cpp_common boost_system boost_thread)
+set(_ros1_roscpp_headers ros/ros.h geometry_msgs/Twist.h)
+set(_ros1_rosbag_libs rosbag rosbag_storage roslz4 roscpp_serialization rostime cpp_common console_bridge class_loader
+    rcutils rcpputils ament_index_cpp boost_filesystem)
+set(_ros1_rosbag_headers rosbag/bag.h sensor_msgs/Image.h)
+set(_ros1_rosbag_extra_dirs /usr/include/pluginlib /usr/include/class_loader /usr/include/rcpputils /usr/include/rcutils
+    /usr/include/ament_index_cpp)
+
+if(NOT ROS1_FIND_COMPONENTS)
+  set(ROS1_FIND_COMPONENTS roscpp rosbag)
+endif()
+foreach(c ${ROS1_FIND_COMPONENTS})
+  set(ROS1_${c}_FOUND ON)
+  set(_dirs)
+  foreach(h ${_ros1_${c}_headers})
+    string(MAKE_C_IDENTIFIER "${h}" _hv)
+    find_path(ROS1_INCLUDE_${_hv} ${h})
+    if(ROS1_INCLUDE_${_hv})
+      list(APPEND _dirs ${ROS1_INCLUDE_${_hv}})
+    else()
+      set(ROS1_${c}_FOUND OFF)
+    endif()
+  endforeach()
+  set(_libs)
+  foreach(lib ${_ros1_${c}_libs})
+    find_library(ROS1_LIB_${lib} ${lib})
+    if(ROS1_LIB_${lib})
+      list(APPEND _libs ${ROS1_LIB_${lib}})
+    else()
+      set(ROS1_${c}_FOUND OFF)
+    endif()
+  endforeach()
+  if(ROS1_${c}_FOUND AND NOT TARGET ROS1::${c})
+    add_library(ROS1::${c} INTERFACE IMPORTED)
+    list(REMOVE_DUPLICATES _dirs)
+    target_include_directories(ROS1::${c} SYSTEM INTERFACE ${_dirs} ${_ros1_${c}_extra_dirs})
+    target_link_libraries(ROS1::${c} INTERFACE ${_libs})
+  endif()
+endforeach()
+include(FindPackageHandleStandardArgs)
+find_package_handle_standard_args(ROS1 HANDLE_COMPONENTS REQUIRED_VARS CMAKE_CURRENT_LIST_FILE)

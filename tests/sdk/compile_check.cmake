@@ -1,0 +1,16 @@
+# Compiles GOOD (must succeed) and BAD (must fail with a type error) with the same flags: typed ports turn a
+# wrong payload type into a compile error.
+separate_arguments(flags UNIX_COMMAND "${FLAGS}")
+execute_process(COMMAND ${CXX} ${flags} -fsyntax-only ${GOOD} RESULT_VARIABLE rc_good ERROR_VARIABLE err_good)
+if(NOT rc_good EQUAL 0)
+  message(FATAL_ERROR "the correct use does not compile (the check itself is broken):\n${err_good}")
+endif()
+execute_process(COMMAND ${CXX} ${flags} -fsyntax-only ${BAD} RESULT_VARIABLE rc_bad ERROR_VARIABLE err_bad)
+if(rc_bad EQUAL 0)
+  message(FATAL_ERROR "a Mask read from and written to Gesture ports compiled")
+endif()
+string(FIND "${err_bad}" "Gesture" at)
+if(at LESS 0)
+  message(FATAL_ERROR "BAD failed for another reason:\n${err_bad}")
+endif()
+message(STATUS "typed ports: the correct use compiles, the wrong payload type is a compile error")

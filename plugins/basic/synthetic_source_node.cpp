@@ -6,34 +6,42 @@
 
 namespace gf {
 
+const ParamSchema<SyntheticSourceParams>& SyntheticSourceParams::schema() {
+  static const auto s = ParamSchema<SyntheticSourceParams>::build([](auto& d) {
+    using P = SyntheticSourceParams;
+    d.field(&P::count, "count", "frames to emit; 0 = endless").range(0, 1e9);
+    d.field(&P::width, "width", "frame width in pixels").range(16, 8192);
+    d.field(&P::height, "height", "frame height in pixels").range(16, 8192);
+    d.field(&P::fps, "fps", "frame rate for timestamps (and pacing when live)").above(0).at_most(1000);
+    d.choice(&P::pattern, "pattern", {"moving_disc", "noise", "blank"}, "what to draw");
+    d.field(&P::seed, "seed", "random seed for the noise pattern").range(0, 2147483647);
+    d.field(&P::live, "live", "pace frames to the wall clock at fps");
+    d.field(&P::share, "share", "emit the same pixels every frame (no drawing cost; benchmarks)");
+  });
+  return s;
+}
+
 NodeSpec SyntheticSourceNode::spec() {
   NodeSpec s;
   s.type = "SyntheticSource";
   s.summary = "Generated frames (moving disc, noise or blank) for demos, tests and benchmarks";
   s.doc = "Frame n has sequence number n and timestamp n/fps. With live: true the source is paced to the wall "
           "clock, like a camera; pair it with a `latest` stream.";
-  s.output("FRAME", PortType::Frame, "generated BGR frame");
-  s.param(param_int("count", 100, "frames to emit; 0 = endless").range(0, 1e9));
-  s.param(param_int("width", 640, "frame width in pixels").range(16, 8192));
-  s.param(param_int("height", 480, "frame height in pixels").range(16, 8192));
-  s.param(param_double("fps", 30, "frame rate for timestamps (and pacing when live)").above(0).at_most(1000));
-  s.param(param_enum("pattern", "moving_disc", {"moving_disc", "noise", "blank"}, "what to draw"));
-  s.param(param_int("seed", 1, "random seed for the noise pattern").range(0, 2147483647));
-  s.param(param_bool("live", false, "pace frames to the wall clock at fps"));
-  s.param(param_bool("share", false, "emit the same pixels every frame (no drawing cost; benchmarks)"));
+  s.output(kFrame).params_from(SyntheticSourceParams::schema());
   s.example = "- id: src\n  type: SyntheticSource\n  params: {count: 300, width: 640, height: 480}\n  outputs: {FRAME: frames}";
   return s;
 }
 
 Status SyntheticSourceNode::open(const Params& p) {
-  count_ = p.get<long long>("count");
-  w_ = p.get<int>("width");
-  h_ = p.get<int>("height");
-  fps_ = p.get<double>("fps");
-  pattern_ = p.get<std::string>("pattern");
-  live_ = p.get<bool>("live");
-  share_ = p.get<bool>("share");
-  rng_ = cv::RNG(static_cast<std::uint64_t>(p.get<long long>("seed")));
+  const SyntheticSourceParams cfg = SyntheticSourceParams::schema().read(p);
+  count_ = cfg.count;
+  w_ = cfg.width;
+  h_ = cfg.height;
+  fps_ = cfg.fps;
+  pattern_ = cfg.pattern;
+  live_ = cfg.live;
+  share_ = cfg.share;
+  rng_ = cv::RNG(static_cast<std::uint64_t>(cfg.seed));
   background_.create(h_, w_, CV_8UC3);
   for (int y = 0; y < h_; ++y) {
     auto* row = background_.ptr<cv::Vec3b>(y);
@@ -66,7 +74,7 @@ Status SyntheticSourceNode::process(ProcessContext& ctx) {
     }
   }
   ctx.set_clock(static_cast<std::uint64_t>(n_), ts);
-  ctx.emit("FRAME", std::move(f));
+  ctx.emit(kFrame, std::move(f));
   ++n_;
   return Status::ok();
 }

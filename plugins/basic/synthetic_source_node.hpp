@@ -14,12 +14,23 @@
 //     outputs: {FRAME: frames}
 #include <opencv2/core.hpp>
 
-#include "gf/node.hpp"
+#include "gf/param_schema.hpp"
 
 namespace gf {
 
+struct SyntheticSourceParams {
+  long long count = 100;
+  int width = 640, height = 480;
+  double fps = 30;
+  std::string pattern = "moving_disc";
+  long long seed = 1;
+  bool live = false, share = false;
+  static const ParamSchema<SyntheticSourceParams>& schema();
+};
+
 class SyntheticSourceNode : public Node {
  public:
+  static constexpr Out<Frame> kFrame{"FRAME", "generated BGR frame"};
   static NodeSpec spec();
   Status open(const Params& p) override;
   Status process(ProcessContext& ctx) override;

@@ -8,6 +8,18 @@ namespace gf {
 
 using Clock = std::chrono::steady_clock;
 
+const ParamSchema<CameraSourceParams>& CameraSourceParams::schema() {
+  static const auto s = ParamSchema<CameraSourceParams>::build([](auto& d) {
+    using P = CameraSourceParams;
+    d.field(&P::device, "device", "V4L2 index, device path or URL");
+    d.field(&P::width, "width", "requested width (0 = device default)").range(0, 16384);
+    d.field(&P::height, "height", "requested height (0 = device default)").range(0, 16384);
+    d.field(&P::fps, "fps", "requested frame rate (0 = device default)").range(0, 1000);
+    d.field(&P::reconnect_timeout, "reconnect_timeout", "seconds without a frame before the node fails").above(0).at_most(3600);
+  });
+  return s;
+}
+
 NodeSpec CameraSourceNode::spec() {
   NodeSpec s;
   s.type = "CameraSource";
@@ -20,12 +32,7 @@ NodeSpec CameraSourceNode::spec() {
   uri.schemes = {"camera"};
   uri.arg_param = "device";
   s.opens(uri);
-  s.output("FRAME", PortType::Frame, "camera frame", QueuePolicy::Latest);
-  s.param(param_string("device", "0", "V4L2 index, device path or URL"));
-  s.param(param_int("width", 0, "requested width (0 = device default)").range(0, 16384));
-  s.param(param_int("height", 0, "requested height (0 = device default)").range(0, 16384));
-  s.param(param_double("fps", 0, "requested frame rate (0 = device default)").range(0, 1000));
-  s.param(param_double("reconnect_timeout", 10, "seconds without a frame before the node fails").above(0).at_most(3600));
+  s.output(kFrame, QueuePolicy::Latest).params_from(CameraSourceParams::schema());
   s.example = "- id: camera\n  type: CameraSource\n  params: {device: \"0\", width: 640, height: 480}\n  outputs: {FRAME: frames}";
   return s;
 }
@@ -49,11 +56,12 @@ bool CameraSourceNode::connect() {
 }
 
 Status CameraSourceNode::open(const Params& p) {
-  device_ = p.get<std::string>("device");
-  width_ = p.get<int>("width");
-  height_ = p.get<int>("height");
-  fps_ = p.get<double>("fps");
-  reconnect_timeout_ = p.get<double>("reconnect_timeout");
+  const CameraSourceParams cfg = CameraSourceParams::schema().read(p);
+  device_ = cfg.device;
+  width_ = cfg.width;
+  height_ = cfg.height;
+  fps_ = cfg.fps;
+  reconnect_timeout_ = cfg.reconnect_timeout;
   if (!connect())
     return Status::error("cannot open camera '" + device_ + "' (no such device, busy, or no permission)");
   t0_ = Clock::now();
@@ -97,7 +105,7 @@ Status CameraSourceNode::process(ProcessContext& ctx) {
   f.bgr = std::move(img);
   f.source = device_;
   ctx.set_clock(n_++, std::chrono::duration<double>(Clock::now() - t0_).count());
-  ctx.emit("FRAME", std::move(f));
+  ctx.emit(kFrame, std::move(f));
   return Status::ok();
 }
 

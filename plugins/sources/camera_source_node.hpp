@@ -17,12 +17,20 @@
 
 #include <opencv2/videoio.hpp>
 
-#include "gf/node.hpp"
+#include "gf/param_schema.hpp"
 
 namespace gf {
 
+struct CameraSourceParams {
+  std::string device = "0";
+  int width = 0, height = 0;
+  double fps = 0, reconnect_timeout = 10;
+  static const ParamSchema<CameraSourceParams>& schema();
+};
+
 class CameraSourceNode : public Node {
  public:
+  static constexpr Out<Frame> kFrame{"FRAME", "camera frame"};
   static NodeSpec spec();
   Status open(const Params& p) override;
   Status process(ProcessContext& ctx) override;

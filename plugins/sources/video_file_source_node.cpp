@@ -6,6 +6,16 @@
 
 namespace gf {
 
+const ParamSchema<VideoFileSourceParams>& VideoFileSourceParams::schema() {
+  static const auto s = ParamSchema<VideoFileSourceParams>::build([](auto& d) {
+    using P = VideoFileSourceParams;
+    d.field(&P::path, "path", "video file").require();
+    d.field(&P::labels, "labels", "label track CSV; empty = <path>.labels.csv if it exists; 'none' = no labels");
+    d.field(&P::limit, "limit", "read at most this many frames (0 = all)").range(0, 1e12);
+  });
+  return s;
+}
+
 NodeSpec VideoFileSourceNode::spec() {
   NodeSpec s;
   s.type = "VideoFileSource";
@@ -17,23 +27,21 @@ NodeSpec VideoFileSourceNode::spec() {
   uri.schemes = {"video"};
   uri.extensions = {".avi", ".mp4", ".mkv", ".mov", ".mjpg", ".webm"};
   s.opens(uri);
-  s.output("FRAME", PortType::Frame, "decoded frame with its label");
-  s.param(param_required("path", ParamType::String, "video file"));
-  s.param(param_string("labels", "", "label track CSV; empty = <path>.labels.csv if it exists; 'none' = no labels"));
-  s.param(param_int("limit", 0, "read at most this many frames (0 = all)").range(0, 1e12));
+  s.output(kFrame).params_from(VideoFileSourceParams::schema());
   s.example = "- id: video\n  type: VideoFileSource\n  params: {path: recording.avi}\n  outputs: {FRAME: frames}";
   return s;
 }
 
 Status VideoFileSourceNode::open(const Params& p) {
-  path_ = p.get<std::string>("path");
-  limit_ = p.get<long long>("limit");
+  const VideoFileSourceParams cfg = VideoFileSourceParams::schema().read(p);
+  path_ = cfg.path;
+  limit_ = cfg.limit;
   if (!std::filesystem::exists(path_)) return Status::error(path_ + ": no such video file");
   if (!cap_.open(path_, cv::CAP_FFMPEG) && !cap_.open(path_, cv::CAP_ANY)) return Status::error(path_ + ": cannot open the video (not a video, or no decoder for it)");
   expected_ = static_cast<long long>(cap_.get(cv::CAP_PROP_FRAME_COUNT));
   fps_ = cap_.get(cv::CAP_PROP_FPS);
   if (!(fps_ > 0)) fps_ = 30;
-  std::string lp = p.get<std::string>("labels");
+  std::string lp = cfg.labels;
   if (lp.empty() && std::filesystem::exists(path_ + ".labels.csv")) lp = path_ + ".labels.csv";
   if (!lp.empty() && lp != "none") {
     try {
@@ -68,7 +76,7 @@ Status VideoFileSourceNode::process(ProcessContext& ctx) {
   f.source = path_;
   f.label = labels_.at(index);
   ctx.set_clock(static_cast<std::uint64_t>(index), ts);
-  ctx.emit("FRAME", std::move(f));
+  ctx.emit(kFrame, std::move(f));
   ++n_;
   return Status::ok();
 }

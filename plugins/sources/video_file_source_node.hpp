@@ -13,13 +13,21 @@
 //     outputs: {FRAME: frames}
 #include <opencv2/videoio.hpp>
 
-#include "gf/node.hpp"
+#include "gf/param_schema.hpp"
 #include "gf/label_track.hpp"
 
 namespace gf {
 
+struct VideoFileSourceParams {
+  std::string path;
+  std::string labels;
+  long long limit = 0;
+  static const ParamSchema<VideoFileSourceParams>& schema();
+};
+
 class VideoFileSourceNode : public Node {
  public:
+  static constexpr Out<Frame> kFrame{"FRAME", "decoded frame with its label"};
   static NodeSpec spec();
   Status open(const Params& p) override;
   Status process(ProcessContext& ctx) override;

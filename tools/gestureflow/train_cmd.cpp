@@ -5,6 +5,7 @@
 #include "train_cmd.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <fstream>
 #include <cstdio>
@@ -590,8 +591,11 @@ std::function<std::function<int()>()> add_train_commands(CLI::App& app) {
       if (taken) continue;
       auto args = std::make_shared<TrainArgs>();
       args->type = type;
-      auto* ac = app.add_subcommand(name, "Run " + type + "'s trainer on a file: " + s.trainer->doc);
-      ac->footer("FILE: " + s.trainer->data_doc + ". Same as: gestureflow train --type " + type + " --data FILE [--out F].");
+      std::string what = s.trainer->doc.substr(0, s.trainer->doc.find_first_of(".;"));  // its first clause
+      if (!what.empty()) what[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(what[0])));
+      auto* ac = app.add_subcommand(name, type + "'s trainer on a file" + (what.empty() ? "" : ": " + what));
+      ac->footer(s.trainer->doc + "\nFILE: " + s.trainer->data_doc + ".\nSame as: gestureflow train --type " + type +
+                 " --data FILE [--out F].");
       ac->add_option("file", args->data, "input file")->required();
       ac->add_option("--out", args->out, "also write the artifact here");
       ac->add_option("--opt", args->options, "a trainer option: NAME=VALUE (repeatable)")->allow_extra_args(false);

@@ -175,6 +175,27 @@ TEST_F(KnnPlugin, CompareAutoTrainsItBesideP1sSvm) {
   EXPECT_TRUE(trained.count("KnnClassifier") && trained.count("SvmClassifier")) << r["pipelines"].dump();
 }
 
+TEST(SourceUris, RunSourceResolvesThroughWhatSourcesDeclare) {
+  TempDir d("gf_uris");
+  std::string out;
+  ASSERT_EQ(shell(std::string(GF_CLI) + " synth --video " + q(d.str("clip.avi")) + " --sequence 2:1,3:1 --fps 10 2>&1", out), 0) << out;
+  const std::string pipe = std::string(GF_SOURCE_DIR) + "/pipelines/p2_rules.yaml";
+  const std::string sets = " --set results.path=" + q(d.str("r.jsonl")) + " --set overlay.path=" + q(d.str("o.avi"));
+  // A file by its extension (VideoFileSource declares .avi), and the same by its scheme.
+  for (const std::string& uri : {d.str("clip.avi"), "video:" + d.str("clip.avi")}) {
+    ASSERT_EQ(shell(std::string(GF_CLI) + " run " + q(pipe) + " --source " + q(uri) + sets + " 2>&1", out), 0) << out;
+    EXPECT_NE(out.find("node 'camera' is now a VideoFileSource"), std::string::npos) << out;
+    std::istringstream lines(read_file(d.str("r.jsonl")));
+    std::string line;
+    int n = 0;
+    while (std::getline(lines, line)) n += !line.empty();
+    EXPECT_EQ(n, 20) << "2 s at 10 fps";
+  }
+  ASSERT_EQ(shell(std::string(GF_CLI) + " run " + q(pipe) + " --source bogus:1 2>&1", out), 2) << out;
+  EXPECT_NE(out.find("error: --source: 'bogus:1' is not a scheme a loaded source declares ("), std::string::npos) << out;
+  EXPECT_NE(out.find("camera:, dataset:"), std::string::npos) << out;
+}
+
 TEST(PacketTypes, APluginTypeIsCheckedAcrossPlugins) {
   Registry reg;
   PluginReport rep = load_plugins(reg, {GF_PLUGIN_DIR, GF_SDK_PLUGIN_DIR});

@@ -7,22 +7,19 @@
 namespace gf {
 
 void add_overlay_ports(NodeSpec& s) {
-  s.input("FRAME", PortType::Frame, "the frame to annotate");
-  s.optional_input("MASK", PortType::Mask, "skin mask: outline in green");
-  s.optional_input("REGIONS", PortType::HandRegions, "hand regions: contour (yellow), hull (cyan), box (blue)");
-  s.optional_input("FEATURES", PortType::Features, "features: their keypoints (fingertips) as red dots");
-  s.optional_input("GESTURE", PortType::Gesture, "the recognized gesture and score, or the rejection reason");
-  s.optional_input("COMMAND", PortType::Command, "the robot command");
+  using P = OverlayPorts;
+  s.input(P::kFrame).input(P::kMask).input(P::kRegions).input(P::kFeatures).input(P::kGesture).input(P::kCommand);
 }
 
 OverlayInputs overlay_inputs(const ProcessContext& ctx) {
+  using P = OverlayPorts;
   OverlayInputs in;
-  in.frame = &ctx.in<Frame>("FRAME");
-  if (ctx.has_input("MASK")) in.mask = &ctx.in<Mask>("MASK");
-  if (ctx.has_input("REGIONS")) in.regions = &ctx.in<HandRegions>("REGIONS");
-  if (ctx.has_input("FEATURES")) in.features = &ctx.in<Features>("FEATURES");
-  if (ctx.has_input("GESTURE")) in.gesture = &ctx.in<Gesture>("GESTURE");
-  if (ctx.has_input("COMMAND")) in.command = &ctx.in<Command>("COMMAND");
+  in.frame = &ctx.in(P::kFrame);
+  if (ctx.has(P::kMask)) in.mask = &ctx.in(P::kMask);
+  if (ctx.has(P::kRegions)) in.regions = &ctx.in(P::kRegions);
+  if (ctx.has(P::kFeatures)) in.features = &ctx.in(P::kFeatures);
+  if (ctx.has(P::kGesture)) in.gesture = &ctx.in(P::kGesture);
+  if (ctx.has(P::kCommand)) in.command = &ctx.in(P::kCommand);
   return in;
 }
 

@@ -21,7 +21,16 @@ struct OverlayInputs {
 /// The annotated image (a new buffer; the frame is not touched).
 cv::Mat draw_overlay(const OverlayInputs& in);
 
-/// The overlay ports, shared by both overlay nodes.
+/// The overlay ports, shared by both overlay nodes (typed constants, gf/port.hpp).
+struct OverlayPorts {
+  static constexpr In<Frame> kFrame{"FRAME", "the frame to annotate"};
+  static constexpr In<Mask> kMask = optional_in<Mask>("MASK", "skin mask: outline in green");
+  static constexpr In<HandRegions> kRegions =
+      optional_in<HandRegions>("REGIONS", "hand regions: contour (yellow), hull (cyan), box (blue)");
+  static constexpr In<Features> kFeatures = optional_in<Features>("FEATURES", "features: their keypoints (fingertips) as red dots");
+  static constexpr In<Gesture> kGesture = optional_in<Gesture>("GESTURE", "the recognized gesture and score, or the rejection reason");
+  static constexpr In<Command> kCommand = optional_in<Command>("COMMAND", "the robot command");
+};
 void add_overlay_ports(NodeSpec& s);
 /// Collects the connected overlay inputs of a process() call.
 OverlayInputs overlay_inputs(const ProcessContext& ctx);

@@ -6,20 +6,25 @@
 
 namespace gf {
 
+const ParamSchema<FrameCounterParams>& FrameCounterParams::schema() {
+  static const auto s = ParamSchema<FrameCounterParams>::build([](auto& d) {
+    d.field(&FrameCounterParams::every, "every", "log a progress line every N frames (0 = summary only)").range(0, 1e9);
+  });
+  return s;
+}
+
 NodeSpec FrameCounterNode::spec() {
   NodeSpec s;
   s.type = "FrameCounter";
   s.summary = "Sink that counts frames (and mask coverage) and logs a summary";
   s.doc = "Logs at close: frames received, first/last sequence number, skipped sequence numbers, mean mask coverage.";
-  s.input("FRAME", PortType::Frame, "frames to count");
-  s.optional_input("MASK", PortType::Mask, "masks whose coverage to average");
-  s.param(param_int("every", 0, "log a progress line every N frames (0 = summary only)").range(0, 1e9));
+  s.input(kFrame).input(kMask).params_from(FrameCounterParams::schema());
   s.example = "- id: count\n  type: FrameCounter\n  inputs: {FRAME: frames, MASK: mask}";
   return s;
 }
 
 Status FrameCounterNode::open(const Params& p) {
-  every_ = p.get<long long>("every");
+  every_ = FrameCounterParams::schema().read(p).every;
   return Status::ok();
 }
 
@@ -32,8 +37,8 @@ Status FrameCounterNode::process(ProcessContext& ctx) {
     gaps_ += seq - last_ - 1;
   last_ = seq;
   ++frames_;
-  if (ctx.has_input("MASK")) {
-    const Mask& m = ctx.in<Mask>("MASK");
+  if (ctx.has(kMask)) {
+    const Mask& m = ctx.in(kMask);
     if (!m.mask.empty()) {
       coverage_sum_ += static_cast<double>(cv::countNonZero(m.mask)) / static_cast<double>(m.mask.total());
       ++masks_;

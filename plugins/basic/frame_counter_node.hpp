@@ -11,12 +11,19 @@
 //     inputs: {FRAME: frames, MASK: mask}
 #include <cstdint>
 
-#include "gf/node.hpp"
+#include "gf/param_schema.hpp"
 
 namespace gf {
 
+struct FrameCounterParams {
+  long long every = 0;
+  static const ParamSchema<FrameCounterParams>& schema();
+};
+
 class FrameCounterNode : public Node {
  public:
+  static constexpr In<Frame> kFrame{"FRAME", "frames to count"};
+  static constexpr In<Mask> kMask = optional_in<Mask>("MASK", "masks whose coverage to average");
   static NodeSpec spec();
   Status open(const Params& p) override;
   Status process(ProcessContext& ctx) override;

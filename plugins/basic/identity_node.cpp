@@ -6,6 +6,19 @@
 
 namespace gf {
 
+const ParamSchema<IdentityParams>& IdentityParams::schema() {
+  static const auto s = ParamSchema<IdentityParams>::build([](auto& d) {
+    using P = IdentityParams;
+    d.field(&P::sleep_ms, "sleep_ms", "sleep this long per frame").range(0, 600000);
+    d.field(&P::fail_every, "fail_every", "fail on frames with seq % fail_every == fail_offset (0 = never)").range(0, 1e9);
+    d.field(&P::fail_offset, "fail_offset", "see fail_every").range(0, 1e9);
+    d.field(&P::throws, "throw", "fail by throwing an exception instead of returning an error");
+    d.field(&P::drop_every, "drop_every", "emit nothing for frames with seq % drop_every == drop_offset (0 = never)").range(0, 1e9);
+    d.field(&P::drop_offset, "drop_offset", "see drop_every").range(0, 1e9);
+  });
+  return s;
+}
+
 NodeSpec IdentityNode::spec() {
   NodeSpec s;
   s.type = "Identity";
@@ -15,23 +28,19 @@ NodeSpec IdentityNode::spec() {
           "it emit nothing for such frames.";
   s.input("IN", PortType::Frame, "any frame");
   s.output("OUT", PortType::Frame, "the same frame");
-  s.param(param_double("sleep_ms", 0, "sleep this long per frame").range(0, 600000));
-  s.param(param_int("fail_every", 0, "fail on frames with seq % fail_every == fail_offset (0 = never)").range(0, 1e9));
-  s.param(param_int("fail_offset", 0, "see fail_every").range(0, 1e9));
-  s.param(param_bool("throw", false, "fail by throwing an exception instead of returning an error"));
-  s.param(param_int("drop_every", 0, "emit nothing for frames with seq % drop_every == drop_offset (0 = never)").range(0, 1e9));
-  s.param(param_int("drop_offset", 0, "see drop_every").range(0, 1e9));
+  s.params_from(IdentityParams::schema());
   s.example = "- id: pass\n  type: Identity\n  inputs: {IN: frames}\n  outputs: {OUT: frames2}";
   return s;
 }
 
 Status IdentityNode::open(const Params& p) {
-  sleep_ms_ = p.get<double>("sleep_ms");
-  fail_every_ = p.get<long long>("fail_every");
-  fail_offset_ = p.get<long long>("fail_offset");
-  throw_ = p.get<bool>("throw");
-  drop_every_ = p.get<long long>("drop_every");
-  drop_offset_ = p.get<long long>("drop_offset");
+  const IdentityParams cfg = IdentityParams::schema().read(p);
+  sleep_ms_ = cfg.sleep_ms;
+  fail_every_ = cfg.fail_every;
+  fail_offset_ = cfg.fail_offset;
+  throw_ = cfg.throws;
+  drop_every_ = cfg.drop_every;
+  drop_offset_ = cfg.drop_offset;
   return Status::ok();
 }
 

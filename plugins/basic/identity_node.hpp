@@ -12,9 +12,17 @@
 //     type: Identity
 //     inputs: {IN: frames}
 //     outputs: {OUT: frames2}
-#include "gf/node.hpp"
+#include "gf/param_schema.hpp"
 
 namespace gf {
+
+struct IdentityParams {
+  double sleep_ms = 0;
+  long long fail_every = 0, fail_offset = 0;
+  bool throws = false;
+  long long drop_every = 0, drop_offset = 0;
+  static const ParamSchema<IdentityParams>& schema();
+};
 
 class IdentityNode : public Node {
  public:

@@ -15,10 +15,27 @@ Status model_error(const std::string& path, const std::string& what) {
 }
 }  // namespace
 
-Status TrainedClassifierBase::open_common(const Params& p) {
-  path_ = p.get<std::string>("model");
-  min_score_ = p.get<double>("min_score");
-  return Status::ok();
+void TrainedClassifierBase::open_common(const std::string& model, double min_score) {
+  path_ = model;
+  min_score_ = min_score;
+}
+
+const ParamSchema<SvmClassifierParams>& SvmClassifierParams::schema() {
+  static const auto s = ParamSchema<SvmClassifierParams>::build([](auto& d) {
+    d.field(&SvmClassifierParams::model, "model", "model file written by gestureflow train").require();
+    d.field(&SvmClassifierParams::min_score, "min_score", "reject (low_score) when the probability is below this").range(0, 1);
+  });
+  return s;
+}
+
+const ParamSchema<TemplateClassifierParams>& TemplateClassifierParams::schema() {
+  static const auto s = ParamSchema<TemplateClassifierParams>::build([](auto& d) {
+    using P = TemplateClassifierParams;
+    d.field(&P::model, "model", "model file written by gestureflow train").require();
+    d.field(&P::min_score, "min_score", "reject (low_score) when the margin 1 - d1/d2 is below this").range(0, 1);
+    d.field(&P::max_distance, "max_distance", "reject (too_far) when the nearest template is farther (0 = off)").at_least(0);
+  });
+  return s;
 }
 
 Status TrainedClassifierBase::classify(ProcessContext& ctx, const learn::ModelHeader& h,
@@ -61,9 +78,7 @@ NodeSpec SvmClassifierNode::spec() {
           "probability estimates). Label = the most probable class, score = its probability. Rejects with the "
           "features' reason, or low_score below min_score. The model's feature layout must match the stream's "
           "(checked on the first frame). See docs/models.md.";
-  s.input(kFeatures).output(kGesture);
-  s.param(param_required("model", ParamType::String, "model file written by gestureflow train"));
-  s.param(param_double("min_score", 0.0, "reject (low_score) when the probability is below this").range(0, 1));
+  s.input(kFeatures).output(kGesture).params_from(SvmClassifierParams::schema());
   s.trainable(svm_trainer());
   s.example =
       "- id: svm\n  type: SvmClassifier\n  params: {model: out/models/p1_svm.model, min_score: 0.4}\n"
@@ -72,7 +87,8 @@ NodeSpec SvmClassifierNode::spec() {
 }
 
 Status SvmClassifierNode::open(const Params& p) {
-  open_common(p);
+  const SvmClassifierParams cfg = SvmClassifierParams::schema().read(p);
+  open_common(cfg.model, cfg.min_score);
   try {
     model_ = learn::SvmModel::load(path_);
   } catch (const learn::ModelError& e) {
@@ -93,10 +109,7 @@ NodeSpec TemplateClassifierNode::spec() {
           "cv::matchShapes on the log-scaled Hu moments). Label = the nearest template's class, score = 1 - d1/d2 "
           "(d2: the nearest template of another class). Rejects with the features' reason, too_far beyond "
           "max_distance, or low_score below min_score. See docs/models.md.";
-  s.input(kFeatures).output(kGesture);
-  s.param(param_required("model", ParamType::String, "model file written by gestureflow train"));
-  s.param(param_double("min_score", 0.0, "reject (low_score) when the margin 1 - d1/d2 is below this").range(0, 1));
-  s.param(param_double("max_distance", 0.0, "reject (too_far) when the nearest template is farther (0 = off)").at_least(0));
+  s.input(kFeatures).output(kGesture).params_from(TemplateClassifierParams::schema());
   s.trainable(template_trainer());
   s.example =
       "- id: template\n  type: TemplateClassifier\n  params: {model: out/models/p1_template.model}\n"
@@ -105,8 +118,9 @@ NodeSpec TemplateClassifierNode::spec() {
 }
 
 Status TemplateClassifierNode::open(const Params& p) {
-  open_common(p);
-  max_distance_ = p.get<double>("max_distance");
+  const TemplateClassifierParams cfg = TemplateClassifierParams::schema().read(p);
+  open_common(cfg.model, cfg.min_score);
+  max_distance_ = cfg.max_distance;
   try {
     model_ = learn::TemplateModel::load(path_);
   } catch (const learn::ModelError& e) {

@@ -5,7 +5,7 @@
 #include <optional>
 #include <string>
 
-#include "gf/node.hpp"
+#include "gf/param_schema.hpp"
 #include "svm_model.hpp"
 #include "template_model.hpp"
 
@@ -18,7 +18,7 @@ class TrainedClassifierBase : public Node {
   static constexpr In<Features> kFeatures{"FEATURES", "the feature vector the model was trained on"};
 
  protected:
-  Status open_common(const Params& p);
+  void open_common(const std::string& model, double min_score);
   Status classify(ProcessContext& ctx, const learn::ModelHeader& h, const std::function<learn::Prediction(const std::vector<double>&)>& predict,
                   double max_distance = 0);
   std::string path_;
@@ -27,6 +27,18 @@ class TrainedClassifierBase : public Node {
 };
 
 /// P1's classifier (paper: libsvm SVM, RBF kernel, svm-scale to [-1, 1], grid-searched C/gamma).
+struct SvmClassifierParams {
+  std::string model;
+  double min_score = 0;
+  static const ParamSchema<SvmClassifierParams>& schema();
+};
+
+struct TemplateClassifierParams {
+  std::string model;
+  double min_score = 0, max_distance = 0;
+  static const ParamSchema<TemplateClassifierParams>& schema();
+};
+
 class SvmClassifierNode : public TrainedClassifierBase {
  public:
   static constexpr Out<Gesture> kGesture{"GESTURE", "label with its probability, or a rejection"};

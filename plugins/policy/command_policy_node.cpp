@@ -22,6 +22,22 @@ std::string secs(double s) {
 }
 }  // namespace
 
+const ParamSchema<CommandPolicyParams>& CommandPolicyParams::schema() {
+  static const auto s = ParamSchema<CommandPolicyParams>::build([](auto& d) {
+    using P = CommandPolicyParams;
+    d.field(&P::commands, "commands", "gesture label -> action, or -> {action, linear, angular, steps}");
+    d.field(&P::min_score, "min_score", "a gesture below this score does not count").range(0, 1);
+    d.field(&P::vote_n, "vote_n", "frames of the window that must show the gesture").range(1, 1000);
+    d.field(&P::vote_window, "vote_window", "the last this many frames (the current one included)").range(1, 1000);
+    d.field(&P::refractory, "refractory", "seconds after an accepted gesture during which frames are not acted on").range(0, 3600);
+    d.field(&P::only_after, "only_after", "action -> list of the actions accepted after it (P1: {sit_down: [stand_up]})");
+    d.field(&P::max_steps, "max_steps", "walking commands carry at most this many steps (0 = no cap)").range(0, 100000);
+    d.field(&P::step_period, "step_period", "seconds per step, for when a capped walk ends").above(0).at_most(60);
+    d.field(&P::watchdog, "watchdog", "stop a motion after this many seconds without a recognised gesture (0 = off)").range(0, 3600);
+  });
+  return s;
+}
+
 NodeSpec CommandPolicyNode::spec() {
   NodeSpec s;
   s.type = "CommandPolicy";
@@ -31,17 +47,7 @@ NodeSpec CommandPolicyNode::spec() {
           "are not acted on for `refractory` s; only_after blocks commands (P1: after sit_down only stand_up); "
           "walks carry at most max_steps steps and stop after steps x step_period; the watchdog stops a motion "
           "when no gesture is recognised for `watchdog` s. Emits the active command on every frame, with why.";
-  s.input("GESTURE", PortType::Gesture, "recognised (or rejected) gesture");
-  s.output("COMMAND", PortType::Command, "the active command, every frame");
-  s.param(param_map("commands", "gesture label -> action, or -> {action, linear, angular, steps}"));
-  s.param(param_double("min_score", 0, "a gesture below this score does not count").range(0, 1));
-  s.param(param_int("vote_n", 1, "frames of the window that must show the gesture").range(1, 1000));
-  s.param(param_int("vote_window", 1, "the last this many frames (the current one included)").range(1, 1000));
-  s.param(param_double("refractory", 0, "seconds after an accepted gesture during which frames are not acted on").range(0, 3600));
-  s.param(param_map("only_after", "action -> list of the actions accepted after it (P1: {sit_down: [stand_up]})"));
-  s.param(param_int("max_steps", 0, "walking commands carry at most this many steps (0 = no cap)").range(0, 100000));
-  s.param(param_double("step_period", 0.5, "seconds per step, for when a capped walk ends").above(0).at_most(60));
-  s.param(param_double("watchdog", 0, "stop a motion after this many seconds without a recognised gesture (0 = off)").range(0, 3600));
+  s.input(kGesture).output(kCommand).params_from(CommandPolicyParams::schema());
   s.example =
       "- id: policy\n  type: CommandPolicy\n  params:\n    commands: {\"1\": forward, \"2\": backward, \"3\": turn_left, "
       "\"4\": turn_right, \"5\": stop}\n    vote_n: 3\n    vote_window: 5\n    watchdog: 2.0\n"
@@ -54,7 +60,8 @@ bool CommandPolicyNode::is_motion(const std::string& a) {
 }
 
 Status CommandPolicyNode::open(const Params& p) {
-  const YAML::Node& m = p.raw("commands");
+  const CommandPolicyParams cfg = CommandPolicyParams::schema().read(p);
+  const YAML::Node& m = cfg.commands;
   if (m.size() == 0) return Status::error("commands: map at least one gesture label to an action (" + actions_list() + ")");
   for (auto it = m.begin(); it != m.end(); ++it) {
     const std::string label = it->first.Scalar();
@@ -82,7 +89,7 @@ Status CommandPolicyNode::open(const Params& p) {
       return Status::error("commands: " + label + ": unknown action '" + c.action + "' (" + actions_list() + ")");
     commands_[label] = c;
   }
-  const YAML::Node& oa = p.raw("only_after");
+  const YAML::Node& oa = cfg.only_after;
   for (auto it = oa.begin(); it != oa.end(); ++it) {
     const std::string a = it->first.Scalar();
     if (!kActions.count(a)) return Status::error("only_after: unknown action '" + a + "' (" + actions_list() + ")");
@@ -93,14 +100,14 @@ Status CommandPolicyNode::open(const Params& p) {
       only_after_[a].insert(b.Scalar());
     }
   }
-  min_score_ = p.get<double>("min_score");
-  vote_n_ = p.get<int>("vote_n");
-  vote_window_ = p.get<int>("vote_window");
+  min_score_ = cfg.min_score;
+  vote_n_ = cfg.vote_n;
+  vote_window_ = cfg.vote_window;
   if (vote_n_ > vote_window_) return Status::error("vote_n must not exceed vote_window");
-  refractory_ = p.get<double>("refractory");
-  max_steps_ = p.get<int>("max_steps");
-  step_period_ = p.get<double>("step_period");
-  watchdog_ = p.get<double>("watchdog");
+  refractory_ = cfg.refractory;
+  max_steps_ = cfg.max_steps;
+  step_period_ = cfg.step_period;
+  watchdog_ = cfg.watchdog;
   active_.action = "stop";
   return Status::ok();
 }
@@ -113,7 +120,7 @@ void CommandPolicyNode::suppressed(const std::string& label, const std::string& 
 }
 
 Status CommandPolicyNode::process(ProcessContext& ctx) {
-  const Gesture& g = ctx.in<Gesture>("GESTURE");
+  const Gesture& g = ctx.in(kGesture);
   const double t = ctx.timestamp();
   const bool counts = !g.rejected && g.score >= min_score_ && !g.label.empty();
   if (!g.rejected) last_seen_ = t;
@@ -173,7 +180,7 @@ Status CommandPolicyNode::process(ProcessContext& ctx) {
   }
   Command out = active_;
   out.reason = reason;
-  ctx.emit("COMMAND", std::move(out));
+  ctx.emit(kCommand, std::move(out));
   return Status::ok();
 }
 

@@ -32,12 +32,24 @@
 #include <set>
 #include <string>
 
-#include "gf/node.hpp"
+#include "gf/param_schema.hpp"
 
 namespace gf {
 
+struct CommandPolicyParams {
+  YAML::Node commands, only_after;
+  double min_score = 0;
+  int vote_n = 1, vote_window = 1;
+  double refractory = 0;
+  int max_steps = 0;
+  double step_period = 0.5, watchdog = 0;
+  static const ParamSchema<CommandPolicyParams>& schema();
+};
+
 class CommandPolicyNode : public Node {
  public:
+  static constexpr In<Gesture> kGesture{"GESTURE", "recognised (or rejected) gesture"};
+  static constexpr Out<Command> kCommand{"COMMAND", "the active command, every frame"};
   static NodeSpec spec();
   Status open(const Params& p) override;
   Status process(ProcessContext& ctx) override;

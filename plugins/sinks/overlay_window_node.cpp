@@ -8,6 +8,14 @@
 
 namespace gf {
 
+const ParamSchema<OverlayWindowParams>& OverlayWindowParams::schema() {
+  static const auto s = ParamSchema<OverlayWindowParams>::build([](auto& d) {
+    d.field(&OverlayWindowParams::title, "title", "window title");
+    d.field(&OverlayWindowParams::show_truth, "show_truth", "draw the ground-truth mask outline and label");
+  });
+  return s;
+}
+
 NodeSpec OverlayWindowNode::spec() {
   NodeSpec s;
   s.type = "OverlayWindow";
@@ -15,15 +23,15 @@ NodeSpec OverlayWindowNode::spec() {
   s.doc = "cv::imshow of the same overlay OverlayWriter writes. q or Esc stops the graph (like Ctrl-C).";
   s.blocking_io = true;  // GUI calls stay on one thread
   add_overlay_ports(s);
-  s.param(param_string("title", "gestureflow", "window title"));
-  s.param(param_bool("show_truth", true, "draw the ground-truth mask outline and label"));
+  s.params_from(OverlayWindowParams::schema());
   s.example = "- id: window\n  type: OverlayWindow\n  inputs: {FRAME: frames, GESTURE: gesture}";
   return s;
 }
 
 Status OverlayWindowNode::open(const Params& p) {
-  title_ = p.get<std::string>("title");
-  show_truth_ = p.get<bool>("show_truth");
+  const OverlayWindowParams cfg = OverlayWindowParams::schema().read(p);
+  title_ = cfg.title;
+  show_truth_ = cfg.show_truth;
   const char* x = std::getenv("DISPLAY");
   const char* w = std::getenv("WAYLAND_DISPLAY");
   enabled_ = (x && *x) || (w && *w);

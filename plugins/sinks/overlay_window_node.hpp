@@ -9,10 +9,16 @@
 //   - id: window
 //     type: OverlayWindow
 //     inputs: {FRAME: frames, GESTURE: gesture}
-#include "gf/node.hpp"
+#include "gf/param_schema.hpp"
 #include "overlay_draw.hpp"
 
 namespace gf {
+
+struct OverlayWindowParams {
+  std::string title = "gestureflow";
+  bool show_truth = true;
+  static const ParamSchema<OverlayWindowParams>& schema();
+};
 
 class OverlayWindowNode : public Node {
  public:

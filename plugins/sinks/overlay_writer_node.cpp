@@ -11,6 +11,15 @@ namespace fs = std::filesystem;
 
 namespace gf {
 
+const ParamSchema<OverlayWriterParams>& OverlayWriterParams::schema() {
+  static const auto s = ParamSchema<OverlayWriterParams>::build([](auto& d) {
+    d.field(&OverlayWriterParams::path, "path", "video file or image folder").require();
+    d.field(&OverlayWriterParams::fps, "fps", "video frame rate (0 = from the frame timestamps)").range(0, 1000);
+    d.field(&OverlayWriterParams::show_truth, "show_truth", "draw the ground-truth mask outline and label");
+  });
+  return s;
+}
+
 NodeSpec OverlayWriterNode::spec() {
   NodeSpec s;
   s.type = "OverlayWriter";
@@ -18,17 +27,16 @@ NodeSpec OverlayWriterNode::spec() {
   s.doc = "A path ending in .avi (MJPG), .mp4 or .mkv writes a video; any other path is a folder of "
           "frame_<seq>.png. The truth mask (thin magenta) and label are drawn when the frame has them.";
   add_overlay_ports(s);
-  s.param(param_required("path", ParamType::String, "video file or image folder"));
-  s.param(param_double("fps", 0, "video frame rate (0 = from the frame timestamps)").range(0, 1000));
-  s.param(param_bool("show_truth", true, "draw the ground-truth mask outline and label"));
+  s.params_from(OverlayWriterParams::schema());
   s.example = "- id: overlay\n  type: OverlayWriter\n  params: {path: out/overlay.avi}\n  inputs: {FRAME: frames, MASK: mask, GESTURE: gesture}";
   return s;
 }
 
 Status OverlayWriterNode::open(const Params& p) {
-  path_ = p.get<std::string>("path");
-  fps_ = p.get<double>("fps");
-  show_truth_ = p.get<bool>("show_truth");
+  const OverlayWriterParams cfg = OverlayWriterParams::schema().read(p);
+  path_ = cfg.path;
+  fps_ = cfg.fps;
+  show_truth_ = cfg.show_truth;
   const std::string ext = fs::path(path_).extension().string();
   video_ = ext == ".avi" || ext == ".mp4" || ext == ".mkv";
   std::error_code ec;

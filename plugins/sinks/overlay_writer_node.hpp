@@ -13,10 +13,17 @@
 //     inputs: {FRAME: frames, MASK: mask, GESTURE: gesture}
 #include <opencv2/videoio.hpp>
 
-#include "gf/node.hpp"
+#include "gf/param_schema.hpp"
 #include "overlay_draw.hpp"
 
 namespace gf {
+
+struct OverlayWriterParams {
+  std::string path;
+  double fps = 0;
+  bool show_truth = true;
+  static const ParamSchema<OverlayWriterParams>& schema();
+};
 
 class OverlayWriterNode : public Node {
  public:

@@ -9,6 +9,15 @@
 
 namespace gf {
 
+const ParamSchema<ResultsWriterParams>& ResultsWriterParams::schema() {
+  static const auto s = ParamSchema<ResultsWriterParams>::build([](auto& d) {
+    d.field(&ResultsWriterParams::path, "path", "JSON Lines file to write").require();
+    d.field(&ResultsWriterParams::pipeline, "pipeline", "pipeline name in the records (default: this node's id)");
+    d.field(&ResultsWriterParams::append, "append", "append to an existing file instead of replacing it");
+  });
+  return s;
+}
+
 NodeSpec ResultsWriterNode::spec() {
   NodeSpec s;
   s.type = "ResultsWriter";
@@ -17,24 +26,19 @@ NodeSpec ResultsWriterNode::spec() {
   s.doc = "Connect what the pipeline has: FRAME gives the source and ground truth, GESTURE the recognition, "
           "COMMAND the robot command, MASK a segmentation to score against the frame's truth mask. "
           "See docs/results.md for the record format.";
-  s.optional_input("FRAME", PortType::Frame, "the frame (source, truth label and mask)");
-  s.optional_input("GESTURE", PortType::Gesture, "the recognized gesture");
-  s.optional_input("COMMAND", PortType::Command, "the robot command");
-  s.optional_input("MASK", PortType::Mask, "a skin mask to score against the truth mask");
-  s.param(param_required("path", ParamType::String, "JSON Lines file to write"));
-  s.param(param_string("pipeline", "", "pipeline name in the records (default: this node's id)"));
-  s.param(param_bool("append", false, "append to an existing file instead of replacing it"));
+  s.input(kFrame).input(kGesture).input(kCommand).input(kMask).params_from(ResultsWriterParams::schema());
   s.example = "- id: results\n  type: ResultsWriter\n  params: {path: out/results.jsonl, pipeline: p2}\n  inputs: {FRAME: frames, GESTURE: gesture}";
   return s;
 }
 
 Status ResultsWriterNode::open(const Params& p) {
-  path_ = p.get<std::string>("path");
-  pipeline_ = p.get<std::string>("pipeline");
+  const ResultsWriterParams cfg = ResultsWriterParams::schema().read(p);
+  path_ = cfg.path;
+  pipeline_ = cfg.pipeline;
   std::error_code ec;
   const auto parent = std::filesystem::path(path_).parent_path();
   if (!parent.empty()) std::filesystem::create_directories(parent, ec);
-  f_ = std::fopen(path_.c_str(), p.get<bool>("append") ? "a" : "w");
+  f_ = std::fopen(path_.c_str(), cfg.append ? "a" : "w");
   if (!f_) return Status::error("cannot write results to " + path_ + ": " + std::strerror(errno));
   return Status::ok();
 }
@@ -51,12 +55,12 @@ Status ResultsWriterNode::process(ProcessContext& ctx) {
     for (const auto& e : in.trace()) r.node_ms[e.node] = e.process_us / 1000.0;
   }
   if (origin > 0) r.e2e_ms = (steady_seconds() - origin) * 1000.0;
-  if (ctx.has_input("FRAME")) {
-    const Frame& f = ctx.in<Frame>("FRAME");
+  if (ctx.has(kFrame)) {
+    const Frame& f = ctx.in(kFrame);
     r.source = f.source;
     r.truth = f.label;
-    if (ctx.has_input("MASK") && !f.truth_mask.empty()) {
-      const Mask& m = ctx.in<Mask>("MASK");
+    if (ctx.has(kMask) && !f.truth_mask.empty()) {
+      const Mask& m = ctx.in(kMask);
       if (m.mask.size() == f.truth_mask.size()) {
         MaskScores s = score_mask(m.mask, f.truth_mask);
         r.iou = s.iou;
@@ -65,14 +69,14 @@ Status ResultsWriterNode::process(ProcessContext& ctx) {
       }
     }
   }
-  if (ctx.has_input("GESTURE")) {
-    const Gesture& g = ctx.in<Gesture>("GESTURE");
+  if (ctx.has(kGesture)) {
+    const Gesture& g = ctx.in(kGesture);
     if (!g.label.empty()) r.gesture = g.label;
     r.score = g.score;
     r.rejected = g.rejected;
     r.reason = g.reason;
   }
-  if (ctx.has_input("COMMAND")) r.command = ctx.in<Command>("COMMAND").action;
+  if (ctx.has(kCommand)) r.command = ctx.in(kCommand).action;
   const std::string line = to_json_line(r) + "\n";
   if (std::fputs(line.c_str(), f_) < 0 || std::fflush(f_) != 0)
     return Status::error("cannot write to " + path_ + ": " + std::strerror(errno));

@@ -15,12 +15,22 @@
 //     inputs: {FRAME: frames, GESTURE: gesture}
 #include <cstdio>
 
-#include "gf/node.hpp"
+#include "gf/param_schema.hpp"
 
 namespace gf {
 
+struct ResultsWriterParams {
+  std::string path, pipeline;
+  bool append = false;
+  static const ParamSchema<ResultsWriterParams>& schema();
+};
+
 class ResultsWriterNode : public Node {
  public:
+  static constexpr In<Frame> kFrame = optional_in<Frame>("FRAME", "the frame (source, truth label and mask)");
+  static constexpr In<Gesture> kGesture = optional_in<Gesture>("GESTURE", "the recognized gesture");
+  static constexpr In<Command> kCommand = optional_in<Command>("COMMAND", "the robot command");
+  static constexpr In<Mask> kMask = optional_in<Mask>("MASK", "a skin mask to score against the truth mask");
   static NodeSpec spec();
   Status open(const Params& p) override;
   Status process(ProcessContext& ctx) override;

@@ -3,6 +3,23 @@
 
 namespace gf {
 
+const ParamSchema<SynthSourceParams>& SynthSourceParams::schema() {
+  static const auto s = ParamSchema<SynthSourceParams>::build([](auto& d) {
+    using P = SynthSourceParams;
+    d.field(&P::count, "count", "scenes in random mode (0 = endless)").range(0, 1e12);
+    d.field(&P::sequence, "sequence", "timed gestures 'count:seconds,...' (sequence mode)");
+    d.field(&P::seed, "seed", "random seed: same seed, same frames").range(0, 2147483647);
+    d.field(&P::width, "width", "frame width").range(64, 8192);
+    d.field(&P::height, "height", "frame height").range(64, 8192);
+    d.field(&P::fps, "fps", "frame rate of the timestamps (and the sequence)").above(0).at_most(1000);
+    d.choice(&P::difficulty, "difficulty", {"easy", "medium", "hard"}, "background clutter, lighting, noise");
+    d.field(&P::classes, "classes", "finger counts to show (random mode)");
+    d.field(&P::persons, "persons", "simulated persons (random mode)").range(1, 1000);
+    d.field(&P::live, "live", "pace frames to the wall clock at fps");
+  });
+  return s;
+}
+
 NodeSpec SynthSourceNode::spec() {
   NodeSpec s;
   s.type = "SynthSource";
@@ -15,36 +32,27 @@ NodeSpec SynthSourceNode::spec() {
   s.summary = "Rendered hand-gesture scenes (finger counts 0-5) with pixel-exact masks, on the fly";
   s.doc = "Random mode: `count` scenes of `persons` simulated persons, cycling through `classes`. Sequence mode "
           "(`sequence` set): one person showing the timed gestures, e.g. \"5:2,0:1\". Labels are finger counts.";
-  s.output("FRAME", PortType::Frame, "scene with label and truth mask");
-  s.param(param_int("count", 120, "scenes in random mode (0 = endless)").range(0, 1e12));
-  s.param(param_string("sequence", "", "timed gestures 'count:seconds,...' (sequence mode)"));
-  s.param(param_int("seed", 1, "random seed: same seed, same frames").range(0, 2147483647));
-  s.param(param_int("width", 640, "frame width").range(64, 8192));
-  s.param(param_int("height", 480, "frame height").range(64, 8192));
-  s.param(param_double("fps", 30, "frame rate of the timestamps (and the sequence)").above(0).at_most(1000));
-  s.param(param_enum("difficulty", "medium", {"easy", "medium", "hard"}, "background clutter, lighting, noise"));
-  s.param(param_strings("classes", {"0", "1", "2", "3", "4", "5"}, "finger counts to show (random mode)"));
-  s.param(param_int("persons", 6, "simulated persons (random mode)").range(1, 1000));
-  s.param(param_bool("live", false, "pace frames to the wall clock at fps"));
+  s.output(kFrame).params_from(SynthSourceParams::schema());
   s.example = "- id: camera\n  type: SynthSource\n  params: {sequence: \"5:2,0:1,2:2,1:2\", difficulty: easy}\n  outputs: {FRAME: frames}";
   return s;
 }
 
 Status SynthSourceNode::open(const Params& p) {
-  opts_.width = p.get<int>("width");
-  opts_.height = p.get<int>("height");
-  opts_.difficulty = synth::parse_difficulty(p.get<std::string>("difficulty"));
-  fps_ = p.get<double>("fps");
-  live_ = p.get<bool>("live");
-  count_ = p.get<long long>("count");
-  const auto seed = static_cast<std::uint64_t>(p.get<long long>("seed"));
-  const std::string seq = p.get<std::string>("sequence");
+  const SynthSourceParams cfg = SynthSourceParams::schema().read(p);
+  opts_.width = cfg.width;
+  opts_.height = cfg.height;
+  opts_.difficulty = synth::parse_difficulty(cfg.difficulty);
+  fps_ = cfg.fps;
+  live_ = cfg.live;
+  count_ = cfg.count;
+  const auto seed = static_cast<std::uint64_t>(cfg.seed);
+  const std::string& seq = cfg.sequence;
   try {
     if (!seq.empty()) {
       sequence_ = std::make_unique<synth::SequenceGenerator>(seed, opts_, synth::parse_sequence(seq), fps_);
       count_ = sequence_->total_frames();
     } else {
-      for (auto& c : p.get<std::vector<std::string>>("classes")) {
+      for (auto& c : cfg.classes) {
         std::size_t used = 0;
         int k = -1;
         try {
@@ -56,7 +64,7 @@ Status SynthSourceNode::open(const Params& p) {
       }
       if (classes_.empty()) return Status::error("classes: give at least one finger count");
       renderer_ = std::make_unique<synth::Renderer>(seed);
-      for (long long i = 0; i < p.get<long long>("persons"); ++i) persons_.push_back(renderer_->sample_person(opts_));
+      for (long long i = 0; i < cfg.persons; ++i) persons_.push_back(renderer_->sample_person(opts_));
     }
   } catch (const std::invalid_argument& e) {
     return Status::error(e.what());
@@ -84,7 +92,7 @@ Status SynthSourceNode::process(ProcessContext& ctx) {
   f.label = std::to_string(fingers);
   f.source = "synth";
   ctx.set_clock(static_cast<std::uint64_t>(n_), ts);
-  ctx.emit("FRAME", std::move(f));
+  ctx.emit(kFrame, std::move(f));
   ++n_;
   return Status::ok();
 }

@@ -15,13 +15,27 @@
 //     outputs: {FRAME: frames}
 #include <memory>
 
-#include "gf/node.hpp"
+#include "gf/param_schema.hpp"
 #include "hand_renderer.hpp"
 
 namespace gf {
 
+struct SynthSourceParams {
+  long long count = 120;
+  std::string sequence;
+  long long seed = 1;
+  int width = 640, height = 480;
+  double fps = 30;
+  std::string difficulty = "medium";
+  std::vector<std::string> classes{"0", "1", "2", "3", "4", "5"};
+  long long persons = 6;
+  bool live = false;
+  static const ParamSchema<SynthSourceParams>& schema();
+};
+
 class SynthSourceNode : public Node {
  public:
+  static constexpr Out<Frame> kFrame{"FRAME", "scene with label and truth mask"};
   static NodeSpec spec();
   Status open(const Params& p) override;
   Status process(ProcessContext& ctx) override;

@@ -7,6 +7,23 @@
 
 namespace gf {
 
+const ParamSchema<TurtlebotBulletParams>& TurtlebotBulletParams::schema() {
+  static const auto s = ParamSchema<TurtlebotBulletParams>::build([](auto& d) {
+    using P = TurtlebotBulletParams;
+    d.field(&P::linear_speed, "linear_speed", "m/s for forward/backward").range(0, 0.7);
+    d.field(&P::angular_speed, "angular_speed", "rad/s for the turns").range(0, 3.1416);
+    d.field(&P::max_linear, "max_linear", "smoother speed limit, m/s").above(0).at_most(5);
+    d.field(&P::max_angular, "max_angular", "smoother turn-rate limit, rad/s").above(0).at_most(20);
+    d.field(&P::accel_linear, "accel_linear", "smoother acceleration limit, m/s^2").above(0).at_most(50);
+    d.field(&P::accel_angular, "accel_angular", "smoother angular acceleration limit, rad/s^2").above(0).at_most(200);
+    d.field(&P::command_timeout, "command_timeout", "no fresh command for this long: decelerate to a stop (s)").above(0).at_most(60);
+    d.field(&P::friction, "friction", "wheel-ground friction coefficient").above(0).at_most(5);
+    d.field(&P::rate, "rate", "simulation steps per second").range(60, 10000);
+    d.field(&P::trajectory, "trajectory", "top-down plot of the run, written at the end (.png; empty = none)");
+  });
+  return s;
+}
+
 NodeSpec TurtlebotBulletNode::spec() {
   NodeSpec s;
   s.type = "TurtlebotBullet";
@@ -15,18 +32,7 @@ NodeSpec TurtlebotBulletNode::spec() {
           "speed/acceleration limits and a command timeout. forward/backward = +-linear_speed, turn_left/right = "
           "+-angular_speed, turn_back = a half turn, anything else stops. The simulation follows the stream's "
           "timestamps. Publishes ground truth and wheel odometry; writes a trajectory plot at the end.";
-  s.input("COMMAND", PortType::Command, "the active command (CommandPolicy)");
-  s.output("STATE", PortType::RobotState, "pose, velocities, odometry");
-  s.param(param_double("linear_speed", 0.2, "m/s for forward/backward").range(0, 0.7));
-  s.param(param_double("angular_speed", 1.0, "rad/s for the turns").range(0, 3.1416));
-  s.param(param_double("max_linear", 0.7, "smoother speed limit, m/s").above(0).at_most(5));
-  s.param(param_double("max_angular", 3.1416, "smoother turn-rate limit, rad/s").above(0).at_most(20));
-  s.param(param_double("accel_linear", 0.3, "smoother acceleration limit, m/s^2").above(0).at_most(50));
-  s.param(param_double("accel_angular", 3.5, "smoother angular acceleration limit, rad/s^2").above(0).at_most(200));
-  s.param(param_double("command_timeout", 0.5, "no fresh command for this long: decelerate to a stop (s)").above(0).at_most(60));
-  s.param(param_double("friction", 1.0, "wheel-ground friction coefficient").above(0).at_most(5));
-  s.param(param_int("rate", 240, "simulation steps per second").range(60, 10000));
-  s.param(param_string("trajectory", "", "top-down plot of the run, written at the end (.png; empty = none)"));
+  s.input(kCommand).output(kState).params_from(TurtlebotBulletParams::schema());
   s.blocking_io = true;
   s.example =
       "- id: robot\n  type: TurtlebotBullet\n  params: {trajectory: out/p2_turtlebot/trajectory.png}\n"
@@ -35,22 +41,23 @@ NodeSpec TurtlebotBulletNode::spec() {
 }
 
 Status TurtlebotBulletNode::open(const Params& p) {
-  v_ = p.get<double>("linear_speed");
-  w_ = p.get<double>("angular_speed");
-  dp_.max_linear = p.get<double>("max_linear");
-  dp_.max_angular = p.get<double>("max_angular");
-  dp_.accel_linear = p.get<double>("accel_linear");
-  dp_.accel_angular = p.get<double>("accel_angular");
-  dp_.command_timeout = p.get<double>("command_timeout");
-  dp_.friction = p.get<double>("friction");
-  dp_.rate = p.get<int>("rate");
-  trajectory_ = p.get<std::string>("trajectory");
+  const TurtlebotBulletParams cfg = TurtlebotBulletParams::schema().read(p);
+  v_ = cfg.linear_speed;
+  w_ = cfg.angular_speed;
+  dp_.max_linear = cfg.max_linear;
+  dp_.max_angular = cfg.max_angular;
+  dp_.accel_linear = cfg.accel_linear;
+  dp_.accel_angular = cfg.accel_angular;
+  dp_.command_timeout = cfg.command_timeout;
+  dp_.friction = cfg.friction;
+  dp_.rate = cfg.rate;
+  trajectory_ = cfg.trajectory;
   sim_ = std::make_unique<robots::DiffDriveSim>(dp_);
   return Status::ok();
 }
 
 Status TurtlebotBulletNode::process(ProcessContext& ctx) {
-  const Command& c = ctx.in<Command>("COMMAND");
+  const Command& c = ctx.in(kCommand);
   if (!started_) {
     t0_ = ctx.timestamp();  // the simulation clock starts at the first command
     started_ = true;
@@ -89,7 +96,7 @@ Status TurtlebotBulletNode::process(ProcessContext& ctx) {
   s.odom_y = od.y;
   s.odom_theta = od.theta;
   s.mode = c.action;
-  ctx.emit("STATE", std::move(s));
+  ctx.emit(kState, std::move(s));
   return Status::ok();
 }
 

@@ -20,12 +20,23 @@
 #include <string>
 
 #include "diff_drive_sim.hpp"
-#include "gf/node.hpp"
+#include "gf/param_schema.hpp"
 
 namespace gf {
 
+struct TurtlebotBulletParams {
+  double linear_speed = 0.2, angular_speed = 1.0;
+  double max_linear = 0.7, max_angular = 3.1416, accel_linear = 0.3, accel_angular = 3.5;
+  double command_timeout = 0.5, friction = 1.0;
+  int rate = 240;
+  std::string trajectory;
+  static const ParamSchema<TurtlebotBulletParams>& schema();
+};
+
 class TurtlebotBulletNode : public Node {
  public:
+  static constexpr In<Command> kCommand{"COMMAND", "the active command (CommandPolicy)"};
+  static constexpr Out<RobotState> kState{"STATE", "pose, velocities, odometry"};
   static NodeSpec spec();
   Status open(const Params& p) override;
   Status process(ProcessContext& ctx) override;

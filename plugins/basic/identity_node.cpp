@@ -26,8 +26,7 @@ NodeSpec IdentityNode::spec() {
   s.doc = "Emits its input packet unchanged (no pixel copy). sleep_ms simulates a slow stage; fail_every/"
           "fail_offset make it fail on frames with seq % fail_every == fail_offset; drop_every/drop_offset make "
           "it emit nothing for such frames.";
-  s.input("IN", PortType::Frame, "any frame");
-  s.output("OUT", PortType::Frame, "the same frame");
+  s.input(kIn).output(kOut);
   s.params_from(IdentityParams::schema());
   s.example = "- id: pass\n  type: Identity\n  inputs: {IN: frames}\n  outputs: {OUT: frames2}";
   return s;
@@ -52,7 +51,7 @@ Status IdentityNode::process(ProcessContext& ctx) {
     return Status::error("planted failure");
   }
   if (drop_every_ > 0 && seq % drop_every_ == drop_offset_) return Status::ok();
-  ctx.emit_packet(0, ctx.input(0));
+  ctx.emit_packet(0, ctx.input(0));  // the same packet, by index: no copy, no tag lookup (the per-hop benchmark)
   return Status::ok();
 }
 

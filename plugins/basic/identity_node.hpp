@@ -26,6 +26,8 @@ struct IdentityParams {
 
 class IdentityNode : public Node {
  public:
+  static constexpr In<Frame> kIn{"IN", "any frame"};
+  static constexpr Out<Frame> kOut{"OUT", "the same frame"};
   static NodeSpec spec();
   Status open(const Params& p) override;
   Status process(ProcessContext& ctx) override;

@@ -46,7 +46,7 @@ Status TrainedClassifierBase::classify(ProcessContext& ctx, const learn::ModelHe
   if (!f.reject_reason.empty()) {
     g.rejected = true;
     g.reason = f.reject_reason;
-    ctx.emit("GESTURE", std::move(g));
+    ctx.emit(kGestureOut, std::move(g));
     return Status::ok();
   }
   if (!checked_) {
@@ -66,7 +66,7 @@ Status TrainedClassifierBase::classify(ProcessContext& ctx, const learn::ModelHe
     g.rejected = true;
     g.reason = "low_score";
   }
-  ctx.emit("GESTURE", std::move(g));
+  ctx.emit(kGestureOut, std::move(g));
   return Status::ok();
 }
 

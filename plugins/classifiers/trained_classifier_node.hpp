@@ -16,6 +16,7 @@ namespace gf {
 class TrainedClassifierBase : public Node {
  public:
   static constexpr In<Features> kFeatures{"FEATURES", "the feature vector the model was trained on"};
+  static constexpr Out<Gesture> kGestureOut{"GESTURE", ""};  ///< what classify() emits on (the subclasses' GESTURE)
 
  protected:
   void open_common(const std::string& model, double min_score);

@@ -11,8 +11,27 @@
 
 #include "gf/label_track.hpp"
 #include "gf/log.hpp"
+#include "gf/param_schema.hpp"
 
 namespace gf {
+
+namespace {
+struct RosbagSourceParams {
+  std::string path, topic, labels;
+  long long limit = 0;
+  static const ParamSchema<RosbagSourceParams>& schema() {
+    static const auto s = ParamSchema<RosbagSourceParams>::build([](auto& d) {
+      using P = RosbagSourceParams;
+      d.field(&P::path, "path", "ROS 1 bag file").require();
+      d.field(&P::topic, "topic", "image topic (empty = the first sensor_msgs/Image or CompressedImage topic)");
+      d.field(&P::labels, "labels", "label track CSV 'frame,label'; empty = <path>.labels.csv if it exists; 'none'");
+      d.field(&P::limit, "limit", "read at most this many frames (0 = all)").range(0, 1e12);
+    });
+    return s;
+  }
+};
+constexpr Out<Frame> kFrame{"FRAME", "decoded image"};
+}  // namespace
 
 struct RosbagSourceNode::State {
   rosbag::Bag bag;
@@ -37,11 +56,7 @@ NodeSpec RosbagSourceNode::spec() {
   uri.schemes = {"bag"};
   uri.extensions = {".bag"};
   s.opens(uri);
-  s.output("FRAME", PortType::Frame, "decoded image");
-  s.param(param_required("path", ParamType::String, "ROS 1 bag file"));
-  s.param(param_string("topic", "", "image topic (empty = the first sensor_msgs/Image or CompressedImage topic)"));
-  s.param(param_string("labels", "", "label track CSV 'frame,label'; empty = <path>.labels.csv if it exists; 'none'"));
-  s.param(param_int("limit", 0, "read at most this many frames (0 = all)").range(0, 1e12));
+  s.output(kFrame).params_from(RosbagSourceParams::schema());
   s.example = "- id: bag\n  type: RosbagSource\n  params: {path: session.bag, topic: /camera/image_raw}\n  outputs: {FRAME: frames}";
   return s;
 }
@@ -52,9 +67,10 @@ static bool is_image_type(const std::string& t) {
 
 Status RosbagSourceNode::open(const Params& p) {
   State& S = *st_;
-  S.path = p.get<std::string>("path");
-  S.topic = p.get<std::string>("topic");
-  S.limit = p.get<long long>("limit");
+  const RosbagSourceParams cfg = RosbagSourceParams::schema().read(p);
+  S.path = cfg.path;
+  S.topic = cfg.topic;
+  S.limit = cfg.limit;
   if (!std::filesystem::exists(S.path)) return Status::error(S.path + ": no such bag file");
   try {
     S.bag.open(S.path, rosbag::bagmode::Read);
@@ -74,7 +90,7 @@ Status RosbagSourceNode::open(const Params& p) {
   if (S.view->size() == 0)
     return Status::error(S.path + ": topic '" + S.topic + "' has no messages (the bag has: " + topics + ")");
   S.it = S.view->begin();
-  std::string lp = p.get<std::string>("labels");
+  std::string lp = cfg.labels;
   if (lp.empty() && std::filesystem::exists(S.path + ".labels.csv")) lp = S.path + ".labels.csv";
   if (!lp.empty() && lp != "none") {
     try {
@@ -155,7 +171,7 @@ Status RosbagSourceNode::process(ProcessContext& ctx) {
     f.source = S.path;
     f.label = S.labels.at(index);
     ctx.set_clock(static_cast<std::uint64_t>(index), stamp - S.t0);
-    ctx.emit("FRAME", std::move(f));
+    ctx.emit(kFrame, std::move(f));
     return Status::ok();
   }
   return Status::end_of_stream();

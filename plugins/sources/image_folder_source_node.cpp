@@ -1,11 +1,49 @@
 #include "image_folder_source_node.hpp"
 
+#include "gf/param_schema.hpp"
+
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "gf/log.hpp"
 
 namespace gf {
+
+namespace {
+// Its params: the dataset options core's dataset_options() reads (classes ... group_origin), and its own.
+struct ImageFolderSourceParams {
+  std::string path;
+  std::vector<std::string> classes, aliases;
+  std::string split = "all", split_by = "seed";
+  double test_fraction = 0.3;
+  long long seed = 1;
+  std::string group_regex;
+  long long group_size = 0, group_origin = 0;
+  int max_side = 0;
+  long long limit = 0;
+  double fps = 30;
+  static const ParamSchema<ImageFolderSourceParams>& schema() {
+    static const auto s = ParamSchema<ImageFolderSourceParams>::build([](auto& d) {
+      using P = ImageFolderSourceParams;
+      d.field(&P::path, "path", "dataset folder, or a .csv/.yaml manifest").require();
+      d.field(&P::classes, "classes", "dataset labels to keep, in this order (empty = all)");
+      d.field(&P::aliases, "aliases", "label renames, each 'label=name' (e.g. '0=fist')");
+      d.choice(&P::split, "split", {"all", "train", "test"}, "which part of the split to read");
+      d.choice(&P::split_by, "split_by", {"seed", "group"}, "split on a seeded hash of the path, or of the person/session");
+      d.field(&P::test_fraction, "test_fraction", "share of items (or groups) in the test split").range(0, 1);
+      d.field(&P::seed, "seed", "split seed").range(0, 2147483647);
+      d.field(&P::group_regex, "group_regex", "folder datasets: person/session from the file name (first capture group)");
+      d.field(&P::group_size, "group_size", "with group_regex: group = (number - group_origin) / group_size").range(0, 1e9);
+      d.field(&P::group_origin, "group_origin", "see group_size").range(-1e12, 1e12);
+      d.field(&P::max_side, "max_side", "shrink images whose longer side exceeds this (0 = keep size)").range(0, 100000);
+      d.field(&P::limit, "limit", "read at most this many items (0 = all)").range(0, 1e9);
+      d.field(&P::fps, "fps", "frame rate for timestamps").above(0).at_most(10000);
+    });
+    return s;
+  }
+};
+constexpr Out<Frame> kFrame{"FRAME", "image with label and truth mask"};
+}  // namespace
 
 NodeSpec ImageFolderSourceNode::spec() {
   NodeSpec s;
@@ -20,20 +58,7 @@ NodeSpec ImageFolderSourceNode::spec() {
   uri.directories = true;
   uri.dataset = true;
   s.opens(uri);
-  s.output("FRAME", PortType::Frame, "image with label and truth mask");
-  s.param(param_required("path", ParamType::String, "dataset folder, or a .csv/.yaml manifest"));
-  s.param(param_strings("classes", {}, "dataset labels to keep, in this order (empty = all)"));
-  s.param(param_strings("aliases", {}, "label renames, each 'label=name' (e.g. '0=fist')"));
-  s.param(param_enum("split", "all", {"all", "train", "test"}, "which part of the split to read"));
-  s.param(param_enum("split_by", "seed", {"seed", "group"}, "split on a seeded hash of the path, or of the person/session"));
-  s.param(param_double("test_fraction", 0.3, "share of items (or groups) in the test split").range(0, 1));
-  s.param(param_int("seed", 1, "split seed").range(0, 2147483647));
-  s.param(param_string("group_regex", "", "folder datasets: person/session from the file name (first capture group)"));
-  s.param(param_int("group_size", 0, "with group_regex: group = (number - group_origin) / group_size").range(0, 1e9));
-  s.param(param_int("group_origin", 0, "see group_size").range(-1e12, 1e12));
-  s.param(param_int("max_side", 0, "shrink images whose longer side exceeds this (0 = keep size)").range(0, 100000));
-  s.param(param_int("limit", 0, "read at most this many items (0 = all)").range(0, 1e9));
-  s.param(param_double("fps", 30, "frame rate for timestamps").above(0).at_most(10000));
+  s.output(kFrame).params_from(ImageFolderSourceParams::schema());
   s.example =
       "- id: data\n  type: ImageFolderSource\n  params: {path: ../shared/data/sign-language-digits/Dataset, "
       "classes: [\"0\", \"1\", \"2\"]}\n  outputs: {FRAME: frames}";
@@ -41,14 +66,15 @@ NodeSpec ImageFolderSourceNode::spec() {
 }
 
 Status ImageFolderSourceNode::open(const Params& p) {
+  const ImageFolderSourceParams cfg = ImageFolderSourceParams::schema().read(p);
   try {
-    ds_ = load_dataset(p.get<std::string>("path"), dataset_options(p));
+    ds_ = load_dataset(cfg.path, dataset_options(p));
   } catch (const DatasetError& e) {
     return Status::error(e.what());
   }
-  max_side_ = p.get<int>("max_side");
-  limit_ = static_cast<std::size_t>(p.get<long long>("limit"));
-  fps_ = p.get<double>("fps");
+  max_side_ = cfg.max_side;
+  limit_ = static_cast<std::size_t>(cfg.limit);
+  fps_ = cfg.fps;
   std::string counts;
   for (auto& l : ds_.labels) counts += (counts.empty() ? "" : ", ") + l + ": " + std::to_string(ds_.per_label[l]);
   log().info("dataset {}: {} images ({}){}", ds_.root, ds_.items.size(), counts,
@@ -90,7 +116,7 @@ Status ImageFolderSourceNode::process(ProcessContext& ctx) {
     f.source = it.path;
     f.label = it.label;
     ctx.set_clock(i, static_cast<double>(i) / fps_);
-    ctx.emit("FRAME", std::move(f));
+    ctx.emit(kFrame, std::move(f));
     ++emitted_;
     return Status::ok();
   }

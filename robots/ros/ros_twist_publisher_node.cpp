@@ -7,8 +7,33 @@
 
 #include "gf/command.hpp"
 #include "gf/log.hpp"
+#include "gf/param_schema.hpp"
 
 namespace gf {
+
+namespace {
+struct RosTwistParams {
+  std::string topic = "/cmd_vel";
+  double rate = 10, linear_speed = 0.2, angular_speed = 1.0, command_timeout = 0.5;
+  std::string node_name = "gestureflow";
+  double master_timeout = 3;
+  static const ParamSchema<RosTwistParams>& schema() {
+    static const auto s = ParamSchema<RosTwistParams>::build([](auto& d) {
+      using P = RosTwistParams;
+      d.field(&P::topic, "topic", "Twist topic (a real Kobuki: /mobile_base/commands/velocity)");
+      d.field(&P::rate, "rate", "publishing rate while a command is active (Hz)").above(0).at_most(1000);
+      d.field(&P::linear_speed, "linear_speed", "m/s for forward/backward").range(0, 0.7);
+      d.field(&P::angular_speed, "angular_speed", "rad/s for the turns").range(0, 3.1416);
+      d.field(&P::command_timeout, "command_timeout", "no fresh command for this long: publish zero and stop (s)").above(0).at_most(60);
+      d.field(&P::node_name, "node_name", "ROS node name");
+      d.field(&P::master_timeout, "master_timeout", "seconds to wait for the ROS master at open()").above(0).at_most(600);
+    });
+    return s;
+  }
+};
+constexpr In<Command> kCommand{"COMMAND", "the active command (CommandPolicy)"};
+}  // namespace
+
 
 struct RosTwistPublisherNode::Ros {
   std::unique_ptr<ros::NodeHandle> nh;
@@ -27,29 +52,23 @@ NodeSpec RosTwistPublisherNode::spec() {
           "on command timeout and on shutdown (Ctrl-C too). forward/backward = +-linear_speed, turn_left/right = "
           "+-angular_speed. Needs a ROS master at ROS_MASTER_URI (clear error if none); a lost master is retried "
           "from the publishing thread without blocking the pipeline.";
-  s.input("COMMAND", PortType::Command, "the active command (CommandPolicy)");
-  s.param(param_string("topic", "/cmd_vel", "Twist topic (a real Kobuki: /mobile_base/commands/velocity)"));
-  s.param(param_double("rate", 10, "publishing rate while a command is active (Hz)").above(0).at_most(1000));
-  s.param(param_double("linear_speed", 0.2, "m/s for forward/backward").range(0, 0.7));
-  s.param(param_double("angular_speed", 1.0, "rad/s for the turns").range(0, 3.1416));
-  s.param(param_double("command_timeout", 0.5, "no fresh command for this long: publish zero and stop (s)").above(0).at_most(60));
-  s.param(param_string("node_name", "gestureflow", "ROS node name"));
-  s.param(param_double("master_timeout", 3, "seconds to wait for the ROS master at open()").above(0).at_most(600));
+  s.input(kCommand).params_from(RosTwistParams::schema());
   s.example = "- id: ros\n  type: RosTwistPublisher\n  params: {topic: /cmd_vel}\n  inputs: {COMMAND: command}";
   return s;
 }
 
 Status RosTwistPublisherNode::open(const Params& p) {
-  topic_ = p.get<std::string>("topic");
-  rate_ = p.get<double>("rate");
-  v_ = p.get<double>("linear_speed");
-  w_ = p.get<double>("angular_speed");
-  timeout_ = p.get<double>("command_timeout");
+  const RosTwistParams cfg = RosTwistParams::schema().read(p);
+  topic_ = cfg.topic;
+  rate_ = cfg.rate;
+  v_ = cfg.linear_speed;
+  w_ = cfg.angular_speed;
+  timeout_ = cfg.command_timeout;
   if (!ros::isInitialized()) {
     ros::M_string remap;
-    ros::init(remap, p.get<std::string>("node_name"), ros::init_options::NoSigintHandler | ros::init_options::NoRosout);
+    ros::init(remap, cfg.node_name, ros::init_options::NoSigintHandler | ros::init_options::NoRosout);
   }
-  const double wait = p.get<double>("master_timeout");
+  const double wait = cfg.master_timeout;
   const double t0 = now_s();
   while (!ros::master::check()) {
     if (now_s() - t0 > wait)
@@ -66,7 +85,7 @@ Status RosTwistPublisherNode::open(const Params& p) {
 }
 
 Status RosTwistPublisherNode::process(ProcessContext& ctx) {
-  const Command& c = ctx.in<Command>("COMMAND");
+  const Command& c = ctx.in(kCommand);
   const Twist2 tw = twist_of(c, v_, w_);
   const double v = tw.v, w = tw.w;
   {

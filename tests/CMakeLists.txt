@@ -166,6 +166,10 @@ foreach(p knn neighbour_vote)
   target_link_libraries(gf_test_${p} PRIVATE gestureflow_core)
   set_target_properties(gf_test_${p} PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${GF_SDK_PLUGIN_DIR})
 endforeach()
+# ... and one that reuses the name "Neighbours" for another struct (in its own folder: it must be refused).
+add_library(gf_test_alias MODULE plugins/alias_plugin.cpp)
+target_link_libraries(gf_test_alias PRIVATE gestureflow_core)
+set_target_properties(gf_test_alias PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/alias_plugin)
 get_property(GF_ALL_PLUGINS GLOBAL PROPERTY GF_PLUGINS)
 set(GF_PLUGIN_LINKS "")
 foreach(p ${GF_ALL_PLUGINS})
@@ -179,13 +183,14 @@ target_compile_definitions(sdk_tests PRIVATE
   GF_PLUGIN_DIR="${GF_PLUGIN_OUTPUT_DIR}"
   GF_TEST_PLUGIN_DIR="${GF_TEST_PLUGIN_DIR}"
   GF_SDK_PLUGIN_DIR="${GF_SDK_PLUGIN_DIR}"
+  GF_ALIAS_PLUGIN_DIR="${CMAKE_CURRENT_BINARY_DIR}/alias_plugin"
   GF_BROKEN_DIR="${GF_BROKEN_DIR}"
   GF_CLI="$<TARGET_FILE:gestureflow>"
   GF_LINK_LISTS="${CMAKE_CURRENT_BINARY_DIR}/link_lists.txt")
 # What the command links and what the plugins are and link, one line each (read by the guard test).
 file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/link_lists.txt CONTENT
   "$<JOIN:$<TARGET_PROPERTY:gestureflow,LINK_LIBRARIES>,,>\n$<JOIN:${GF_PLUGIN_LINKS},,>\n")
-add_dependencies(sdk_tests gestureflow gf_test_knn gf_test_neighbour_vote ${GF_ALL_PLUGINS})
+add_dependencies(sdk_tests gestureflow gf_test_knn gf_test_neighbour_vote gf_test_alias ${GF_ALL_PLUGINS})
 gtest_discover_tests(sdk_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 # Typed ports: a wrong payload type does not compile (and the right one does, with the same flags).

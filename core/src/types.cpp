@@ -16,6 +16,14 @@ namespace {
 struct PacketTypes {
   std::mutex mu;
   std::deque<std::string> names{"Frame", "Mask", "HandRegions", "Features", "Gesture", "Command", "RobotState"};
+  struct Cpp {
+    std::string type;  ///< typeid name; empty when registered by name only
+    std::size_t size = 0;
+  };
+  std::deque<Cpp> cpp{{typeid(Frame).name(), sizeof(Frame)},         {typeid(Mask).name(), sizeof(Mask)},
+                      {typeid(HandRegions).name(), sizeof(HandRegions)}, {typeid(Features).name(), sizeof(Features)},
+                      {typeid(Gesture).name(), sizeof(Gesture)},     {typeid(Command).name(), sizeof(Command)},
+                      {typeid(RobotState).name(), sizeof(RobotState)}};
 };
 PacketTypes& packet_types() {
   static PacketTypes* t = new PacketTypes;  // never destroyed: names outlive every plugin's static destructors
@@ -29,16 +37,28 @@ const char* port_type_name(PortType t) {
   return t.id() < pt.names.size() ? pt.names[t.id()].c_str() : "?";
 }
 
-PortType register_packet_type(const std::string& name) {
+PortType register_packet_type(const std::string& name, const char* cpp_type, std::size_t size) {
   auto& pt = packet_types();
   std::lock_guard<std::mutex> lk(pt.mu);
-  for (std::size_t i = 0; i < pt.names.size(); ++i)
-    if (pt.names[i] == name) return PortType(static_cast<std::uint16_t>(i));
+  const std::string want = cpp_type ? cpp_type : "";
+  for (std::size_t i = 0; i < pt.names.size(); ++i) {
+    if (pt.names[i] != name) continue;
+    auto& have = pt.cpp[i];
+    if (!want.empty() && !have.type.empty() && (have.type != want || have.size != size))
+      throw std::logic_error("packet type '" + name + "' is already registered for C++ type " + have.type + " (" +
+                             std::to_string(have.size) + " bytes); registering it again for " + want + " (" +
+                             std::to_string(size) + " bytes) would alias two payloads: rename one, or share one header");
+    if (have.type.empty() && !want.empty()) have = {want, size};
+    return PortType(static_cast<std::uint16_t>(i));
+  }
   if (name.empty()) throw std::invalid_argument("a packet type needs a name");
   if (pt.names.size() >= 65535) throw std::length_error("too many packet types");
   pt.names.push_back(name);
+  pt.cpp.push_back({want, want.empty() ? 0 : size});
   return PortType(static_cast<std::uint16_t>(pt.names.size() - 1));
 }
+
+PortType register_packet_type(const std::string& name) { return register_packet_type(name, nullptr, 0); }
 
 std::vector<std::string> packet_type_names() {
   auto& pt = packet_types();

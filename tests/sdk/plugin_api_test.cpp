@@ -222,6 +222,13 @@ TEST(PacketTypes, APluginTypeIsCheckedAcrossPlugins) {
             std::string::npos)
       << bad.str();
   EXPECT_EQ(register_packet_type("Neighbours"), register_packet_type("Neighbours"));
+  // A plugin that registers another struct under "Neighbours" is refused, naming both types; nothing of it loads.
+  PluginReport alias = load_plugins(reg, {GF_ALIAS_PLUGIN_DIR});
+  ASSERT_EQ(alias.errors.size(), 1u);
+  EXPECT_NE(alias.errors[0].find("packet type 'Neighbours' is already registered for C++ type"), std::string::npos)
+      << alias.errors[0];
+  EXPECT_NE(alias.errors[0].find("would alias two payloads"), std::string::npos) << alias.errors[0];
+  EXPECT_EQ(reg.find("AliasSink"), nullptr);
   EXPECT_EQ(register_packet_type("Frame"), PortType::Frame);
   EXPECT_STREQ(port_type_name(register_packet_type("Neighbours")), "Neighbours");
 }

@@ -6,6 +6,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <typeinfo>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -46,6 +47,9 @@ GF_API const char* port_type_name(PortType t);
 /// The type registered under `name`, registering it on first use (thread-safe; the same name gives the same type
 /// in every plugin). Built-in names give the built-in types.
 GF_API PortType register_packet_type(const std::string& name);
+/// The same, naming the C++ type behind it (typeid name and size): a second registration of `name` for another
+/// struct throws std::logic_error naming both, so two plugins cannot alias different payloads under one name.
+GF_API PortType register_packet_type(const std::string& name, const char* cpp_type, std::size_t size);
 /// Every packet type known now, built-in first, then in registration order.
 GF_API std::vector<std::string> packet_type_names();
 
@@ -135,7 +139,7 @@ GF_PORT_TRAIT(RobotState)
 #define GF_PACKET_TYPE(T, NAME)                                                  \
   template <> struct gf::PortTraits<T> {                                         \
     static gf::PortType type() {                                                 \
-      static const gf::PortType t = gf::register_packet_type(NAME);              \
+      static const gf::PortType t = gf::register_packet_type(NAME, typeid(T).name(), sizeof(T)); \
       return t;                                                                  \
     }                                                                            \
   };

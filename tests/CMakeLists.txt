@@ -5,6 +5,16 @@ include(GoogleTest)
 set(GF_TEST_PLUGIN_DIR ${CMAKE_CURRENT_BINARY_DIR}/plugins)
 set(GF_BROKEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/broken_plugins)
 
+# What every suite is told: the source tree, the plugin folders and the command under test.
+function(gf_test_definitions target)
+  target_compile_definitions(${target} PRIVATE
+    GF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    GF_PLUGIN_DIR="${GF_PLUGIN_OUTPUT_DIR}"
+    GF_TEST_PLUGIN_DIR="${GF_TEST_PLUGIN_DIR}"
+    GF_BROKEN_DIR="${GF_BROKEN_DIR}"
+    GF_CLI="$<TARGET_FILE:gestureflow>")
+endfunction()
+
 # Test-only node types, in their own folder (never on the default search path).
 add_library(gf_test_nodes MODULE plugins/test_nodes_plugin.cpp)
 target_link_libraries(gf_test_nodes PRIVATE gestureflow_core)
@@ -32,12 +42,7 @@ add_executable(core_tests
   core/cli_test.cpp
   core/metrics_test.cpp)
 target_link_libraries(core_tests PRIVATE gestureflow_testing GTest::gtest GTest::gtest_main)
-target_compile_definitions(core_tests PRIVATE
-  GF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  GF_PLUGIN_DIR="${GF_PLUGIN_OUTPUT_DIR}"
-  GF_TEST_PLUGIN_DIR="${GF_TEST_PLUGIN_DIR}"
-  GF_BROKEN_DIR="${GF_BROKEN_DIR}"
-  GF_CLI="$<TARGET_FILE:gestureflow>")
+gf_test_definitions(core_tests)
 add_dependencies(core_tests gestureflow gf_basic gf_test_nodes ${GF_BROKEN_TARGETS})
 gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 
@@ -52,12 +57,7 @@ add_executable(io_tests
   io/sinks_test.cpp)
 target_include_directories(io_tests PRIVATE core)
 target_link_libraries(io_tests PRIVATE gestureflow_testing gestureflow_render GTest::gtest GTest::gtest_main)
-target_compile_definitions(io_tests PRIVATE
-  GF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  GF_PLUGIN_DIR="${GF_PLUGIN_OUTPUT_DIR}"
-  GF_TEST_PLUGIN_DIR="${GF_TEST_PLUGIN_DIR}"
-  GF_BROKEN_DIR="${GF_BROKEN_DIR}"
-  GF_CLI="$<TARGET_FILE:gestureflow>")
+gf_test_definitions(io_tests)
 add_dependencies(io_tests gestureflow gf_basic gf_sources gf_synth gf_sinks gf_test_nodes)
 gtest_discover_tests(io_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
@@ -106,12 +106,7 @@ target_include_directories(pipeline_tests PRIVATE core io ${PROJECT_SOURCE_DIR}/
   ${PROJECT_SOURCE_DIR}/plugins/classifiers)
 target_link_libraries(pipeline_tests PRIVATE gestureflow_testing gf_skin_model gestureflow_render gf_learn
   nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
-target_compile_definitions(pipeline_tests PRIVATE
-  GF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  GF_PLUGIN_DIR="${GF_PLUGIN_OUTPUT_DIR}"
-  GF_TEST_PLUGIN_DIR="${GF_TEST_PLUGIN_DIR}"
-  GF_BROKEN_DIR="${GF_BROKEN_DIR}"
-  GF_CLI="$<TARGET_FILE:gestureflow>")
+gf_test_definitions(pipeline_tests)
 add_dependencies(pipeline_tests gestureflow gf_basic gf_sources gf_synth gf_sinks gf_skin gf_gating gf_features
   gf_classifiers gf_test_nodes)
 gtest_discover_tests(pipeline_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
@@ -120,12 +115,7 @@ gtest_discover_tests(pipeline_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 add_executable(compare_tests core/test_env.cpp io/io_env.cpp compare/compare_test.cpp)
 target_include_directories(compare_tests PRIVATE core io)
 target_link_libraries(compare_tests PRIVATE gestureflow_testing nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
-target_compile_definitions(compare_tests PRIVATE
-  GF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  GF_PLUGIN_DIR="${GF_PLUGIN_OUTPUT_DIR}"
-  GF_TEST_PLUGIN_DIR="${GF_TEST_PLUGIN_DIR}"
-  GF_BROKEN_DIR="${GF_BROKEN_DIR}"
-  GF_CLI="$<TARGET_FILE:gestureflow>")
+gf_test_definitions(compare_tests)
 add_dependencies(compare_tests gestureflow gf_basic gf_sources gf_synth gf_sinks gf_skin gf_gating gf_features
   gf_classifiers)
 gtest_discover_tests(compare_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
@@ -134,12 +124,7 @@ gtest_discover_tests(compare_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 add_executable(robot_tests core/test_env.cpp io/io_env.cpp robots/policy_test.cpp robots/turtlebot_test.cpp)
 target_include_directories(robot_tests PRIVATE core io)
 target_link_libraries(robot_tests PRIVATE gestureflow_testing gf_diff_drive GTest::gtest GTest::gtest_main)
-target_compile_definitions(robot_tests PRIVATE
-  GF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  GF_PLUGIN_DIR="${GF_PLUGIN_OUTPUT_DIR}"
-  GF_TEST_PLUGIN_DIR="${GF_TEST_PLUGIN_DIR}"
-  GF_BROKEN_DIR="${GF_BROKEN_DIR}"
-  GF_CLI="$<TARGET_FILE:gestureflow>")
+gf_test_definitions(robot_tests)
 add_dependencies(robot_tests gestureflow gf_basic gf_policy gf_turtlebot gf_test_nodes)
 gtest_discover_tests(robot_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
@@ -147,12 +132,7 @@ gtest_discover_tests(robot_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 add_executable(expectations_tests core/test_env.cpp io/io_env.cpp expectations/expectations_test.cpp)
 target_include_directories(expectations_tests PRIVATE core io)
 target_link_libraries(expectations_tests PRIVATE gestureflow_testing nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
-target_compile_definitions(expectations_tests PRIVATE
-  GF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  GF_PLUGIN_DIR="${GF_PLUGIN_OUTPUT_DIR}"
-  GF_TEST_PLUGIN_DIR="${GF_TEST_PLUGIN_DIR}"
-  GF_BROKEN_DIR="${GF_BROKEN_DIR}"
-  GF_CLI="$<TARGET_FILE:gestureflow>")
+gf_test_definitions(expectations_tests)
 get_property(GF_ALL_PLUGINS GLOBAL PROPERTY GF_PLUGINS)
 add_dependencies(expectations_tests gestureflow ${GF_ALL_PLUGINS})
 gtest_discover_tests(expectations_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
@@ -178,14 +158,10 @@ endforeach()
 add_executable(sdk_tests core/test_env.cpp io/io_env.cpp sdk/plugin_api_test.cpp)
 target_include_directories(sdk_tests PRIVATE core io)
 target_link_libraries(sdk_tests PRIVATE gestureflow_testing nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
+gf_test_definitions(sdk_tests)
 target_compile_definitions(sdk_tests PRIVATE
-  GF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  GF_PLUGIN_DIR="${GF_PLUGIN_OUTPUT_DIR}"
-  GF_TEST_PLUGIN_DIR="${GF_TEST_PLUGIN_DIR}"
   GF_SDK_PLUGIN_DIR="${GF_SDK_PLUGIN_DIR}"
   GF_ALIAS_PLUGIN_DIR="${CMAKE_CURRENT_BINARY_DIR}/alias_plugin"
-  GF_BROKEN_DIR="${GF_BROKEN_DIR}"
-  GF_CLI="$<TARGET_FILE:gestureflow>"
   GF_LINK_LISTS="${CMAKE_CURRENT_BINARY_DIR}/link_lists.txt")
 # What the command links and what the plugins are and link, one line each (read by the guard test).
 file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/link_lists.txt CONTENT

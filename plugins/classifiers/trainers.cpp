@@ -20,8 +20,6 @@ namespace gf {
 
 namespace {
 
-std::string pct(double v) { return percent(v); }
-
 void write_text(const std::filesystem::path& p, const std::string& s) {
   std::ofstream f(p, std::ios::binary);
   f << s;
@@ -70,7 +68,8 @@ YAML::Node provenance_with(const TrainContext& c, const learn::TrainSet& set, co
 
 // The held-out part as LIBSVM data (accepted frames of known classes only).
 void held_out_xy(const TrainData& d, const learn::TrainSet& set, std::vector<std::vector<double>>& x, std::vector<int>& y) {
-  for (auto& s : d.held_out) {
+  if (!d.held_out) return;
+  for (auto& s : d.held_out()) {
     const Features& f = s.packet.get<Features>();
     if (!f.reject_reason.empty()) continue;
     auto it = std::find(set.classes.begin(), set.classes.end(), s.label);
@@ -129,7 +128,7 @@ Status fit_svm(TrainContext& c, TrainReport& r) {
     r.line(b);
     std::snprintf(b, sizeof b,
                   "  best: C = 2^%g = %g, gamma = 2^%g = %g, cross-validated accuracy %s, %d support vectors",
-                  std::log2(sr.c), sr.c, std::log2(sr.gamma), sr.gamma, pct(sr.cv_accuracy).c_str(), sr.support_vectors);
+                  std::log2(sr.c), sr.c, std::log2(sr.gamma), sr.gamma, percent(sr.cv_accuracy).c_str(), sr.support_vectors);
     r.line(b);
     YAML::Node fig;
     fig["C"] = sr.c;
@@ -181,7 +180,7 @@ Status fit_template(TrainContext& c, TrainReport& r) {
     std::snprintf(b, sizeof b, ", %.2f s", tr.seconds);
     r.line("templates: " + std::to_string(m.templates().size()) + " (" + std::to_string(o.templates_per_class) +
            " per class, k-medoids), distance " + o.metric + " over " + join(to.features) + "; accuracy on the train part " +
-           pct(tr.train_accuracy) + b);
+           percent(tr.train_accuracy) + b);
     YAML::Node fig;
     fig["metric"] = o.metric;
     YAML::Node use(YAML::NodeType::Sequence);

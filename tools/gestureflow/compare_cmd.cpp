@@ -80,12 +80,6 @@ struct Entry {
 };
 
 
-std::string lower_ext(const std::string& p) {
-  std::string e = fs::path(p).extension().string();
-  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return e;
-}
-
 bool is_results_file(const std::string& p) {
   const std::string e = lower_ext(p);
   if (e == ".jsonl" || e == ".json") return true;
@@ -197,11 +191,9 @@ SourcePlan plan_source(const CompareArgs& a, const Entry* first) {
   s.node.id = kSourceId;
   s.node.inputs.clear();
   const NodeSpec& sspec = Registry::global().find(s.node.type)->spec;
+  s.node.outputs.clear();  // its Frame output, and only that, is the shared `frames` stream
   for (auto& port : sspec.outputs)
     if (port.type == PortType::Frame && s.node.outputs.empty()) s.node.outputs = {PortBinding{port.tag, kFrames, {}, {}}};
-  if (!first || s.node.type != first->cfg.nodes[static_cast<std::size_t>(first->src)].type || s.node.outputs.size() != 1)
-    s.node.outputs.resize(std::min<std::size_t>(s.node.outputs.size(), 1));
-  for (auto& b : s.node.outputs) b.stream = kFrames;
   s.node.on_error = ErrorPolicy::Stop;
   s.folder = sspec.source_uri && sspec.source_uri->dataset;
   const std::string path_param = sspec.source_uri ? sspec.source_uri->arg_param : "path";

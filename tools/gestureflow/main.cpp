@@ -65,6 +65,7 @@ int main(int argc, char** argv) {
   std::string log_level = "info";
   std::vector<std::string> extra_dirs;
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical, off")->default_val("info");
+  // Declared for --help and parsing; plugin_dirs_in() reads it before parsing, since plugins add flags.
   app.add_option("--plugin-dir", extra_dirs, "extra plugin folder, searched first (repeatable)");
   app.set_version_flag("--version", std::string("gestureflow ") + GF_CORE_VERSION + " (" + gf::core_build_id() + ")");
 

@@ -12,12 +12,11 @@
 
 namespace gf::cli {
 
-namespace {
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return s;
+std::string lower_ext(const std::string& path) {
+  std::string e = std::filesystem::path(path).extension().string();
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return e;
 }
-}  // namespace
 
 const NodeTypeInfo* source_for(const std::string& uri, std::string& arg, std::string& why) {
   const Registry& reg = Registry::global();
@@ -39,7 +38,7 @@ const NodeTypeInfo* source_for(const std::string& uri, std::string& arg, std::st
   namespace fs = std::filesystem;
   std::error_code ec;
   const bool dir = fs::is_directory(uri, ec);
-  const std::string ext = lower(fs::path(uri).extension().string());
+  const std::string ext = lower_ext(uri);
   for (auto& t : reg.types()) {
     const NodeTypeInfo* info = reg.find(t);
     if (!info->spec.source_uri) continue;

@@ -22,6 +22,9 @@ struct Failure {
 /// Runs `fn`; a Failure or any other exception becomes "error: ..." on stderr and an exit code (1 for exceptions).
 int guarded(const std::function<int()>& fn);
 
+/// A path's extension in lower case, with the dot (".avi"); empty when it has none.
+std::string lower_ext(const std::string& path);
+
 /// The source node type that opens `uri`: "SCHEME:ARG" or a bare "SCHEME" by the schemes sources declare, else a
 /// path by its extension (or a folder). Sets `arg` to the part the source's arg_param takes. Null when none does;
 /// `why` then says what was tried.
@@ -35,7 +38,7 @@ bool swap_source(gf::GraphConfig& cfg, const std::string& uri);
 /// run, train and compare.
 class StopOnSignal {
  public:
-  explicit StopOnSignal(class gf::Graph* graph);
+  explicit StopOnSignal(gf::Graph* graph);
   ~StopOnSignal();
   StopOnSignal(const StopOnSignal&) = delete;
   StopOnSignal& operator=(const StopOnSignal&) = delete;

@@ -38,8 +38,6 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-std::string pct(double v) { return percent(v); }
-
 // YAML figures (what a trainer reports) as JSON, numbers as numbers.
 json to_json(const YAML::Node& n) {
   switch (n.Type()) {
@@ -321,8 +319,8 @@ json evaluate(const GraphConfig& cfg, const SourcePart& sp, const NodeConfig& cl
   const std::size_t n = conf.total(), correct = conf.correct(), rej = conf.rejected();
   const double acc = n ? static_cast<double>(correct) / static_cast<double>(n) : 0;
   const double acc_acc = n > rej ? static_cast<double>(correct) / static_cast<double>(n - rej) : 0;
-  std::cout << "test part: " << n << " images in " << std::fixed << std::setprecision(1) << ev_s << " s: accuracy " << pct(acc)
-            << " (rejections as errors), " << pct(acc_acc) << " of accepted; rejected " << pct(n ? double(rej) / n : 0);
+  std::cout << "test part: " << n << " images in " << std::fixed << std::setprecision(1) << ev_s << " s: accuracy " << percent(acc)
+            << " (rejections as errors), " << percent(acc_acc) << " of accepted; rejected " << percent(n ? double(rej) / n : 0);
   if (rej) {
     std::cout << " (";
     bool first = true;
@@ -336,7 +334,7 @@ json evaluate(const GraphConfig& cfg, const SourcePart& sp, const NodeConfig& cl
     const std::size_t nc = conf.row_total(c), ok = conf.counts[c][c], rc = conf.counts[c][rejcol];
     const double ac = nc ? static_cast<double>(ok) / static_cast<double>(nc) : 0;
     char b[160];
-    std::snprintf(b, sizeof b, "  %-8s %4zu  %7zu  %8zu  %8s\n", conf.rows[c].c_str(), nc, ok, rc, pct(ac).c_str());
+    std::snprintf(b, sizeof b, "  %-8s %4zu  %7zu  %8zu  %8s\n", conf.rows[c].c_str(), nc, ok, rc, percent(ac).c_str());
     std::cout << b;
     jc[conf.rows[c]] = {{"n", nc}, {"correct", ok}, {"rejected", rc}, {"accuracy", ac}};
   }
@@ -438,6 +436,7 @@ int run_train(const TrainArgs& a) {
   SourcePart sp = plan_source(cfg, feat_nodes, clf.id, a);
   const NodeConfig& src = cfg.nodes[static_cast<std::size_t>(sp.index)];
   const Params opts = trainer_options(t, a, clf.type);  // before any work: a bad option costs nothing
+  if (out.empty()) throw Failure{kExitInvalid, "node '" + clf.id + "' has no '" + t.artifact_param + "' to write: give --out FILE"};
 
   std::cout << "train: " << a.pipeline << ", node " << clf.id << " (" << clf.type << "), " << t.input << " from '"
             << input_stream << "'\n";
@@ -456,7 +455,7 @@ int run_train(const TrainArgs& a) {
   rep["dataset"] = sp.dataset ? sp.train.root : src.id;
   rep["split"] = sp.split_desc;
 
-  // 1. The trainer's input packets on the train part (and the held-out part, for exports).
+  // 1. The trainer's input packets on the train part (the held-out part's only if the trainer asks for them).
   const auto t_feat = std::chrono::steady_clock::now();
   const GraphConfig feat_cfg = subgraph(cfg, feat_nodes);
   auto rows = collect(feat_cfg, sp.frame_stream, input_stream, "", t.input,
@@ -474,14 +473,20 @@ int run_train(const TrainArgs& a) {
     for (auto& s : data.samples) seen.insert(s.label);
     data.classes.assign(seen.begin(), seen.end());
   }
-  if (sp.evaluate) {
-    GraphConfig held = feat_cfg;
-    set_param(*std::find_if(held.nodes.begin(), held.nodes.end(), [&](auto& n) { return n.id == src.id; }), "split", YAML::Node("test"));
-    std::size_t u = 0, l = 0;
-    data.held_out = samples_of(collect(held, sp.frame_stream, input_stream, "", t.input + " (held out)",
-                                       static_cast<long long>(sp.test.items.size())),
-                               u, l);
-  }
+  std::optional<std::vector<TrainSample>> held_out;
+  if (sp.evaluate)
+    data.held_out = [&]() -> const std::vector<TrainSample>& {
+      if (!held_out) {
+        GraphConfig held = feat_cfg;
+        for (auto& n : held.nodes)
+          if (n.id == src.id) set_param(n, "split", YAML::Node("test"));
+        std::size_t u = 0, l = 0;
+        held_out = samples_of(collect(held, sp.frame_stream, input_stream, "", t.input + " (held out)",
+                                      static_cast<long long>(sp.test.items.size())),
+                              u, l);
+      }
+      return *held_out;
+    };
   std::cout << t.input << ": " << rows.size() << " images in " << std::fixed << std::setprecision(1) << feat_s << " s, "
             << data.samples.size() << " labeled samples";
   if (unlabeled) std::cout << ", unlabeled " << unlabeled;
@@ -499,7 +504,6 @@ int run_train(const TrainArgs& a) {
   ctx.artifact = out;
   ctx.provenance = prov;
   ctx.jobs = a.jobs;
-  if (out.empty()) throw Failure{kExitInvalid, "node '" + clf.id + "' has no '" + t.artifact_param + "' to write: give --out FILE"};
   const TrainReport r = run_fit(t, ctx, "node '" + clf.id + "' (" + clf.type + ")");
   rep["train"] = {{"images", rows.size()}, {"samples", data.samples.size()}, {"unlabeled", unlabeled}, {"features_seconds", feat_s}};
   for (auto it = r.figures.begin(); it != r.figures.end(); ++it) {

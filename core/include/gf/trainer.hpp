@@ -39,8 +39,10 @@ struct TrainData {
   std::vector<TrainSample> samples;  ///< in frame order
   std::vector<std::string> classes;  ///< label order: the dataset's classes (or the labels seen, sorted)
   std::vector<std::string> files;    ///< file trainers: the --data files
-  /// The held-out part's packets, where the command has one: for exports and reports, never for fitting.
-  std::vector<TrainSample> held_out;
+  /// The held-out part's packets, for exports and reports, never for fitting: collected when first called (one
+  /// extra pass over the held-out frames, so only a trainer that needs them pays for it). Empty where the command
+  /// has no held-out part.
+  std::function<const std::vector<TrainSample>&()> held_out;
 };
 
 /// What fit() tells the user: lines printed as they are, figures for `--report` and the artifact's provenance.

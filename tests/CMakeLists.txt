@@ -128,6 +128,17 @@ gf_test_definitions(robot_tests)
 add_dependencies(robot_tests gestureflow gf_basic gf_policy gf_turtlebot gf_test_nodes)
 gtest_discover_tests(robot_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
+# The robust plugin: its model code directly, its nodes through the registry, its pipelines end to end.
+add_executable(robust_tests core/test_env.cpp io/io_env.cpp pipelines/digits_eval.cpp robust/robust_nodes_test.cpp
+  robust/robust_pipeline_test.cpp)
+target_include_directories(robust_tests PRIVATE core io pipelines ${PROJECT_SOURCE_DIR}/plugins/robust)
+target_link_libraries(robust_tests PRIVATE gestureflow_testing gf_robust_model gestureflow_render nlohmann_json::nlohmann_json
+  GTest::gtest GTest::gtest_main)
+gf_test_definitions(robust_tests)
+add_dependencies(robust_tests gestureflow gf_basic gf_sources gf_synth gf_sinks gf_skin gf_gating gf_features
+  gf_classifiers gf_policy gf_turtlebot gf_robust)
+gtest_discover_tests(robust_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+
 # Stored expectations: every shipped pipeline's per-frame results, before and after a refactor.
 add_executable(expectations_tests core/test_env.cpp io/io_env.cpp expectations/expectations_test.cpp)
 target_include_directories(expectations_tests PRIVATE core io)

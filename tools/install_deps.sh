@@ -15,7 +15,7 @@ for a in "$@"; do
 done
 PKGS=(
   build-essential cmake ninja-build pkg-config
-  libopencv-dev libyaml-cpp-dev libspdlog-dev libcli11-dev nlohmann-json3-dev
+  libopencv-dev opencv-data libyaml-cpp-dev libspdlog-dev libcli11-dev nlohmann-json3-dev
   libsvm-dev libsvm-tools libbullet-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )

@@ -66,7 +66,7 @@ Frame2 frame_of(const Scene& s) {
 
 // A raised finger: two segments from its base; returns joint and tip in local units.
 void finger_points(const Scene& s, int f, double& jx, double& jy, double& tx, double& ty) {
-  const double a = rad(kAngle[f] * s.spread);
+  const double a = (f == 0 && s.thumb_angle_deg != 0) ? rad(s.thumb_angle_deg) : rad(kAngle[f] * s.spread);
   const double len = kLength[f] * s.person.length[f];
   const double l1 = 0.55 * len, l2 = 0.45 * len;
   jx = kBaseX[f] + l1 * std::sin(a);
@@ -155,6 +155,46 @@ void draw_background(const Scene& s, cv::Mat& img, cv::RNG& rng) {
   }
 }
 
+// The extras drawn behind the hand: a desk, the person's own face with neck and shirt, a bright window.
+void draw_extras_behind(const Scene& s, cv::Mat& img) {
+  const int W = img.cols, H = img.rows;
+  if (s.backlight) {
+    // A window: the upper two thirds blown out towards white.
+    for (int y = 0; y < H * 2 / 3; ++y) {
+      uchar* p = img.ptr<uchar>(y);
+      for (int x = 0; x < W * 3; ++x) p[x] = static_cast<uchar>(p[x] + (250 - p[x]) * 3 / 4);
+    }
+  }
+  if (s.desk) {
+    const int top = static_cast<int>(s.desk_top);
+    cv::rectangle(img, cv::Point(0, top), cv::Point(W, H), cv::Scalar(s.desk_color[0], s.desk_color[1], s.desk_color[2]), cv::FILLED);
+    // Wood grain: darker streaks along the desk.
+    for (int y = top + 3; y < H; y += 7)
+      cv::line(img, {0, y}, {W, y + (y % 3) - 1}, scaled(s.desk_color, 0.88), 1, cv::LINE_8);
+  }
+  if (s.own_face) {
+    const cv::Vec3b tone = s.person.skin;
+    const cv::Scalar sk(tone[0], tone[1], tone[2]);
+    const int fw = static_cast<int>(s.face_w);
+    const cv::Point c(static_cast<int>(s.face_x), static_cast<int>(s.face_y));
+    // Shirt (shoulders to the bottom), neck, face; then eyes, brows and mouth.
+    cv::ellipse(img, c + cv::Point(0, fw * 3), cv::Size(fw * 2, fw * 2), 0, 180, 360,
+                cv::Scalar(s.shirt_color[0], s.shirt_color[1], s.shirt_color[2]), cv::FILLED, cv::LINE_8);
+    cv::rectangle(img, c + cv::Point(0, fw * 3), cv::Point(c.x + fw * 2, H), cv::Scalar(s.shirt_color[0], s.shirt_color[1], s.shirt_color[2]), cv::FILLED);
+    cv::rectangle(img, c + cv::Point(-fw * 2, fw * 3), cv::Point(c.x, H), cv::Scalar(s.shirt_color[0], s.shirt_color[1], s.shirt_color[2]), cv::FILLED);
+    cv::rectangle(img, c + cv::Point(-fw * 2 / 5, 0), c + cv::Point(fw * 2 / 5, fw * 2), scaled(tone, 0.9), cv::FILLED);
+    cv::ellipse(img, c, cv::Size(fw * 3 / 4, fw), 0, 0, 360, sk, cv::FILLED, cv::LINE_8);
+    const cv::Scalar dark = scaled(tone, 0.3);
+    cv::ellipse(img, c + cv::Point(0, -fw * 4 / 5), cv::Size(fw * 3 / 4, fw / 3), 0, 180, 360, cv::Scalar(30, 40, 55), cv::FILLED);  // hair
+    cv::ellipse(img, c + cv::Point(-fw / 3, -fw / 6), cv::Size(fw / 8, fw / 14), 0, 0, 360, dark, cv::FILLED);
+    cv::ellipse(img, c + cv::Point(fw / 3, -fw / 6), cv::Size(fw / 8, fw / 14), 0, 0, 360, dark, cv::FILLED);
+    cv::line(img, c + cv::Point(-fw / 2, -fw / 3), c + cv::Point(-fw / 6, -fw / 3), dark, std::max(1, fw / 20));
+    cv::line(img, c + cv::Point(fw / 6, -fw / 3), c + cv::Point(fw / 2, -fw / 3), dark, std::max(1, fw / 20));
+    cv::line(img, c + cv::Point(0, -fw / 10), c + cv::Point(-fw / 12, fw / 4), scaled(tone, 0.75), std::max(1, fw / 16));
+    cv::ellipse(img, c + cv::Point(0, fw / 2), cv::Size(fw / 4, fw / 12), 0, 0, 360, scaled(tone, 0.55), cv::FILLED);
+  }
+}
+
 // Draws the skin parts of the hand into the image (colour) and the mask (255), identically.
 void draw_hand(const Scene& s, cv::Mat& img, cv::Mat& mask) {
   const Frame2 F = frame_of(s);
@@ -230,6 +270,35 @@ void draw_hand(const Scene& s, cv::Mat& img, cv::Mat& mask) {
 
 }  // namespace
 
+// The extras come from their own generator (seeded by the scene), so scenes without extras are unchanged.
+void add_extras(Scene& s, const Options& o) {
+  cv::RNG x(scramble(s.detail_seed ^ 0xE7A5E7A5ull));
+  const int W = s.width, H = s.height;
+  if ((o.extras & kThumb) && s.raised[0]) s.thumb_angle_deg = -x.uniform(80.0, 100.0);
+  if ((o.extras & kDesk) && x.uniform(0, 2) == 1) {
+    s.desk = true;
+    cv::Mat hsv(1, 1, CV_8UC3, cv::Scalar(x.uniform(8, 20), x.uniform(70, 170), x.uniform(110, 220))), bgr;
+    cv::cvtColor(hsv, bgr, cv::COLOR_HSV2BGR);
+    s.desk_color = bgr.at<cv::Vec3b>(0, 0);
+    s.desk_top = H * x.uniform(0.55, 0.8);
+  }
+  if ((o.extras & kFace) && x.uniform(0, 2) == 1) {
+    s.own_face = true;
+    s.face_w = s.palm_px * x.uniform(0.75, 0.95);
+    // Beside the hand, on the side with more room, head up in the frame.
+    const bool left = s.cx > W / 2.0;
+    s.face_x = left ? x.uniform(0.1, 0.25) * W : x.uniform(0.75, 0.9) * W;
+    s.face_y = x.uniform(0.18, 0.32) * H;
+    s.shirt_color = cv::Vec3b(static_cast<uchar>(x.uniform(20, 200)), static_cast<uchar>(x.uniform(20, 200)),
+                              static_cast<uchar>(x.uniform(20, 120)));
+  }
+  if ((o.extras & kBacklight) && x.uniform(0, 3) == 2) {
+    s.backlight = true;
+    s.backlight_dim = x.uniform(0.45, 0.7);
+  }
+  if ((o.extras & kWarm) && x.uniform(0, 2) == 1) s.cast = cv::Vec3d(x.uniform(0.72, 0.85), x.uniform(0.95, 1.03), x.uniform(1.1, 1.22));
+}
+
 Difficulty parse_difficulty(const std::string& s) {
   if (s == "easy") return Difficulty::Easy;
   if (s == "medium") return Difficulty::Medium;
@@ -238,6 +307,25 @@ Difficulty parse_difficulty(const std::string& s) {
 }
 const char* difficulty_name(Difficulty d) {
   return d == Difficulty::Easy ? "easy" : d == Difficulty::Medium ? "medium" : "hard";
+}
+
+std::vector<std::string> extra_names() { return {"desk", "face", "backlight", "warm", "thumb"}; }
+
+unsigned parse_extras(const std::vector<std::string>& names) {
+  unsigned bits = 0;
+  const auto all = extra_names();
+  for (auto& n : names) {
+    if (n.empty()) continue;
+    if (n == "all") {
+      bits |= kDesk | kFace | kBacklight | kWarm | kThumb;
+      continue;
+    }
+    bool found = false;
+    for (std::size_t i = 0; i < all.size(); ++i)
+      if (n == all[i]) bits |= 1u << i, found = true;
+    if (!found) throw std::invalid_argument("extra '" + n + "' is not one of desk, face, backlight, warm, thumb, all");
+  }
+  return bits;
 }
 
 int pose_count(int count) { return static_cast<int>(kPoses.at(count).size()); }
@@ -311,6 +399,7 @@ Scene Renderer::sample_scene(const Person& person, int fingers, const Options& o
     if (inside) break;
     if (attempt > 20) s.palm_px *= 0.95;
   }
+  if (o.extras) add_extras(s, o);
   return s;
 }
 
@@ -396,7 +485,14 @@ Rendered Renderer::render(const Scene& s) {
   r.mask = cv::Mat::zeros(s.height, s.width, CV_8UC1);
   cv::RNG detail(scramble(s.detail_seed));
   draw_background(s, r.bgr, detail);
+  draw_extras_behind(s, r.bgr);
   draw_hand(s, r.bgr, r.mask);
+  if (s.backlight && s.backlight_dim < 1) {
+    // The hand against the light: its pixels darker (the mask is unchanged).
+    cv::Mat dim;
+    r.bgr.convertTo(dim, -1, s.backlight_dim, 0);
+    dim.copyTo(r.bgr, r.mask);
+  }
   // Lighting gradient and colour cast in one pass: v * gain[c] * (1 + k * distance along the light direction).
   const double lx = std::cos(rad(s.light_angle_deg)), ly = std::sin(rad(s.light_angle_deg));
   const double diag = std::hypot(s.width, s.height);
@@ -461,6 +557,10 @@ std::string Renderer::to_json(const Scene& s) {
   j["cast_bgr"] = {s.cast[0], s.cast[1], s.cast[2]};
   j["blur_sigma"] = s.blur_sigma;
   j["noise_sigma"] = s.noise_sigma;
+  if (s.desk || s.own_face || s.backlight || s.thumb_angle_deg != 0) {
+    j["extras"] = {{"desk", s.desk}, {"own_face", s.own_face}, {"backlight", s.backlight}, {"thumb_angle_deg", s.thumb_angle_deg}};
+    if (s.own_face) j["extras"]["face"] = {s.face_x, s.face_y, s.face_w};
+  }
   json tips = json::array();
   for (auto& t : fingertips(s)) tips.push_back({t.x, t.y});
   j["fingertips"] = tips;

@@ -51,6 +51,16 @@ struct Scene {
   double blur_sigma = 0, noise_sigma = 0;
   std::uint64_t detail_seed = 0;        // placement of clutter, face, distractors
   std::uint64_t noise_seed = 0;         // offset into the noise tile
+  // Extras (Options::extras): what real photos show and the papers' conditions exclude. All off by default.
+  bool desk = false;                    // a wooden/beige desk across the lower image, behind the hand
+  cv::Vec3b desk_color;
+  double desk_top = 0;                  // image y of the desk's edge
+  bool own_face = false;                // the person's face, neck and shirt beside the hand, in their own skin
+  double face_x = 0, face_y = 0, face_w = 0;
+  cv::Vec3b shirt_color;
+  bool backlight = false;               // a bright window behind, the hand in shadow
+  double backlight_dim = 1;             // hand brightness factor under backlight
+  double thumb_angle_deg = 0;           // non-zero: the raised thumb points this far from up (e.g. -90: sideways)
 };
 
 struct Rendered {
@@ -58,9 +68,16 @@ struct Rendered {
   cv::Mat mask;  // CV_8UC1, 255 = hand skin (palm, fingers, wrist/forearm skin; not the sleeve)
 };
 
+/// Extras a scene may get, each named as on the command line (`gestureflow synth --extras desk,face,...`).
+enum Extra : unsigned { kDesk = 1, kFace = 2, kBacklight = 4, kWarm = 8, kThumb = 16 };
+/// "desk,face,backlight,warm,thumb" or "all" -> bits; throws std::invalid_argument naming an unknown one.
+unsigned parse_extras(const std::vector<std::string>& names);
+std::vector<std::string> extra_names();
+
 struct Options {
   int width = 640, height = 480;
   Difficulty difficulty = Difficulty::Medium;
+  unsigned extras = 0;  ///< Extra bits; each extra is drawn in about half the scenes (thumb: whenever the thumb is up)
 };
 
 class Renderer {

@@ -42,12 +42,13 @@ void similarity_map(const cv::Mat& bgr, const cv::Mat& lut, cv::Mat& out) {
   }
 }
 
-SkinFit fit_skin_table(const std::string& path) {
+void read_skin_table(const std::string& path, std::vector<cv::Vec3b>& skin, std::vector<cv::Vec3b>& other) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(path + ": cannot open the pixel table");
   std::string line;
   std::size_t lineno = 0;
-  std::vector<cv::Vec3b> skin, other;
+  skin.clear();
+  other.clear();
   while (std::getline(in, line)) {
     ++lineno;
     if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -80,6 +81,11 @@ SkinFit fit_skin_table(const std::string& path) {
     (v[3] == 1 ? skin : other).push_back(cv::Vec3b(static_cast<uchar>(v[0]), static_cast<uchar>(v[1]), static_cast<uchar>(v[2])));
   }
   if (skin.size() < 3) throw std::runtime_error(path + ": fewer than 3 skin rows (S = 1)");
+}
+
+SkinFit fit_skin_table(const std::string& path) {
+  std::vector<cv::Vec3b> skin, other;
+  read_skin_table(path, skin, other);
   auto to_ycrcb = [](const std::vector<cv::Vec3b>& px) {
     cv::Mat m(static_cast<int>(px.size()), 1, CV_8UC3, const_cast<cv::Vec3b*>(px.data())), out;
     cv::cvtColor(m, out, cv::COLOR_BGR2YCrCb);

@@ -27,6 +27,9 @@ struct SkinFit {
   std::size_t skin = 0, non_skin = 0;
   double tpr = 0, fpr = 0;  ///< at similarity > 127, on the same table
 };
+/// Reads a UCI-style table (CSV with header B,G,R,S; S = 1 skin, 2 non-skin; CRLF or LF) into BGR pixels.
+/// Throws std::runtime_error naming the file and line.
+void read_skin_table(const std::string& path, std::vector<cv::Vec3b>& skin, std::vector<cv::Vec3b>& other);
 /// Fits from a UCI-style table: CSV with header B,G,R,S (S = 1 skin, 2 non-skin), CRLF or LF.
 /// Throws std::runtime_error naming the file and line.
 SkinFit fit_skin_table(const std::string& path);

@@ -16,6 +16,7 @@ const ParamSchema<SynthSourceParams>& SynthSourceParams::schema() {
     d.field(&P::classes, "classes", "finger counts to show (random mode)");
     d.field(&P::persons, "persons", "simulated persons (random mode)").range(1, 1000);
     d.field(&P::live, "live", "pace frames to the wall clock at fps");
+    d.field(&P::extras, "extras", "scene extras: desk, face, backlight, warm, thumb, all (as gestureflow synth --extras)");
   });
   return s;
 }
@@ -42,6 +43,11 @@ Status SynthSourceNode::open(const Params& p) {
   opts_.width = cfg.width;
   opts_.height = cfg.height;
   opts_.difficulty = synth::parse_difficulty(cfg.difficulty);
+  try {
+    opts_.extras = synth::parse_extras(cfg.extras);
+  } catch (const std::exception& e) {
+    return Status::error(std::string("param 'extras': ") + e.what());
+  }
   fps_ = cfg.fps;
   live_ = cfg.live;
   count_ = cfg.count;

@@ -3,6 +3,7 @@
 #include "synth_cmd.hpp"
 
 #include <filesystem>
+#include <sstream>
 #include <fstream>
 #include <iostream>
 
@@ -19,9 +20,16 @@ namespace gf::cli {
 
 namespace {
 
+unsigned synth_extras(const std::string& list) {
+  std::vector<std::string> names;
+  std::stringstream ss(list);
+  for (std::string n; std::getline(ss, n, ',');) names.push_back(n);
+  return synth::parse_extras(names);
+}
+
 struct SynthArgs {
   std::string out, video, sequence = "5:2,0:1.5,2:2,1:2,3:2,4:2", classes = "0,1,2,3,4,5", difficulty = "medium";
-  std::string format = "png";
+  std::string format = "png", extras;
   int per_class = 50, persons = 10, width = 640, height = 480;
   long long seed = 1;
   double fps = 30;
@@ -54,7 +62,7 @@ int write_dataset(const SynthArgs& a) {
     std::cerr << "error: cannot create " << a.out << ": " << ec.message() << "\n";
     return 1;
   }
-  synth::Options o{a.width, a.height, synth::parse_difficulty(a.difficulty)};
+  synth::Options o{a.width, a.height, synth::parse_difficulty(a.difficulty), synth_extras(a.extras)};
   synth::Renderer r(static_cast<std::uint64_t>(a.seed));
   std::vector<synth::Person> persons;
   for (int i = 0; i < a.persons; ++i) persons.push_back(r.sample_person(o));
@@ -113,7 +121,7 @@ int write_video(const SynthArgs& a) {
     std::cerr << "error: cannot write video " << a.video << " (use .avi for MJPG, or .mp4)\n";
     return 1;
   }
-  synth::Options o{a.width, a.height, synth::parse_difficulty(a.difficulty)};
+  synth::Options o{a.width, a.height, synth::parse_difficulty(a.difficulty), synth_extras(a.extras)};
   synth::SequenceGenerator gen(static_cast<std::uint64_t>(a.seed), o, segs, a.fps);
   std::ofstream labels(a.video + ".labels.csv");
   labels << "frame,label\n";
@@ -156,6 +164,18 @@ std::function<int()> add_synth_command(CLI::App& app) {
   c->add_option("--difficulty", a->difficulty, "easy, medium or hard")
       ->default_val("medium")
       ->check(CLI::IsMember({"easy", "medium", "hard"}));
+  c->add_option("--extras", a->extras,
+                 "what the papers' conditions exclude, comma-separated: desk (wooden/beige desk), face (the person's face, "
+                 "neck and shirt), backlight (bright window, hand in shadow), warm (warm colour cast), thumb (a raised "
+                 "thumb held sideways), or all")
+      ->check([](const std::string& v) {
+        try {
+          synth_extras(v);
+          return std::string();
+        } catch (const std::exception& e) {
+          return std::string(e.what());
+        }
+      });
   c->add_option("--format", a->format, "dataset image format")->default_val("png")->check(CLI::IsMember({"png", "jpg"}));
   c->add_flag("--force", a->force, "write into a non-empty folder / over an existing video");
   return [a, c]() -> int {

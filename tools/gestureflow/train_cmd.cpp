@@ -564,6 +564,9 @@ std::function<std::function<int()>()> add_train_commands(CLI::App& app) {
   c->add_option("--type", a->type, "without a pipeline: the node type whose file trainer to run (with --data)");
   c->add_option("--data", a->data, "a file trainer's input file (repeatable)");
   c->add_option("--dataset", a->dataset, "dataset folder or manifest (sets the source's path)");
+  c->add_option("--source", a->source,
+                "swap the pipeline's frame source first, as run --source (e.g. dataset:DIR for a pipeline built on a live "
+                "source); then --dataset/--classes/--split apply to it");
   c->add_option("--classes", a->classes, "dataset labels to use, comma-separated (sets the source's classes)");
   c->add_option("--split", a->split, "person (person-disjoint), seed (per image) or all (no held-out part); default: the source's split_by");
   c->add_option("--out", a->out, "artifact to write (default: the node's artifact param, e.g. model)");

@@ -1,0 +1,158 @@
+#include "hand_geometry.hpp"
+
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+namespace gf::robust {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Inscribed circle: the maximum of the distance transform (the crop edge counts as background).
+bool palm_of(const cv::Mat& region, cv::Point2d& c, double& r) {
+  cv::Mat padded, dt;
+  cv::copyMakeBorder(region, padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, cv::Scalar(0));
+  cv::distanceTransform(padded, dt, cv::DIST_L2, cv::DIST_MASK_5);
+  double mx = 0;
+  cv::Point at;
+  cv::minMaxLoc(dt, nullptr, &mx, nullptr, &at);
+  if (mx <= 0) return false;
+  c = cv::Point2d(at.x - 1, at.y - 1);
+  r = mx;
+  return true;
+}
+
+}  // namespace
+
+bool analyse_region(cv::Mat& region, cv::Point offset, cv::Size image, const GeometryParams& p, HandPose& pose) {
+  cv::Point2d c;
+  double r = 0;
+  if (!palm_of(region, c, r)) return false;
+  // Where the region meets the image border: the side with the most pixels.
+  struct Side {
+    double n = 0, sx = 0, sy = 0;
+  } side[4];  // left, right, top, bottom
+  const int W = image.width, H = image.height;
+  for (int y = 0; y < region.rows; ++y) {
+    const uchar* m = region.ptr<uchar>(y);
+    const int gy = y + offset.y;
+    for (int x = 0; x < region.cols; ++x) {
+      if (!m[x]) continue;
+      const int gx = x + offset.x;
+      auto add = [&](int k) { side[k].n += 1, side[k].sx += x, side[k].sy += y; };
+      if (gx == 0) add(0);
+      if (gx == W - 1) add(1);
+      if (gy == 0) add(2);
+      if (gy == H - 1) add(3);
+    }
+  }
+  int best = 0;
+  for (int k = 1; k < 4; ++k)
+    if (side[k].n > side[best].n) best = k;
+  cv::Point2d dir(0, 1);
+  pose.from_border = false;
+  pose.entry = side[best].n / r;
+  if (side[best].n >= std::max(3.0, 0.4 * r)) {
+    const cv::Point2d e(side[best].sx / side[best].n, side[best].sy / side[best].n);
+    const cv::Point2d d = e - c;
+    const double len = std::hypot(d.x, d.y);
+    if (len > 1e-6) {
+      dir = d / len;
+      pose.from_border = true;
+    }
+  }
+  // Wrist cut: drop what lies beyond the wrist line, keep the part joined to the palm.
+  const double limit = p.cut * r;
+  bool cut = false;
+  for (int y = 0; y < region.rows; ++y) {
+    uchar* m = region.ptr<uchar>(y);
+    const double dy = (y - c.y) * dir.y;
+    for (int x = 0; x < region.cols; ++x)
+      if (m[x] && (x - c.x) * dir.x + dy > limit) {
+        m[x] = 0;
+        cut = true;
+      }
+  }
+  if (cut) {
+    cv::Mat labels;
+    // (the entry is measured again on the cut hand below)
+    cv::connectedComponents(region, labels, 8, CV_32S);
+    const int keep = labels.at<int>(cv::Point(static_cast<int>(c.x), static_cast<int>(c.y)));
+    if (keep > 0) region = (labels == keep) & region;
+    cv::Point2d c2;
+    double r2 = 0;
+    if (palm_of(region, c2, r2)) c = c2, r = r2;
+  }
+  // Border contact left after the cut, on the side the arm entered by: ~0 for a hand cut at the wrist; wide for a
+  // wall or a desk, which the cut hardly changes.
+  if (pose.from_border) {
+    double n = 0;
+    for (int y = 0; y < region.rows; ++y) {
+      const uchar* m = region.ptr<uchar>(y);
+      const int gy = y + offset.y;
+      for (int x = 0; x < region.cols; ++x) {
+        if (!m[x]) continue;
+        const int gx = x + offset.x;
+        n += (best == 0 && gx == 0) || (best == 1 && gx == W - 1) || (best == 2 && gy == 0) || (best == 3 && gy == H - 1);
+      }
+    }
+    pose.entry = n / std::max(1.0, r);
+  }
+  pose.palm = c + cv::Point2d(offset);
+  pose.radius = r;
+  pose.arm_dir = dir;
+  pose.cut = cut;
+  pose.fingers = circle_runs(region, c, 2.0 * r, dir, p.exclude_deg, p.min_run_ratio * r);
+  return true;
+}
+
+int circle_runs(const cv::Mat& mask, cv::Point2d c, double radius, cv::Point2d arm_dir, double exclude_deg, double min_run) {
+  if (radius <= 0) return 0;
+  const double arm = std::atan2(arm_dir.y, arm_dir.x);
+  const int n = std::max(64, static_cast<int>(2 * kPi * radius));  // about a pixel a step
+  const double step_len = 2 * kPi * radius / n;
+  const double half_ex = exclude_deg * kPi / 360.0;
+  std::vector<uchar> on(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    const double a = arm + 2 * kPi * i / n;  // from the arm round
+    const bool excluded = std::abs(std::remainder(a - arm, 2 * kPi)) < half_ex;
+    const int x = static_cast<int>(std::lround(c.x + radius * std::cos(a)));
+    const int y = static_cast<int>(std::lround(c.y + radius * std::sin(a)));
+    on[static_cast<std::size_t>(i)] = !excluded && x >= 0 && y >= 0 && x < mask.cols && y < mask.rows && mask.at<uchar>(y, x) != 0;
+  }
+  // Start at an unset sample so that no run wraps around.
+  int start = -1;
+  for (int i = 0; i < n && start < 0; ++i)
+    if (!on[static_cast<std::size_t>(i)]) start = i;
+  if (start < 0) return 0;  // the whole circle inside the hand: no finger crosses it
+  int runs = 0, len = 0;
+  for (int k = 1; k <= n; ++k) {
+    if (on[static_cast<std::size_t>((start + k) % n)]) {
+      ++len;
+    } else {
+      if (len > 0 && len * step_len >= min_run) ++runs;
+      len = 0;
+    }
+  }
+  return runs;
+}
+
+cv::Mat normalised_crop(const cv::Mat& mask, const HandPose& pose, int size, int interpolation) {
+  const double r = std::max(1.0, pose.radius);
+  const double s = size / (6.4 * r);  // image px -> crop px
+  // Rotation taking arm_dir to (0, 1).
+  const double ang = std::atan2(pose.arm_dir.y, pose.arm_dir.x) - kPi / 2;
+  const double ca = std::cos(-ang), sa = std::sin(-ang);
+  // crop = s * R * (p - palm) + (size/2, size/2 + 0.9 r s)
+  const double tx = size / 2.0, ty = size / 2.0 + 0.9 * r * s;
+  cv::Matx23d m(s * ca, -s * sa, 0, s * sa, s * ca, 0);
+  m(0, 2) = tx - (m(0, 0) * pose.palm.x + m(0, 1) * pose.palm.y);
+  m(1, 2) = ty - (m(1, 0) * pose.palm.x + m(1, 1) * pose.palm.y);
+  cv::Mat out;
+  cv::warpAffine(mask, out, cv::Mat(m), cv::Size(size, size), interpolation, cv::BORDER_CONSTANT, cv::Scalar(0));
+  return out;
+}
+
+}  // namespace gf::robust

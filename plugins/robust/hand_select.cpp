@@ -1,0 +1,132 @@
+#include "hand_select.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+#include "faces.hpp"
+
+namespace gf::robust {
+
+const ParamSchema<HandSelectParams>& HandSelectParams::schema() {
+  static const auto s = ParamSchema<HandSelectParams>::build([](auto& d) {
+    using P = HandSelectParams;
+    d.field(&P::min_area_ratio, "min_area_ratio", "drop regions smaller than this share of the image").range(0, 1);
+    d.field(&P::cut, "cut", "wrist line: palm radii beyond the palm centre, along the arm").range(0.5, 5);
+    d.field(&P::hands, "hands", "hands to keep (2: both, ordered left then right)").range(1, 2);
+    d.choice(&P::pick, "pick", {"best", "left", "right"}, "of the two best candidates: the best, the left or the right one");
+    d.field(&P::track, "track", "prefer the candidate near the previous frame's hand");
+    d.field(&P::min_score, "min_score", "reject (not_hand) when the best hand score is below this").range(0, 100);
+    d.field(&P::work_width, "work_width", "choose on the mask scaled down to this width (px), the hands scaled back up (0 = full size)")
+        .range(0, 8192);
+  });
+  return s;
+}
+
+std::vector<HandCandidate> select_hands(const cv::Mat& skin_in, const std::vector<cv::Rect>& faces, const HandSelectParams& p,
+                                        const HandPose* prev, std::string& reject) {
+  if (p.work_width > 0 && skin_in.cols > p.work_width) {
+    // Choose at work_width, then scale the chosen hands back up.
+    const double k = static_cast<double>(p.work_width) / skin_in.cols;
+    cv::Mat small;
+    cv::resize(skin_in, small, cv::Size(), k, k, cv::INTER_AREA);
+    cv::threshold(small, small, 127, 255, cv::THRESH_BINARY);
+    std::vector<cv::Rect> sf;
+    for (auto& f : faces)
+      sf.emplace_back(static_cast<int>(f.x * k), static_cast<int>(f.y * k), static_cast<int>(std::ceil(f.width * k)),
+                      static_cast<int>(std::ceil(f.height * k)));
+    HandSelectParams q = p;
+    q.work_width = 0;
+    HandPose prev_small;
+    if (prev) {
+      prev_small = *prev;
+      prev_small.palm *= k;
+      prev_small.radius *= k;
+    }
+    auto out = select_hands(small, sf, q, prev ? &prev_small : nullptr, reject);
+    const cv::Rect image(0, 0, skin_in.cols, skin_in.rows);
+    for (auto& c : out) {
+      const cv::Rect big = cv::Rect(static_cast<int>(c.box.x / k), static_cast<int>(c.box.y / k),
+                                    static_cast<int>(std::ceil(c.box.width / k)), static_cast<int>(std::ceil(c.box.height / k))) & image;
+      cv::Mat up;
+      cv::resize(c.crop, up, big.size(), 0, 0, cv::INTER_LINEAR);
+      // Back on the full-size mask: the scaled hand's pixels that are skin there.
+      c.crop = (up > 127) & (skin_in(big) > 0);
+      c.box = big;
+      c.area = cv::countNonZero(c.crop);
+      c.pose.palm /= k;
+      c.pose.radius /= k;
+    }
+    return out;
+  }
+  cv::Mat skin = skin_in.clone();
+  for (auto& f : faces) skin(face_and_neck(f, skin.size())).setTo(0);
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(skin, labels, stats, centroids, 8, CV_32S);
+  const double image_area = static_cast<double>(skin.total());
+  std::vector<int> big;
+  for (int i = 1; i < n; ++i)
+    if (stats.at<int>(i, cv::CC_STAT_AREA) >= p.min_area_ratio * image_area) big.push_back(i);
+  if (n <= 1) {
+    reject = "no_skin";
+    return {};
+  }
+  if (big.empty()) {
+    reject = "too_small";
+    return {};
+  }
+  // The six largest are enough candidates.
+  std::sort(big.begin(), big.end(), [&](int a, int b) { return stats.at<int>(a, cv::CC_STAT_AREA) > stats.at<int>(b, cv::CC_STAT_AREA); });
+  if (big.size() > 6) big.resize(6);
+  GeometryParams g;
+  g.cut = p.cut;
+  std::vector<HandCandidate> cands;
+  for (int i : big) {
+    HandCandidate c;
+    c.box = cv::Rect(stats.at<int>(i, cv::CC_STAT_LEFT), stats.at<int>(i, cv::CC_STAT_TOP), stats.at<int>(i, cv::CC_STAT_WIDTH),
+                     stats.at<int>(i, cv::CC_STAT_HEIGHT));
+    c.crop = labels(c.box) == i;
+    if (!analyse_region(c.crop, c.box.tl(), skin.size(), g, c.pose)) continue;
+    c.area = cv::countNonZero(c.crop);
+    if (c.area <= 0) continue;
+    const double palm_share = 3.14159265358979 * c.pose.radius * c.pose.radius / c.area;
+    const double share = c.area / image_area;
+    double s = std::sqrt(share);
+    if (share > 0.3) s *= 0.3;  // a hand seldom fills a third of the view: a wall, a desk, a torso
+    // An arm enters from below or a side and the wrist cut takes it off; a desk or a wall still meets the border wide.
+    const bool arm = c.pose.from_border && c.pose.arm_dir.y > -0.3 && c.pose.entry <= 5;
+    if (arm) s *= 1.5;
+    else if (c.pose.from_border && c.pose.entry > 5) s *= 0.5;
+    s *= 1 + 0.3 * std::min(c.pose.fingers, 5);
+    if (palm_share < 0.15 || palm_share > 0.8) s *= 0.6;
+    if (prev && std::hypot(c.pose.palm.x - prev->palm.x, c.pose.palm.y - prev->palm.y) < 3 * prev->radius) s *= 1.5;
+    c.pose.score = s;
+    cands.push_back(std::move(c));
+  }
+  if (cands.empty()) {
+    reject = "too_small";
+    return {};
+  }
+  std::sort(cands.begin(), cands.end(), [](const HandCandidate& a, const HandCandidate& b) { return a.pose.score > b.pose.score; });
+  if (cands.front().pose.score < p.min_score) {
+    reject = "not_hand";
+    return {};
+  }
+  const std::size_t keep = std::min<std::size_t>(cands.size(), p.hands == 2 || p.pick != "best" ? 2 : 1);
+  cands.resize(keep);
+  if (keep == 2) {
+    std::sort(cands.begin(), cands.end(), [](const HandCandidate& a, const HandCandidate& b) { return a.pose.palm.x < b.pose.palm.x; });
+    cands[0].pose.side = "left";
+    cands[1].pose.side = "right";
+    if (p.hands == 1) {
+      // pick: left/right of the two best
+      HandCandidate c = std::move(p.pick == "left" ? cands[0] : cands[1]);
+      cands.clear();
+      cands.push_back(std::move(c));
+    }
+  }
+  return cands;
+}
+
+}  // namespace gf::robust

@@ -1,0 +1,38 @@
+#pragma once
+// Choosing the hand among skin regions (HandSelect, and SkinAdaptive's choice among colour hypotheses): faces and
+// necks blanked; every region of at least `min_area_ratio` of the image cut at the wrist (hand_geometry.hpp); each
+// scored as a hand: sqrt(a) for a hand covering a share a of the image (x 0.3 beyond a third: a wall, a desk, a
+// torso) x 1.5 when an arm enters from the bottom or a side and the wrist cut leaves at most 5 palm radii of border
+// contact (x 0.5 when more is left: a wall or a desk, not an arm) x (1 + 0.3 min(fingers, 5)) x 0.6 when the palm circle covers under 15% or over 80%
+// of the hand x 1.5 near the previous hand (track); the best kept, or the best two (left, right).
+#include <string>
+#include <vector>
+
+#include "gf/param_schema.hpp"
+#include "hand_geometry.hpp"
+
+namespace gf::robust {
+
+struct HandSelectParams {
+  double min_area_ratio = 0.01;
+  double cut = 1.3;
+  int hands = 1;
+  std::string pick = "best";
+  bool track = true;
+  double min_score = 0;
+  int work_width = 320;  ///< choose on the mask scaled down to this width; the hands are scaled back up (0 = full size)
+  static const ParamSchema<HandSelectParams>& schema();
+};
+
+struct HandCandidate {
+  cv::Mat crop;  ///< the cut region, at box.tl()
+  cv::Rect box;
+  HandPose pose;
+  double area = 0;
+};
+
+/// The whole step on one mask (what the node runs; `prev` is the previous hand for tracking, may be null).
+std::vector<HandCandidate> select_hands(const cv::Mat& skin, const std::vector<cv::Rect>& faces, const HandSelectParams& p,
+                                        const HandPose* prev, std::string& reject);
+
+}  // namespace gf::robust

@@ -1,0 +1,299 @@
+#include "skin_bayes.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+#include <opencv2/imgproc.hpp>
+
+namespace gf::robust {
+
+namespace {
+
+cv::Mat chroma(const std::vector<cv::Vec3b>& px) {
+  cv::Mat m(static_cast<int>(px.size()), 1, CV_8UC3, const_cast<cv::Vec3b*>(px.data())), out;
+  if (!px.empty()) cv::cvtColor(m, out, cv::COLOR_BGR2YCrCb);
+  return out;
+}
+
+void count(const std::vector<cv::Vec3b>& px, cv::Mat& h) {
+  h = cv::Mat::zeros(kBins, kBins, CV_64FC1);
+  const cv::Mat c = chroma(px);
+  for (int i = 0; i < c.rows; ++i) {
+    const cv::Vec3b v = c.at<cv::Vec3b>(i, 0);  // Y, Cr, Cb
+    h.at<double>(v[2] / kBinWidth, v[1] / kBinWidth) += 1;
+  }
+}
+
+// A log-density per bin: add-one, a Gaussian of one bin, normalised.
+cv::Mat log_density(const cv::Mat& counts) {
+  cv::Mat d = counts + 1.0;
+  cv::GaussianBlur(d, d, cv::Size(5, 5), 1.0, 1.0, cv::BORDER_REPLICATE);
+  d /= cv::sum(d)[0];
+  cv::log(d, d);
+  return d;
+}
+
+}  // namespace
+
+double Gauss2::mahal2(double cb, double cr) const {
+  const double det = cov(0, 0) * cov(1, 1) - cov(0, 1) * cov(1, 0);
+  const double a = cb - mean[0], b = cr - mean[1];
+  return (a * a * cov(1, 1) - 2 * a * b * cov(0, 1) + b * b * cov(0, 0)) / det;
+}
+
+SkinHistogram fit_histogram(const std::vector<cv::Vec3b>& skin, const std::vector<cv::Vec3b>& other) {
+  if (skin.size() < 100 || other.size() < 100)
+    throw std::runtime_error("need at least 100 skin and 100 non-skin pixels (got " + std::to_string(skin.size()) + " and " +
+                             std::to_string(other.size()) + ")");
+  SkinHistogram h;
+  count(skin, h.skin);
+  count(other, h.other);
+  h.n_skin = skin.size();
+  h.n_other = other.size();
+  return h;
+}
+
+void write_histogram(const std::string& path, const SkinHistogram& h, const YAML::Node& training) {
+  YAML::Emitter e;
+  e << YAML::BeginMap << YAML::Key << "gestureflow_model" << YAML::Value << 1 << YAML::Key << "kind" << YAML::Value
+    << "skin_histogram" << YAML::Key << "space" << YAML::Value << "cb_cr" << YAML::Key << "bins" << YAML::Value << kBins;
+  for (auto [name, m] : {std::pair<const char*, const cv::Mat*>{"skin", &h.skin}, {"other", &h.other}}) {
+    e << YAML::Key << name << YAML::Value << YAML::BeginSeq;
+    for (int r = 0; r < kBins; ++r) {
+      e << YAML::Flow << YAML::BeginSeq;
+      for (int c = 0; c < kBins; ++c) e << static_cast<long long>(m->at<double>(r, c));
+      e << YAML::EndSeq;
+    }
+    e << YAML::EndSeq;
+  }
+  e << YAML::Key << "training" << YAML::Value << training << YAML::EndMap;
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    f << e.c_str() << "\n";
+    if (!f.flush()) throw std::runtime_error(path + ": cannot write");
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw std::runtime_error(path + ": cannot write (" + ec.message() + ")");
+}
+
+SkinHistogram read_histogram(const std::string& path) {
+  YAML::Node n;
+  try {
+    n = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(path + ": not a skin histogram model (" + e.msg + ")");
+  }
+  const std::string want = "kind: skin_histogram, bins: " + std::to_string(kBins) + ", skin and other as " +
+                           std::to_string(kBins) + " rows of " + std::to_string(kBins) + " counts";
+  if (!n.IsMap() || n["kind"].as<std::string>("") != "skin_histogram")
+    throw std::runtime_error(path + ": not a skin histogram model (expected " + want + ")");
+  if (n["bins"].as<int>(0) != kBins) throw std::runtime_error(path + ": field 'bins': expected " + std::to_string(kBins));
+  SkinHistogram h;
+  for (auto [name, m, total] : {std::tuple<const char*, cv::Mat*, std::size_t*>{"skin", &h.skin, &h.n_skin},
+                                {"other", &h.other, &h.n_other}}) {
+    const YAML::Node rows = n[name];
+    if (!rows.IsSequence() || rows.size() != kBins)
+      throw std::runtime_error(path + ": field '" + name + "': expected " + std::to_string(kBins) + " rows");
+    *m = cv::Mat::zeros(kBins, kBins, CV_64FC1);
+    double sum = 0;
+    for (int r = 0; r < kBins; ++r) {
+      if (!rows[r].IsSequence() || rows[r].size() != kBins)
+        throw std::runtime_error(path + ": field '" + name + "' row " + std::to_string(r + 1) + ": expected " +
+                                 std::to_string(kBins) + " counts");
+      for (int c = 0; c < kBins; ++c) {
+        double v = -1;
+        try {
+          v = rows[r][c].as<double>();
+        } catch (const YAML::Exception&) {
+        }
+        if (!(v >= 0 && v < 1e12))
+          throw std::runtime_error(path + ": field '" + name + "' row " + std::to_string(r + 1) + ": counts must be >= 0");
+        m->at<double>(r, c) = v;
+        sum += v;
+      }
+    }
+    if (sum < 100) throw std::runtime_error(path + ": field '" + name + "': fewer than 100 pixels counted");
+    *total = static_cast<std::size_t>(sum);
+  }
+  return h;
+}
+
+SkinPrior SkinPrior::from_histogram(const SkinHistogram& h) {
+  SkinPrior p;
+  const cv::Mat ls = log_density(h.skin), lo = log_density(h.other);
+  p.llr.create(256, 256, CV_32FC1);
+  // Bilinear between bin centres, so the table has no steps of a bin's width.
+  for (int cb = 0; cb < 256; ++cb) {
+    const double fb = std::clamp((cb + 0.5) / kBinWidth - 0.5, 0.0, kBins - 1.0);
+    const int b0 = std::min(kBins - 2, static_cast<int>(fb));
+    const double tb = fb - b0;
+    for (int cr = 0; cr < 256; ++cr) {
+      const double fr = std::clamp((cr + 0.5) / kBinWidth - 0.5, 0.0, kBins - 1.0);
+      const int r0 = std::min(kBins - 2, static_cast<int>(fr));
+      const double tr = fr - r0;
+      auto at = [&](int b, int r) { return ls.at<double>(b, r) - lo.at<double>(b, r); };
+      const double v = (1 - tb) * ((1 - tr) * at(b0, r0) + tr * at(b0, r0 + 1)) + tb * ((1 - tr) * at(b0 + 1, r0) + tr * at(b0 + 1, r0 + 1));
+      p.llr.at<float>(cb, cr) = static_cast<float>(v);
+    }
+  }
+  // The skin distribution's moments, from its counts (bin centres).
+  double n = 0, mb = 0, mr = 0;
+  for (int b = 0; b < kBins; ++b)
+    for (int r = 0; r < kBins; ++r) {
+      const double w = h.skin.at<double>(b, r);
+      n += w;
+      mb += w * ((b + 0.5) * kBinWidth);
+      mr += w * ((r + 0.5) * kBinWidth);
+    }
+  mb /= n;
+  mr /= n;
+  double sbb = 0, sbr = 0, srr = 0;
+  for (int b = 0; b < kBins; ++b)
+    for (int r = 0; r < kBins; ++r) {
+      const double w = h.skin.at<double>(b, r), x = (b + 0.5) * kBinWidth - mb, y = (r + 0.5) * kBinWidth - mr;
+      sbb += w * x * x;
+      sbr += w * x * y;
+      srr += w * y * y;
+    }
+  const double bin_var = kBinWidth * kBinWidth / 12.0;  // the spread inside a bin
+  p.skin.mean = {mb, mr};
+  p.skin.cov = cv::Matx22d(sbb / n + bin_var, sbr / n, sbr / n, srr / n + bin_var);
+  return p;
+}
+
+SkinPrior SkinPrior::classic() {
+  SkinPrior p;
+  p.llr.create(256, 256, CV_32FC1);
+  for (int cb = 0; cb < 256; ++cb)
+    for (int cr = 0; cr < 256; ++cr) p.llr.at<float>(cb, cr) = static_cast<float>(2.0 - 0.5 * p.skin.mahal2(cb, cr));
+  return p;
+}
+
+bool PersonModel::update(const std::vector<cv::Vec3d>& samples, const SkinPrior& prior, const AdaptParams& p, std::string* why) {
+  auto refuse = [&](const std::string& w) {
+    if (why) *why = w;
+    return false;
+  };
+  if (static_cast<int>(samples.size()) < p.min_samples)
+    return refuse(std::to_string(samples.size()) + " samples, fewer than min_samples");
+  cv::Vec2d m(0, 0);
+  double ym = 0, yy = 0;
+  for (auto& s : samples) m += cv::Vec2d(s[0], s[1]), ym += s[2];
+  m /= static_cast<double>(samples.size());
+  ym /= static_cast<double>(samples.size());
+  for (auto& s : samples) yy += (s[2] - ym) * (s[2] - ym);
+  const double ysd = std::sqrt(yy / static_cast<double>(samples.size() - 1));
+  const double shift = std::sqrt(prior.skin.mahal2(m[0], m[1]));
+  if (shift > p.max_shift) return refuse("sample mean " + std::to_string(shift) + " from the prior's skin, over max_shift");
+  cv::Matx22d c(0, 0, 0, 0);
+  for (auto& s : samples) {
+    const cv::Vec2d d = cv::Vec2d(s[0], s[1]) - m;
+    c += cv::Matx22d(d[0] * d[0], d[0] * d[1], d[0] * d[1], d[1] * d[1]);
+  }
+  c *= 1.0 / static_cast<double>(samples.size() - 1);
+  // Clamp the eigenvalues to [min_var, the prior's largest].
+  cv::Mat ev, evec;
+  cv::eigen(cv::Mat(c), ev, evec);
+  cv::Mat pev;
+  cv::eigen(cv::Mat(prior.skin.cov), pev);
+  const double hi = std::max(p.min_var, pev.at<double>(0));
+  cv::Matx22d cc(0, 0, 0, 0);
+  for (int i = 0; i < 2; ++i) {
+    const double l = std::clamp(ev.at<double>(i), p.min_var, hi);
+    const cv::Vec2d v(evec.at<double>(i, 0), evec.at<double>(i, 1));
+    cc += l * cv::Matx22d(v[0] * v[0], v[0] * v[1], v[0] * v[1], v[1] * v[1]);
+  }
+  if (!held_ || p.rate >= 1) {
+    g_.mean = m;
+    g_.cov = cc;
+    y_mean_ = ym;
+    y_sd_ = ysd;
+  } else {
+    g_.mean = (1 - p.rate) * g_.mean + p.rate * m;
+    g_.cov = (1 - p.rate) * g_.cov + p.rate * cc;
+    y_mean_ = (1 - p.rate) * y_mean_ + p.rate * ym;
+    y_sd_ = (1 - p.rate) * y_sd_ + p.rate * ysd;
+  }
+  held_ = true;
+  return true;
+}
+
+void score_map(const cv::Mat& ycrcb, const SkinPrior& prior, const PersonModel* person, const AdaptParams& p, int min_luma,
+               cv::Mat& out) {
+  // One byte table per (cb, cr) pair for this model state, at 2 units a step (128 x 128: cheap to rebuild for every
+  // colour hypothesis); the per-pixel work is a lookup.
+  cv::Mat lut(128, 128, CV_8UC1);
+  const bool adapt = person && person->held();
+  const double k2 = p.person_radius * p.person_radius;
+  for (int b = 0; b < 128; ++b) {
+    const int cb = 2 * b;
+    const float* l0 = prior.llr.ptr<float>(cb);
+    const float* l1 = prior.llr.ptr<float>(cb + 1);
+    uchar* o = lut.ptr<uchar>(b);
+    for (int r = 0; r < 128; ++r) {
+      const int cr = 2 * r;
+      double s = 0.25 * (l0[cr] + l0[cr + 1] + l1[cr] + l1[cr + 1]);
+      if (adapt) s = (1 - p.lambda) * s + p.lambda * 0.5 * (k2 - std::min(person->gauss().mahal2(cb + 0.5, cr + 0.5), 64.0));
+      o[r] = static_cast<uchar>(score_byte(s));
+    }
+  }
+  // Luma gate: too dark to tell, or (with a person model) outside the person's band.
+  uchar ok[256];
+  double lo = min_luma, hi = 255;
+  if (adapt && p.luma_band > 0) {
+    lo = std::max(lo, person->luma_mean() - p.luma_band * person->luma_sd() - 20);
+    hi = person->luma_mean() + p.luma_band * person->luma_sd() + 20;
+  }
+  for (int v = 0; v < 256; ++v) ok[v] = v >= lo && v <= hi;
+  out.create(ycrcb.size(), CV_8UC1);
+  for (int y = 0; y < ycrcb.rows; ++y) {
+    const uchar* q = ycrcb.ptr<uchar>(y);
+    uchar* o = out.ptr<uchar>(y);
+    for (int x = 0; x < ycrcb.cols; ++x, q += 3) o[x] = ok[q[0]] ? lut.ptr<uchar>(q[2] >> 1)[q[1] >> 1] : 0;
+  }
+}
+
+void hysteresis_mask(const cv::Mat& score, int low, int high, cv::Mat& mask) {
+  cv::Mat weak = score >= low, labels;
+  const int n = cv::connectedComponents(weak, labels, 8, CV_32S);
+  std::vector<uchar> keep(static_cast<std::size_t>(n), 0);
+  for (int y = 0; y < score.rows; ++y) {
+    const uchar* s = score.ptr<uchar>(y);
+    const int* l = labels.ptr<int>(y);
+    for (int x = 0; x < score.cols; ++x)
+      if (s[x] >= high) keep[static_cast<std::size_t>(l[x])] = 1;
+  }
+  keep[0] = 0;
+  mask.create(score.size(), CV_8UC1);
+  for (int y = 0; y < score.rows; ++y) {
+    const int* l = labels.ptr<int>(y);
+    uchar* m = mask.ptr<uchar>(y);
+    for (int x = 0; x < score.cols; ++x) m[x] = keep[static_cast<std::size_t>(l[x])] ? 255 : 0;
+  }
+  static const cv::Mat k3 = cv::getStructuringElement(cv::MORPH_ELLIPSE, {3, 3});
+  static const cv::Mat k5 = cv::getStructuringElement(cv::MORPH_ELLIPSE, {5, 5});
+  cv::morphologyEx(mask, mask, cv::MORPH_OPEN, k3);
+  cv::morphologyEx(mask, mask, cv::MORPH_CLOSE, k5);
+}
+
+std::vector<cv::Vec3d> sample_chroma(const cv::Mat& ycrcb, const cv::Mat& where, std::size_t max_n) {
+  const int total = cv::countNonZero(where);
+  std::vector<cv::Vec3d> out;
+  if (total == 0) return out;
+  const int step = std::max(1, static_cast<int>(total / static_cast<int>(max_n)));
+  int k = 0;
+  out.reserve(std::min<std::size_t>(max_n + 1, static_cast<std::size_t>(total)));
+  for (int y = 0; y < where.rows; ++y) {
+    const uchar* w = where.ptr<uchar>(y);
+    const uchar* q = ycrcb.ptr<uchar>(y);
+    for (int x = 0; x < where.cols; ++x)
+      if (w[x] && k++ % step == 0) out.emplace_back(q[3 * x + 2], q[3 * x + 1], q[3 * x]);
+  }
+  return out;
+}
+
+}  // namespace gf::robust

@@ -1,0 +1,93 @@
+#pragma once
+// The adaptive skin model of the robust pipeline (SkinAdaptive), shared by the node, its trainer and the tests.
+//
+// Prior: a Bayes log-likelihood ratio over chrominance, LLR(cb, cr) = log p(cb, cr | skin) - log p(cb, cr | not
+// skin), from two 64 x 64 histograms (4 units a bin) of labeled pixels (fitted by the node's trainer on a table
+// like ../shared/data/uci-skin; add-one smoothing, then a Gaussian of one bin), or, without a model, from the
+// classic YCbCr Gaussian (mean/cov of SkinYCbCrOtsu's defaults) as LLR = 2 - d^2 / 2 (d: Mahalanobis distance).
+//
+// Person: a Gaussian (mu, Sigma) on (cb, cr) of the person in view (and a band of luma around theirs), fitted from sample pixels (a detected face's
+// centre, or the core of the most confident skin region of the frame). Its term is LLR_p = (k^2 - d_p^2) / 2 with
+// k = person_radius, and the score of a pixel is (1 - lambda) LLR + lambda LLR_p while a person model is held.
+// Update rule (per frame, from S sample pixels): mu_f, Sigma_f of the samples; refused when S < min_samples or when
+// mu_f lies farther than max_shift (Mahalanobis, under the prior's skin covariance) from the prior's skin mean —
+// the bound that keeps it off a beige wall or a desk; Sigma_f's eigenvalues clamped to [min_var, the prior's];
+// then mu <- (1 - rate) mu + rate mu_f, Sigma likewise (rate 1: this frame only). See docs/robust.md.
+#include <array>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <yaml-cpp/yaml.h>
+
+namespace gf::robust {
+
+constexpr int kBins = 64;  ///< per chrominance axis
+constexpr int kBinWidth = 256 / kBins;
+
+struct SkinHistogram {
+  cv::Mat skin, other;  ///< CV_64FC1 kBins x kBins counts, row = cb bin, col = cr bin
+  std::size_t n_skin = 0, n_other = 0;
+};
+
+/// Counts (cb, cr) of labeled BGR pixels.
+SkinHistogram fit_histogram(const std::vector<cv::Vec3b>& skin, const std::vector<cv::Vec3b>& other);
+void write_histogram(const std::string& path, const SkinHistogram& h, const YAML::Node& training);
+/// Throws std::runtime_error naming the file and what is wrong.
+SkinHistogram read_histogram(const std::string& path);
+
+struct Gauss2 {
+  cv::Vec2d mean{117.4361, 156.5599};
+  cv::Matx22d cov{160.1301, 12.1430, 12.1430, 299.4574};
+  double mahal2(double cb, double cr) const;
+};
+
+/// The prior: LLR per (cb, cr) byte pair, CV_32FC1 256 x 256, and the skin distribution's mean/cov (the bound of
+/// the person model).
+struct SkinPrior {
+  cv::Mat llr;
+  Gauss2 skin;
+  static SkinPrior from_histogram(const SkinHistogram& h);
+  static SkinPrior classic();
+};
+
+struct AdaptParams {
+  double lambda = 0.6;        ///< weight of the person term
+  double person_radius = 3;   ///< k: the person term is 0 at this Mahalanobis distance
+  double rate = 1;            ///< EMA rate of the update (1: this frame only)
+  double max_shift = 2.5;     ///< bound on the person mean's distance from the prior's skin mean
+  double min_var = 4;         ///< smallest variance of the person model (units^2)
+  int min_samples = 150;
+  double luma_band = 3;       ///< person model: pixels outside luma mean +- (luma_band sd + 20) are not skin (0 = off)
+};
+
+class PersonModel {
+ public:
+  /// Offers this frame's samples (cb, cr pairs); returns false (and changes nothing) when the rule refuses them.
+  bool update(const std::vector<cv::Vec3d>& samples, const SkinPrior& prior, const AdaptParams& p, std::string* why);
+  bool held() const { return held_; }
+  const Gauss2& gauss() const { return g_; }
+  double luma_mean() const { return y_mean_; }
+  double luma_sd() const { return y_sd_; }
+  void reset() { held_ = false; }
+
+ private:
+  Gauss2 g_;
+  double y_mean_ = 128, y_sd_ = 255;
+  bool held_ = false;
+};
+
+/// Score image (CV_8UC1): 128 + 16 * score, clamped to 0..255 (so 128 = even odds, one unit = 1/16 nat), through a
+/// table at 2 (Cb, Cr) units a step. Pixels with luma under `min_luma` (or outside the person's luma band) score 0.
+/// `ycrcb` is OpenCV's YCrCb of the frame.
+void score_map(const cv::Mat& ycrcb, const SkinPrior& prior, const PersonModel* person, const AdaptParams& p,
+               int min_luma, cv::Mat& out);
+inline int score_byte(double s) { return std::clamp(static_cast<int>(std::lround(128 + 16 * s)), 0, 255); }
+
+/// Hysteresis: pixels >= low that are connected to a pixel >= high; then a 3x3 open and a 5x5 close.
+void hysteresis_mask(const cv::Mat& score, int low, int high, cv::Mat& mask);
+
+/// (cb, cr, y) of the pixels of `ycrcb` where `where` is set, at most `max_n` of them spread evenly.
+std::vector<cv::Vec3d> sample_chroma(const cv::Mat& ycrcb, const cv::Mat& where, std::size_t max_n = 4000);
+
+}  // namespace gf::robust

@@ -1,0 +1,397 @@
+// The robust plugin's parts on drawn and rendered inputs with known answers: the skin model and its update rule,
+// the hand geometry (palm, arm, wrist cut, finger runs), the hand choice, the shape features' invariance, the
+// smoother, the face detector, and the synthetic extras.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include <opencv2/imgproc.hpp>
+
+#include "faces.hpp"
+#include "node_runner.hpp"
+#include "hand_geometry.hpp"
+#include "hand_renderer.hpp"
+#include "hand_select.hpp"
+#include "hand_shape_features_node.hpp"
+#include "io_env.hpp"
+#include "skin_bayes.hpp"
+
+using namespace gf;
+using namespace gf::robust;
+using gf::testing::NodeRunner;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+std::vector<cv::Vec3b> fill(cv::Vec3b c, int n, int jitter, cv::RNG& rng) {
+  std::vector<cv::Vec3b> v;
+  for (int i = 0; i < n; ++i) {
+    cv::Vec3b p;
+    for (int k = 0; k < 3; ++k) p[k] = cv::saturate_cast<uchar>(c[k] + rng.uniform(-jitter, jitter + 1));
+    v.push_back(p);
+  }
+  return v;
+}
+
+double chroma_llr(const SkinPrior& p, cv::Vec3b bgr) {
+  cv::Mat m(1, 1, CV_8UC3, cv::Scalar(bgr[0], bgr[1], bgr[2])), y;
+  cv::cvtColor(m, y, cv::COLOR_BGR2YCrCb);
+  return p.llr.at<float>(y.at<cv::Vec3b>(0, 0)[2], y.at<cv::Vec3b>(0, 0)[1]);
+}
+
+// A drawn hand: a palm disk of radius r at c, `fingers` rectangles fanned above it, a forearm to the bottom border.
+cv::Mat drawn_hand(cv::Size size, cv::Point c, int r, int fingers, bool forearm = true, double rot_deg = 0) {
+  cv::Mat m = cv::Mat::zeros(size, CV_8UC1);
+  cv::circle(m, c, r, cv::Scalar(255), cv::FILLED);
+  for (int f = 0; f < fingers; ++f) {
+    const double a = (rot_deg + (f - (fingers - 1) / 2.0) * 25.0) * kPi / 180.0;  // from up
+    const cv::Point2d d(std::sin(a), -std::cos(a));
+    cv::line(m, c, c + cv::Point(static_cast<int>(d.x * 2.8 * r), static_cast<int>(d.y * 2.8 * r)), cv::Scalar(255),
+             std::max(2, r / 3));
+  }
+  if (forearm) {
+    const double a = rot_deg * kPi / 180.0;
+    const cv::Point2d down(-std::sin(a), std::cos(a));
+    cv::line(m, c, c + cv::Point(static_cast<int>(down.x * 10 * r), static_cast<int>(down.y * 10 * r)), cv::Scalar(255),
+             static_cast<int>(1.6 * r));
+  }
+  return m;
+}
+
+}  // namespace
+
+TEST(SkinBayes, HistogramRatioSeparatesSkinFromBackgroundAndRoundTrips) {
+  cv::RNG rng(3);
+  auto skin = fill({120, 150, 200}, 2000, 10, rng);  // BGR skin-like
+  auto other = fill({200, 120, 60}, 2000, 20, rng);  // blue
+  auto more = fill({60, 160, 60}, 2000, 20, rng);    // green
+  other.insert(other.end(), more.begin(), more.end());
+  const SkinHistogram h = fit_histogram(skin, other);
+  EXPECT_EQ(h.n_skin, 2000u);
+  EXPECT_EQ(h.n_other, 4000u);
+  EXPECT_DOUBLE_EQ(cv::sum(h.skin)[0], 2000);
+  const SkinPrior p = SkinPrior::from_histogram(h);
+  EXPECT_GT(chroma_llr(p, {120, 150, 200}), 3);
+  EXPECT_LT(chroma_llr(p, {200, 120, 60}), -3);
+  EXPECT_LT(chroma_llr(p, {60, 160, 60}), -3);
+  // The skin moments: the mean is the skin pixels' (Cb, Cr).
+  cv::Mat one(1, 1, CV_8UC3, cv::Scalar(120, 150, 200)), y;
+  cv::cvtColor(one, y, cv::COLOR_BGR2YCrCb);
+  EXPECT_NEAR(p.skin.mean[0], y.at<cv::Vec3b>(0, 0)[2], 3);
+  EXPECT_NEAR(p.skin.mean[1], y.at<cv::Vec3b>(0, 0)[1], 3);
+
+  test::TempDir dir("robust_hist");
+  YAML::Node t;
+  t["table"] = "drawn";
+  write_histogram(dir.str("h.model"), h, t);
+  const SkinHistogram back = read_histogram(dir.str("h.model"));
+  EXPECT_EQ(cv::norm(back.skin, h.skin, cv::NORM_INF), 0);
+  EXPECT_EQ(cv::norm(back.other, h.other, cv::NORM_INF), 0);
+  EXPECT_FALSE(std::filesystem::exists(dir.str("h.model.tmp")));
+}
+
+TEST(SkinBayes, ModelFileErrorsNameTheFileAndField) {
+  test::TempDir dir("robust_hist_bad");
+  auto expect_error = [&](const std::string& text, const std::string& want) {
+    test::write_bytes(dir.str("m.model"), text);
+    try {
+      read_histogram(dir.str("m.model"));
+      ADD_FAILURE() << "no error for: " << text;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(dir.str("m.model")), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(want), std::string::npos) << e.what();
+    }
+  };
+  expect_error("kind: skin_gaussian\n", "not a skin histogram model");
+  expect_error("kind: skin_histogram\nbins: 32\n", "field 'bins'");
+  expect_error("kind: skin_histogram\nbins: 64\nskin: [1, 2]\n", "field 'skin': expected 64 rows");
+  expect_error("{{{", "not a skin histogram model");
+}
+
+TEST(SkinBayes, PersonUpdateFollowsTheRuleAndItsBounds) {
+  const SkinPrior prior = SkinPrior::classic();
+  AdaptParams ap;
+  PersonModel m;
+  std::string why;
+  // Too few samples: refused, nothing held.
+  std::vector<cv::Vec3d> few(20, cv::Vec3d(117, 156, 120));
+  EXPECT_FALSE(m.update(few, prior, ap, &why));
+  EXPECT_NE(why.find("min_samples"), std::string::npos);
+  EXPECT_FALSE(m.held());
+  // Samples far from the prior's skin (a blue wall): refused by max_shift.
+  std::vector<cv::Vec3d> blue(500, cv::Vec3d(170, 100, 120));
+  EXPECT_FALSE(m.update(blue, prior, ap, &why));
+  EXPECT_NE(why.find("max_shift"), std::string::npos);
+  // Good samples: held, mean = theirs, variances clamped to at least min_var.
+  std::vector<cv::Vec3d> good;
+  for (int i = 0; i < 400; ++i) good.emplace_back(112 + (i % 2), 160, 100 + (i % 5));
+  ASSERT_TRUE(m.update(good, prior, ap, &why)) << why;
+  EXPECT_NEAR(m.gauss().mean[0], 112.5, 1e-9);
+  EXPECT_NEAR(m.gauss().mean[1], 160, 1e-9);
+  EXPECT_GE(m.gauss().cov(0, 0), ap.min_var - 1e-9);
+  EXPECT_GE(m.gauss().cov(1, 1), ap.min_var - 1e-9);
+  EXPECT_NEAR(m.luma_mean(), 102, 1e-9);
+  // rate < 1: a running mean.
+  ap.rate = 0.25;
+  std::vector<cv::Vec3d> moved(400, cv::Vec3d(120.5, 160, 102));
+  ASSERT_TRUE(m.update(moved, prior, ap, &why));
+  EXPECT_NEAR(m.gauss().mean[0], 0.75 * 112.5 + 0.25 * 120.5, 1e-9);
+}
+
+TEST(SkinBayes, HysteresisKeepsWeakSkinJoinedToStrongSkin) {
+  cv::Mat score(120, 160, CV_8UC1, cv::Scalar(0));
+  cv::rectangle(score, cv::Rect(10, 10, 40, 40), cv::Scalar(100), cv::FILLED);  // weak, joined to strong
+  cv::rectangle(score, cv::Rect(30, 30, 10, 10), cv::Scalar(200), cv::FILLED);  // strong
+  cv::rectangle(score, cv::Rect(100, 40, 30, 30), cv::Scalar(100), cv::FILLED);  // weak only
+  cv::Mat mask;
+  hysteresis_mask(score, 90, 180, mask);
+  EXPECT_EQ(mask.at<uchar>(15, 15), 255);
+  EXPECT_EQ(mask.at<uchar>(35, 35), 255);
+  EXPECT_EQ(mask.at<uchar>(55, 115), 0);
+  // Against a plain reference: the weak blob that holds a strong pixel.
+  cv::Mat ref = cv::Mat::zeros(score.size(), CV_8UC1);
+  cv::rectangle(ref, cv::Rect(10, 10, 40, 40), cv::Scalar(255), cv::FILLED);
+  EXPECT_LE(cv::countNonZero(mask != ref), 4);  // the open/close round the square's four corner pixels
+}
+
+TEST(HandGeometry, PalmArmAndWristCutOfADrawnHand) {
+  for (double rot : {0.0, 30.0, -35.0}) {
+    cv::Mat m = drawn_hand({320, 240}, {160, 120}, 22, 3, true, rot);
+    HandPose pose;
+    ASSERT_TRUE(analyse_region(m, {0, 0}, m.size(), GeometryParams{}, pose));
+    EXPECT_NEAR(pose.palm.x, 160, 5) << rot;
+    EXPECT_NEAR(pose.palm.y, 120, 5) << rot;
+    EXPECT_NEAR(pose.radius, 22, 3) << rot;
+    EXPECT_TRUE(pose.from_border);
+    EXPECT_TRUE(pose.cut);
+    const double want = (rot + 90) * kPi / 180, got = std::atan2(pose.arm_dir.y, pose.arm_dir.x);
+    EXPECT_LT(std::abs(std::remainder(got - want, 2 * kPi)), 15 * kPi / 180) << rot;
+    // Nothing is left farther than the cut beyond the palm along the arm.
+    double beyond = 0;
+    for (int y = 0; y < m.rows; ++y)
+      for (int x = 0; x < m.cols; ++x)
+        if (m.at<uchar>(y, x)) beyond = std::max(beyond, (x - pose.palm.x) * pose.arm_dir.x + (y - pose.palm.y) * pose.arm_dir.y);
+    EXPECT_LE(beyond, 1.3 * pose.radius + 2) << rot;
+    EXPECT_EQ(pose.fingers, 3) << rot;
+  }
+}
+
+TEST(HandGeometry, CircleRunsCountFingersAndLeaveTheArmOut) {
+  for (int n = 0; n <= 5; ++n) {
+    const cv::Mat m = drawn_hand({320, 240}, {160, 130}, 20, n);
+    EXPECT_EQ(circle_runs(m, {160, 130}, 40, {0, 1}, 100, 3), n) << n;
+    // The forearm crosses the circle too, inside the excluded sector; with nothing excluded it counts.
+    EXPECT_EQ(circle_runs(m, {160, 130}, 40, {0, 1}, 0, 3), n + 1) << n;
+  }
+}
+
+TEST(HandSelect, TheHandWinsOverABiggerBlobADeskAndAFace) {
+  cv::Mat m = drawn_hand({640, 480}, {400, 300}, 30, 2);
+  cv::circle(m, {120, 150}, 75, cv::Scalar(255), cv::FILLED);           // a bigger round blob, no arm, no fingers
+  cv::rectangle(m, cv::Rect(0, 440, 640, 40), cv::Scalar(255), cv::FILLED);  // a desk edge across the bottom
+  std::string why;
+  HandSelectParams p;
+  auto c = select_hands(m, {}, p, nullptr, why);
+  ASSERT_EQ(c.size(), 1u) << why;
+  EXPECT_NEAR(c[0].pose.palm.x, 400, 8);
+  EXPECT_NEAR(c[0].pose.palm.y, 300, 8);
+  // The desk merges with the forearm here; the wrist cut still leaves the hand.
+  const cv::Rect kept = cv::boundingRect(c[0].crop) + c[0].box.tl();
+  EXPECT_LT(kept.y + kept.height, 360);
+  // A face box over the hand leaves it out.
+  auto f = select_hands(m, {cv::Rect(360, 190, 80, 80)}, p, nullptr, why);
+  ASSERT_FALSE(f.empty());
+  EXPECT_GT(std::hypot(f[0].pose.palm.x - 400, f[0].pose.palm.y - 300), 50);
+  // Two hands: left then right.
+  cv::Mat two = drawn_hand({640, 480}, {160, 300}, 30, 1);
+  cv::bitwise_or(two, drawn_hand({640, 480}, {480, 300}, 30, 4), two);
+  p.hands = 2;
+  auto both = select_hands(two, {}, p, nullptr, why);
+  ASSERT_EQ(both.size(), 2u);
+  EXPECT_EQ(both[0].pose.side, "left");
+  EXPECT_EQ(both[0].pose.fingers, 1);
+  EXPECT_EQ(both[1].pose.side, "right");
+  EXPECT_EQ(both[1].pose.fingers, 4);
+  p.hands = 1;
+  p.pick = "right";
+  auto right = select_hands(two, {}, p, nullptr, why);
+  ASSERT_EQ(right.size(), 1u);
+  EXPECT_NEAR(right[0].pose.palm.x, 480, 8);
+  // Rejections.
+  EXPECT_TRUE(select_hands(cv::Mat::zeros(240, 320, CV_8UC1), {}, HandSelectParams{}, nullptr, why).empty());
+  EXPECT_EQ(why, "no_skin");
+  cv::Mat tiny = cv::Mat::zeros(240, 320, CV_8UC1);
+  cv::circle(tiny, {50, 50}, 3, cv::Scalar(255), cv::FILLED);
+  EXPECT_TRUE(select_hands(tiny, {}, HandSelectParams{}, nullptr, why).empty());
+  EXPECT_EQ(why, "too_small");
+}
+
+TEST(HandShapeFeatures, UnchangedByPositionScaleAndRotationOfTheHand) {
+  // The same rendered hand moved, scaled and turned: its features nearer its own than another count's (what a
+  // nearest-neighbour or RBF classifier needs).
+  synth::Renderer r(5);
+  synth::Options o;
+  o.difficulty = synth::Difficulty::Easy;
+  const synth::Person person = r.sample_person(o);
+  synth::Scene base = r.sample_scene(person, 2, o);
+  base.rotation_deg = 0;
+  auto features_of = [&](const synth::Scene& s) {
+    const synth::Rendered img = r.render(s);
+    cv::Mat mask = img.mask.clone();
+    std::string why;
+    auto c = select_hands(mask, {}, HandSelectParams{}, nullptr, why);
+    EXPECT_EQ(c.size(), 1u) << why;
+    cv::Mat hand = cv::Mat::zeros(mask.size(), CV_8UC1);
+    c[0].crop.copyTo(hand(c[0].box));
+    return hand_shape_features(hand, c[0].pose, HandShapeParams{}).values;
+  };
+  const auto f0 = features_of(base);
+  synth::Scene moved = base;
+  moved.cx += 60;
+  moved.cy -= 20;
+  moved.palm_px *= 0.8;
+  moved.rotation_deg = 25;
+  const auto f1 = features_of(moved);
+  synth::Scene other = base;
+  other.fingers = 5;
+  other.raised = synth::pose_fingers(5, 0);
+  const auto f2 = features_of(other);
+  ASSERT_EQ(f0.size(), f1.size());
+  EXPECT_EQ(f0.size(), 324u + 4 + 24 + 4);
+  auto dist = [](const std::vector<double>& a, const std::vector<double>& b) {
+    double s = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) s += (a[i] - b[i]) * (a[i] - b[i]);
+    return std::sqrt(s);
+  };
+  EXPECT_LT(dist(f0, f1), dist(f0, f2)) << dist(f0, f1) << " vs " << dist(f0, f2);
+}
+
+TEST(GestureSmoother, OneCleanChangeInsteadOfFlicker) {
+  test::load_plugins();
+  NodeRunner r("GestureSmoother", "{window: 5, enter: 3, keep: 2}");
+  ASSERT_TRUE(r.ok()) << r.error();
+  // 2 2 1 2 2 2 | 3 2 3 3 3 3 : the stray 1 and the stray 2 do not show; one change 2 -> 3.
+  const std::vector<std::string> in{"2", "2", "1", "2", "2", "2", "3", "2", "3", "3", "3", "3"};
+  std::vector<std::string> out;
+  for (auto& l : in) {
+    Gesture g;
+    g.label = l;
+    g.score = 0.9;
+    r.push("GESTURE", g);
+    ASSERT_TRUE(r.run().is_ok());
+    const Gesture& o = r.last<Gesture>("GESTURE");
+    out.push_back(o.rejected ? "-" : o.label);
+  }
+  EXPECT_EQ(out, (std::vector<std::string>{"-", "-", "-", "2", "2", "2", "2", "2", "2", "3", "3", "3"}));
+  NodeRunner bad("GestureSmoother", "{window: 5, enter: 6}");
+  EXPECT_NE(bad.error().find("'enter' (6) exceeds 'window' (5)"), std::string::npos) << bad.error();
+  NodeRunner flat("GestureSmoother", "{window: 5, enter: 2, keep: 3}");
+  EXPECT_NE(flat.error().find("no hysteresis"), std::string::npos) << flat.error();
+}
+
+TEST(FaceDetect, DebiansCascadeLoadsAndFindsNoFaceInAHandScene) {
+  test::load_plugins();
+  bool any = false;
+  for (auto& p : default_cascade_paths()) any = any || std::filesystem::exists(p);
+  if (!any) GTEST_SKIP() << "opencv-data is not installed (apt-get install opencv-data): FaceDetect test skipped";
+  NodeRunner r("FaceDetect");
+  ASSERT_TRUE(r.ok()) << r.error();
+  synth::Renderer rr(2);
+  synth::Options o;
+  o.difficulty = synth::Difficulty::Easy;
+  Frame f;
+  f.bgr = rr.render(rr.sample_scene(rr.sample_person(o), 5, o)).bgr;
+  r.push("FRAME", f);
+  ASSERT_TRUE(r.run().is_ok());
+  EXPECT_TRUE(r.last<Faces>("FACES").boxes.empty());
+  NodeRunner missing("FaceDetect", "{cascade: /nonexistent/cascade.xml}");
+  EXPECT_NE(missing.error().find("param 'cascade': /nonexistent/cascade.xml is not an OpenCV cascade file"), std::string::npos)
+      << missing.error();
+}
+
+TEST(SkinAdaptive, MaskOfRenderedHandsAgainstTheirTruth) {
+  test::load_plugins();
+  // A histogram learned from labeled pixels (here: rendered scenes' pixel-exact masks, other persons than the test's).
+  synth::Options o;
+  o.difficulty = synth::Difficulty::Easy;
+  synth::Renderer train(31), rr(9);
+  std::vector<cv::Vec3b> skin, other;
+  for (int p = 0; p < 6; ++p) {
+    const synth::Person person = train.sample_person(o);
+    for (int i = 0; i < 2; ++i) {
+      const synth::Rendered img = train.render(train.sample_scene(person, (p + i) % 6, o));
+      for (int y = 0; y < img.bgr.rows; y += 3)
+        for (int x = 0; x < img.bgr.cols; x += 3)
+          (img.mask.at<uchar>(y, x) ? skin : other).push_back(img.bgr.at<cv::Vec3b>(y, x));
+    }
+  }
+  test::TempDir dir("robust_skin");
+  write_histogram(dir.str("skin.model"), fit_histogram(skin, other), YAML::Node());
+  NodeRunner r("SkinAdaptive", "{model: '" + dir.str("skin.model") + "'}");
+  ASSERT_TRUE(r.ok()) << r.error();
+  double iou_sum = 0;
+  const int n = 12;
+  for (int i = 0; i < n; ++i) {
+    const synth::Person person = rr.sample_person(o);
+    const synth::Rendered img = rr.render(rr.sample_scene(person, i % 6, o));
+    Frame f;
+    f.bgr = img.bgr;
+    f.source = "scene" + std::to_string(i);
+    r.push("FRAME", f);
+    ASSERT_TRUE(r.run().is_ok());
+    const cv::Mat& m = r.last<Mask>("MASK").mask;
+    ASSERT_EQ(m.size(), img.mask.size());
+    const double inter = cv::countNonZero(m & img.mask), uni = cv::countNonZero(m | img.mask);
+    iou_sum += inter / uni;
+  }
+  EXPECT_GT(iou_sum / n, 0.85);
+  NodeRunner bad("SkinAdaptive", "{low: 2, high: 1}");
+  EXPECT_NE(bad.error().find("param 'low' (2.000000) must not exceed 'high' (1.000000)"), std::string::npos) << bad.error();
+  NodeRunner nomodel("SkinAdaptive", "{model: /nonexistent/skin.model}");
+  EXPECT_NE(nomodel.error().find("param 'model': /nonexistent/skin.model"), std::string::npos) << nomodel.error();
+  EXPECT_NE(nomodel.error().find("gestureflow fit-skin-hist"), std::string::npos) << nomodel.error();
+}
+
+TEST(SynthExtras, MasksStayPixelExactAndScenesWithoutExtrasAreUnchanged) {
+  synth::Options plain, extra;
+  plain.difficulty = extra.difficulty = synth::Difficulty::Medium;
+  extra.extras = synth::parse_extras({"all"});
+  synth::Renderer a(4), b(4);
+  int desks = 0, faces = 0, backlit = 0, sideways = 0;
+  for (int i = 0; i < 24; ++i) {
+    const synth::Person pa = a.sample_person(plain), pb = b.sample_person(extra);
+    const synth::Scene sa = a.sample_scene(pa, i % 6, plain), sb = b.sample_scene(pb, i % 6, extra);
+    // Same stream: the extras come from their own generator.
+    EXPECT_EQ(sa.cx, sb.cx);
+    EXPECT_EQ(sa.detail_seed, sb.detail_seed);
+    desks += sb.desk;
+    faces += sb.own_face;
+    backlit += sb.backlight;
+    sideways += sb.thumb_angle_deg != 0;
+    // The mask is the hand only: rendering the same scene without the extras gives the same mask.
+    synth::Scene bare = sb;
+    bare.desk = bare.own_face = bare.backlight = false;
+    bare.cast = sa.cast;
+    const synth::Rendered with = b.render(sb), without = b.render(bare);
+    EXPECT_EQ(cv::countNonZero(with.mask != without.mask), 0) << i;
+    if (sb.own_face) {
+      // The face is in the person's own skin, beside the hand, and not in the mask.
+      const cv::Point c(static_cast<int>(sb.face_x), static_cast<int>(sb.face_y));
+      EXPECT_EQ(with.mask.at<uchar>(c), 0);
+      const cv::Vec3b px = with.bgr.at<cv::Vec3b>(c);
+      EXPECT_GT(px[2], px[0]);  // skin: red over blue
+    }
+  }
+  EXPECT_GT(desks, 0);
+  EXPECT_GT(faces, 0);
+  EXPECT_GT(backlit, 0);
+  EXPECT_GT(sideways, 0);
+  EXPECT_THROW(synth::parse_extras({"desk", "sofa"}), std::invalid_argument);
+  try {
+    synth::parse_extras({"sofa"});
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "extra 'sofa' is not one of desk, face, backlight, warm, thumb, all");
+  }
+}

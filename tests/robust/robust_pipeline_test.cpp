@@ -1,0 +1,115 @@
+// The robust pipelines end to end through `gestureflow compare` and `run`: on the sign-language digits (real data,
+// person split) against the papers' pipelines, on synthetic scenes with what the papers exclude, and on video with
+// the smoother and a robot.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "io_env.hpp"
+
+using nlohmann::json;
+
+namespace {
+
+const std::string kCli = GF_CLI;
+const std::string kSrc = GF_SOURCE_DIR;
+
+json read_json(const std::string& path) {
+  std::ifstream f(path);
+  return json::parse(f);
+}
+
+const json& pipeline(const json& report, const std::string& name) {
+  for (auto& p : report["pipelines"])
+    if (p["name"] == name) return p;
+  static const json none;
+  ADD_FAILURE() << "no pipeline " << name << " in the report";
+  return none;
+}
+
+const json& mcnemar(const json& report, const std::string& a, const std::string& b) {
+  for (auto& m : report["mcnemar"])
+    if (m["a"] == a && m["b"] == b) return m;
+  static const json none;
+  ADD_FAILURE() << "no McNemar pair " << a << " / " << b;
+  return none;
+}
+
+}  // namespace
+
+TEST(RobustPipelines, ValidateAndExplainTheirGoldenErrors) {
+  std::string out;
+  for (auto f : {"robust.yaml", "robust_turtlebot.yaml", "robust_nao.yaml"})
+    EXPECT_EQ(gf::test::shell("cd " + kSrc + " && " + kCli + " validate pipelines/" + f + " 2>&1", out), 0) << out;
+  // A bad param of a robust node: file, line and field, and exit 2.
+  gf::test::TempDir dir("robust_bad");
+  gf::test::write_bytes(dir.str("bad.yaml"),
+                        "name: bad\nnodes:\n  - id: cam\n    type: SynthSource\n    params: {count: 2}\n    outputs: {FRAME: frames}\n"
+                        "  - id: skin\n    type: SkinAdaptive\n    params: {adapt: always}\n    inputs: {FRAME: frames}\n"
+                        "    outputs: {MASK: skin}\n");
+  EXPECT_EQ(gf::test::shell(kCli + " validate " + dir.str("bad.yaml") + " 2>&1", out), 2) << out;
+  EXPECT_NE(out.find("bad.yaml:9:"), std::string::npos) << out;
+  EXPECT_NE(out.find("adapt"), std::string::npos) << out;
+  EXPECT_NE(out.find("face_or_hand"), std::string::npos) << out;
+}
+
+TEST(RobustPipelines, DigitsPersonSplitBeatsP1AndP2) {
+  if (gf::test::shared_data().empty()) GTEST_SKIP() << "../shared/data is absent (a user's clone): real-data test skipped";
+  gf::test::TempDir dir("robust_digits");
+  const std::string data = gf::test::shared_data();
+  std::string out;
+  const int rc = gf::test::shell(
+      "cd " + kSrc + " && " + kCli + " compare --dataset " + data + "/sign-language-digits/Dataset --classes 0,1,2,3,4,5 " +
+          "--train-split person --retrain --grid coarse --models " + dir.str("models") + " --set rb_skin.model=" +
+          dir.str("skin.model") + " --set rb_skin.fit_from=" + data + "/uci-skin/Skin_NonSkin.txt" +
+          " pipelines/robust.yaml pipelines/p1_svm.yaml pipelines/p2_rules_digits.yaml --json " + dir.str("c.json") + " 2>&1",
+      out);
+  ASSERT_EQ(rc, 0) << out;
+  const json r = read_json(dir.str("c.json"));
+  const json& rb = pipeline(r, "robust");
+  const json& p1 = pipeline(r, "p1_svm");
+  const json& p2 = pipeline(r, "p2_rules_digits");
+  std::cout << "digits, person split: robust " << rb["accuracy"] << ", p1_svm " << p1["accuracy"] << ", p2 " << p2["accuracy"]
+            << "\n";
+  EXPECT_GE(rb["accuracy"].get<double>(), 0.98);
+  EXPECT_GT(rb["accuracy"].get<double>(), p1["accuracy"].get<double>());
+  const json& m = mcnemar(r, "robust", "p1_svm");
+  EXPECT_GT(m["only_a_correct"].get<int>(), m["only_b_correct"].get<int>());
+  EXPECT_LT(m["p_value"].get<double>(), 0.01);
+  // Above P2 with 95% intervals apart (macro-F1's, the interval the report gives).
+  EXPECT_GT(rb["macro_f1_ci95"][0].get<double>(), p2["macro_f1_ci95"][1].get<double>());
+}
+
+TEST(RobustPipelines, SyntheticScenesWithFaceWarmCastAndSidewaysThumb) {
+  // Scenes under what the papers exclude: the person's face beside the hand, a warm cast, a sideways thumb. (With a
+  // desk too the robust pipeline falls below P1's tip rule: docs/robust.md, known limits.)
+  // The robust skin prior is the one the pipeline ships with: learned from ../shared's UCI skin table.
+  if (gf::test::shared_data().empty()) GTEST_SKIP() << "../shared/data is absent (a user's clone): the UCI skin table is needed";
+  gf::test::TempDir dir("robust_synth");
+  std::string out;
+  ASSERT_EQ(gf::test::shell(kCli + " synth --out " + dir.str("data") +
+                                " --per-class 30 --persons 10 --difficulty medium --extras face,warm,thumb --seed 21 2>&1",
+                            out),
+            0)
+      << out;
+  const int rc = gf::test::shell("cd " + kSrc + " && " + kCli + " compare --dataset " + dir.str("data/manifest.csv") +
+                                     " --train-split person --retrain --grid coarse --models " + dir.str("models") +
+                                     " --set rb_skin.model=" + dir.str("skin.model") + " --set rb_skin.fit_from=" +
+                                     gf::test::shared_data() + "/uci-skin/Skin_NonSkin.txt" +
+                                     " pipelines/robust.yaml pipelines/p1_svm.yaml pipelines/p1_tips_rule_digits.yaml" +
+                                     " pipelines/p2_rules.yaml --json " + dir.str("c.json") + " 2>&1",
+                                 out);
+  ASSERT_EQ(rc, 0) << out;
+  const json r = read_json(dir.str("c.json"));
+  const double rb = pipeline(r, "robust")["accuracy"], p1 = pipeline(r, "p1_svm")["accuracy"],
+               p1t = pipeline(r, "p1_tips_rule_digits")["accuracy"], p2 = pipeline(r, "p2_rules")["accuracy"];
+  const double iou_rb = pipeline(r, "robust")["segmentation"]["iou"], iou_p1 = pipeline(r, "p1_svm")["segmentation"]["iou"];
+  std::cout << "synthetic medium + face,warm,thumb: robust " << rb << " (IoU " << iou_rb << "), p1_svm " << p1
+            << " (IoU " << iou_p1 << "), p1_tips_rule " << p1t << ", p2_rules " << p2 << "\n";
+  EXPECT_GT(rb, p1);
+  EXPECT_GT(rb, p1t);
+  EXPECT_GT(rb, p2);
+  EXPECT_GT(iou_rb, iou_p1);
+}

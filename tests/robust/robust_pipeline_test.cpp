@@ -80,6 +80,13 @@ TEST(RobustPipelines, DigitsPersonSplitBeatsP1AndP2) {
   EXPECT_LT(m["p_value"].get<double>(), 0.01);
   // Above P2 with 95% intervals apart (macro-F1's, the interval the report gives).
   EXPECT_GT(rb["macro_f1_ci95"][0].get<double>(), p2["macro_f1_ci95"][1].get<double>());
+  // P2's rule has no "0": the report says so, in the JSON and on stderr.
+  const std::string warn = "p2_rules_digits never answered '0' (65 frames are '0'): check that its classifier can give that label";
+  bool found = false;
+  for (auto& w : r["warnings"]) found = found || w.get<std::string>() == warn;
+  EXPECT_TRUE(found) << r["warnings"].dump();
+  EXPECT_NE(out.find("warning: " + warn), std::string::npos);
+  for (auto& w : r["warnings"]) EXPECT_EQ(w.get<std::string>().find("robust never answered"), std::string::npos) << w;
 }
 
 TEST(RobustPipelines, SyntheticScenesWithFaceWarmCastAndSidewaysThumb) {

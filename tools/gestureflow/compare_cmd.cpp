@@ -885,7 +885,15 @@ json build_report(const CompareArgs& a, const std::optional<SourcePlan>& sp, con
   for (std::size_t i = 0; i < entries.size(); ++i)
     for (std::size_t k = i + 1; k < entries.size(); ++k) mc.push_back(mcnemar_pair(entries[i], entries[k]));
   rep["mcnemar"] = mc;
-  rep["warnings"] = warnings;
+  // A class a pipeline never answers, though the data has it (P2's rule has no "0"; a model trained on 1..5 has none).
+  std::vector<std::string> all = warnings;
+  for (auto& p : rep["pipelines"])
+    for (auto& c : p["per_class"])
+      if (c["support"].get<long long>() >= 5 && c["predicted"].get<long long>() == 0)
+        all.push_back(p["name"].get<std::string>() + " never answered '" + c["label"].get<std::string>() + "' (" +
+                      std::to_string(c["support"].get<long long>()) + " frames are '" + c["label"].get<std::string>() +
+                      "'): check that its classifier can give that label");
+  rep["warnings"] = all;
   rep["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return rep;
 }
@@ -974,7 +982,7 @@ int run_compare(const CompareArgs& a) {
   }
   const json rep = build_report(a, sp, ro, entries, classes_of(a, sp, entries), warnings, t0);
   write_outputs(a, rep, entries, !live.empty());
-  for (auto& w : warnings) std::cerr << "warning: " << w << "\n";
+  for (auto& w : rep["warnings"]) std::cerr << "warning: " << w.get<std::string>() << "\n";
   return report_failures(entries, ro);
 }
 

@@ -30,19 +30,20 @@ Features hand_shape_features(const cv::Mat& hand_mask, const HandPose& pose, con
   // The crop's frame: the palm's (rotated by the arm, scaled by the palm radius), the hand's upright bounding square
   // (box), or its bounding square once rotated so the arm points down (arm_box).
   cv::Rect box = cv::boundingRect(hand_mask);
+  // The outer contours (the rotated box and the extents read them).
+  std::vector<std::vector<cv::Point>> outer;
+  if (box.area() > 0) cv::findContours(hand_mask(box).clone(), outer, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE, box.tl());
   cv::Matx23d rot(1, 0, 0, 0, 1, 0);
   if (p.frame == "arm_box") {
     const double ang = std::atan2(pose.arm_dir.y, pose.arm_dir.x) * 180 / kPi - 90;  // arm -> (0, 1)
     rot = cv::getRotationMatrix2D(cv::Point2f(static_cast<float>(pose.palm.x), static_cast<float>(pose.palm.y)), ang, 1.0);
-    // The rotated hand's box, from its contour points.
-    std::vector<cv::Point> pts;
-    cv::findNonZero(hand_mask(box), pts);
+    // The rotated hand's box, from its outer contour points.
     std::vector<cv::Point2f> moved;
-    moved.reserve(pts.size());
-    for (auto& q : pts) {
-      const double x = q.x + box.x, y = q.y + box.y;
-      moved.emplace_back(static_cast<float>(rot(0, 0) * x + rot(0, 1) * y + rot(0, 2)), static_cast<float>(rot(1, 0) * x + rot(1, 1) * y + rot(1, 2)));
-    }
+    for (auto& c : outer)
+      for (auto& q : c) {
+        const double x = q.x, y = q.y;
+        moved.emplace_back(static_cast<float>(rot(0, 0) * x + rot(0, 1) * y + rot(0, 2)), static_cast<float>(rot(1, 0) * x + rot(1, 1) * y + rot(1, 2)));
+      }
     if (!moved.empty()) box = cv::boundingRect(moved);
   }
   const int side = std::max(1, std::max(box.width, box.height));
@@ -72,9 +73,6 @@ Features hand_shape_features(const cv::Mat& hand_mask, const HandPose& pose, con
     f.values.push_back(circle_runs(hand_mask, pose.palm, kRings[k] * r, pose.arm_dir, 100, 0.12 * r));
   }
   // Extent per direction, in the hand's own frame (0 = away from the arm), from the mask's outer contour.
-  std::vector<std::vector<cv::Point>> outer;
-  const cv::Rect hb = cv::boundingRect(hand_mask);
-  if (hb.area() > 0) cv::findContours(hand_mask(hb).clone(), outer, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE, hb.tl());
   std::size_t best = 0;
   for (std::size_t k = 1; k < outer.size(); ++k)
     if (outer[k].size() > outer[best].size()) best = k;

@@ -2,6 +2,8 @@
 # CommandPolicy with P1's rules (six gestures: 1 walk forward, 2 turn left, 3 turn right, 4 turn back, 0 (a fist)
 # sit down, 5 stand up; walks of at most 16 steps; 3 s refractory; after sit down only stand up). The NAO backend
 # (NaoBullet, issue 13) is not built yet: the pipeline stops at the command, recorded per frame in results.jsonl.
+# The built-in source is the same synthetic person as robust_turtlebot.yaml's (a sideways thumb, clutter), showing
+# 1 2 3 0 2 5: walk, left, right, sit, then a blocked "2", then stand.
 #   1. train as for robust_turtlebot.yaml (the same model, out/models/robust_synth.model)
 #   2. gestureflow run pipelines/robust_nao.yaml
 name: robust_nao
@@ -10,7 +12,7 @@ include: [include/robust_core.yaml]
 nodes:
   - id: camera
     type: SynthSource
-    params: {sequence: "1:4,2:4,3:4,0:4,2:4,5:4", difficulty: medium, extras: [desk, face, warm, thumb], seed: 8}
+    params: {sequence: "1:4,2:4,3:4,0:4,2:4,5:4", difficulty: medium, extras: [thumb], seed: 7}
     outputs: {FRAME: frames}
 
   - id: rb_svm

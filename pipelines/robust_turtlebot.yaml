@@ -1,10 +1,10 @@
 # The robust pipeline driving the simulated TurtleBot: robust recognition (include/robust_core.yaml) -> an SVM
 # trained on synthetic scenes -> GestureSmoother (one clean change instead of flicker) -> CommandPolicy with P2's
 # gestures (1 forward, 2 backward, 3 turn left, 4 turn right, 5 stop; 0 = a fist also stops) -> TurtlebotBullet.
-# The built-in source is a synthetic person under the conditions the papers exclude (a desk, their own face beside
-# the hand, a warm cast, a thumb held sideways):
+# The built-in source is a synthetic person in a cluttered room showing "1" with the thumb held sideways (what P2
+# reads as 2, so p2_turtlebot.yaml backs away); the model is trained on scenes with their own face beside the hand too:
 #   1. train the SVM on rendered scenes (out/models/robust_synth.model):
-#        gestureflow synth --out out/robust_synth --per-class 60 --persons 12 --difficulty medium --extras all --force
+#        gestureflow synth --out out/robust_synth --per-class 80 --persons 16 --difficulty medium --extras face,thumb --force
 #        gestureflow train pipelines/robust_turtlebot.yaml --source dataset:out/robust_synth/manifest.csv --split person
 #   2. gestureflow run pipelines/robust_turtlebot.yaml            (or --source camera:0 live)
 # Writes out/robust_turtlebot/overlay.avi, trajectory.png and results.jsonl.
@@ -14,7 +14,7 @@ include: [include/robust_core.yaml]
 nodes:
   - id: camera
     type: SynthSource
-    params: {sequence: "1:4,3:2,1:3,4:2,2:2,5:2", difficulty: medium, extras: [desk, face, warm, thumb], seed: 7}
+    params: {sequence: "1:4,3:2,1:3,4:2,2:2,5:2", difficulty: medium, extras: [thumb], seed: 7}
     outputs: {FRAME: frames}
 
   - id: rb_svm

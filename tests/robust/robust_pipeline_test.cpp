@@ -120,3 +120,56 @@ TEST(RobustPipelines, SyntheticScenesWithFaceWarmCastAndSidewaysThumb) {
   EXPECT_GT(rb, p2);
   EXPECT_GT(iou_rb, iou_p1);
 }
+
+namespace {
+// The commands a run's log shows as executed (`turtlebot: t ... s: CMD (...)`) or accepted (`policy: accepted G -> CMD`).
+std::vector<std::string> logged(const std::string& log, const std::string& marker, char end) {  // up to `end`
+  std::vector<std::string> out;
+  for (std::size_t at = log.find(marker); at != std::string::npos; at = log.find(marker, at + 1)) {
+    const std::size_t from = at + marker.size();
+    out.push_back(log.substr(from, log.find(end, from) - from));
+  }
+  return out;
+}
+}  // namespace
+
+TEST(RobustPipelines, SmoothedGesturesDriveTheRobotsThroughTheirScripts) {
+  // The SVM trained on rendered scenes as robust_turtlebot.yaml says (full grid), then both robot pipelines on
+  // their scripted person (a sideways thumb in "1", a cluttered room).
+  if (gf::test::shared_data().empty()) GTEST_SKIP() << "../shared/data is absent (a user's clone): the UCI skin table is needed";
+  gf::test::TempDir dir("robust_robots");
+  std::string out;
+  ASSERT_EQ(gf::test::shell(kCli + " synth --out " + dir.str("data") +
+                                " --per-class 80 --persons 16 --difficulty medium --extras face,thumb --seed 1 2>&1",
+                            out),
+            0)
+      << out;
+  const std::string sets = " --set rb_skin.model=" + dir.str("skin.model") + " --set rb_skin.fit_from=" +
+                           gf::test::shared_data() + "/uci-skin/Skin_NonSkin.txt --set rb_svm.model=" + dir.str("robust.model");
+  ASSERT_EQ(gf::test::shell("cd " + kSrc + " && " + kCli + " train pipelines/robust_turtlebot.yaml --source dataset:" +
+                                dir.str("data/manifest.csv") + " --split person" + sets + " 2>&1",
+                            out),
+            0)
+      << out;
+  ASSERT_EQ(gf::test::shell("cd " + kSrc + " && " + kCli + " run pipelines/robust_turtlebot.yaml" + sets +
+                                " --set robot.trajectory=" + dir.str("t.png") + " --set overlay.path=" + dir.str("o.avi") +
+                                " --set results.path=" + dir.str("r.jsonl") + " 2>&1",
+                            out),
+            0)
+      << out;
+  // The script 1:4,3:2,1:3,4:2,2:2,5:2 is forward, turn left, forward, turn right, backward, stop: exactly those.
+  std::vector<std::string> moves;
+  for (auto& m : logged(out, "turtlebot: t ", '(')) moves.push_back(m.substr(m.find(": ") + 2, m.size() - m.find(": ") - 3));
+  EXPECT_EQ(moves, (std::vector<std::string>{"forward", "turn_left", "forward", "turn_right", "backward", "stop"})) << out;
+
+  ASSERT_EQ(gf::test::shell("cd " + kSrc + " && " + kCli + " run pipelines/robust_nao.yaml" + sets + " --set overlay.path=" +
+                                dir.str("n.avi") + " --set results.path=" + dir.str("n.jsonl") + " 2>&1",
+                            out),
+            0)
+      << out;
+  // 1:4,2:4,3:4,0:4,2:4,5:4 with P1's rules: walk, left, right, sit; the "2" after sitting is blocked; stand.
+  std::vector<std::string> cmds;
+  for (auto& c : logged(out, "policy: accepted ", '(')) cmds.push_back(c.substr(c.find("-> ") + 3, c.size() - c.find("-> ") - 4));
+  EXPECT_EQ(cmds, (std::vector<std::string>{"forward", "turn_left", "turn_right", "sit_down", "stand_up"})) << out;
+  EXPECT_NE(out.find("policy: suppressed gesture 2 -> blocked: after sit_down only stand_up"), std::string::npos) << out;
+}

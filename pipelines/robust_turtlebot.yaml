@@ -1,8 +1,8 @@
 # The robust pipeline driving the simulated TurtleBot: robust recognition (include/robust_core.yaml) -> an SVM
 # trained on synthetic scenes -> GestureSmoother (one clean change instead of flicker) -> CommandPolicy with P2's
 # gestures (1 forward, 2 backward, 3 turn left, 4 turn right, 5 stop; 0 = a fist also stops) -> TurtlebotBullet.
-# The built-in source is a synthetic person in a cluttered room showing "1" with the thumb held sideways (what P2
-# reads as 2, so p2_turtlebot.yaml backs away); the model is trained on scenes with their own face beside the hand too:
+# The built-in source is a synthetic person in a cluttered room showing the script, a raised thumb held sideways;
+# the model is trained on such scenes with the person's own face beside the hand too:
 #   1. train the SVM on rendered scenes (out/models/robust_synth.model):
 #        gestureflow synth --out out/robust_synth --per-class 80 --persons 16 --difficulty medium --extras face,thumb --force
 #        gestureflow train pipelines/robust_turtlebot.yaml --source dataset:out/robust_synth/manifest.csv --split person

@@ -7,6 +7,8 @@
 #include <random>
 #include <sstream>
 
+#include "gf/files.hpp"
+
 namespace gf::learn {
 
 std::vector<std::size_t> TrainSet::per_class() const {
@@ -66,21 +68,13 @@ void write_model_file(const std::string& path, const ModelHeader& h, const YAML:
   out << YAML::Key << h.kind << YAML::Value << body;
   out << YAML::EndMap;
   if (!out.good()) throw ModelError(path + ": cannot encode the model (" + out.GetLastError() + ")");
-  namespace fs = std::filesystem;
-  const fs::path p(path);
-  std::error_code ec;
-  if (p.has_parent_path()) fs::create_directories(p.parent_path(), ec);
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary);
-    if (!f) throw ModelError(path + ": cannot write the model file");
-    f << "# gestureflow model - written by `gestureflow train`, read by " << (h.kind == "svm" ? "SvmClassifier" : "TemplateClassifier")
-      << " (docs/models.md)\n"
-      << out.c_str() << "\n";
-    if (!f.flush()) throw ModelError(path + ": cannot write the model file");
+  try {
+    write_file_atomic(path, std::string("# gestureflow model - written by `gestureflow train`, read by ") +
+                                (h.kind == "svm" ? "SvmClassifier" : "TemplateClassifier") + " (docs/models.md)\n" + out.c_str() + "\n",
+                      "the model file");
+  } catch (const std::runtime_error& e) {
+    throw ModelError(e.what());
   }
-  fs::rename(tmp, p, ec);
-  if (ec) throw ModelError(path + ": cannot write the model file (" + ec.message() + ")");
 }
 
 std::string layout_mismatch(const std::string& model_path, const std::vector<std::string>& m,

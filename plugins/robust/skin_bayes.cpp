@@ -7,6 +7,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "gf/files.hpp"
+
 namespace gf::robust {
 
 namespace {
@@ -69,15 +71,7 @@ void write_histogram(const std::string& path, const SkinHistogram& h, const YAML
     e << YAML::EndSeq;
   }
   e << YAML::Key << "training" << YAML::Value << training << YAML::EndMap;
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    f << e.c_str() << "\n";
-    if (!f.flush()) throw std::runtime_error(path + ": cannot write");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw std::runtime_error(path + ": cannot write (" + ec.message() + ")");
+  write_file_atomic(path, std::string(e.c_str()) + "\n");
 }
 
 SkinHistogram read_histogram(const std::string& path) {

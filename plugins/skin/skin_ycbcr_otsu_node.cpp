@@ -6,6 +6,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "gf/files.hpp"
+
 namespace gf {
 
 const ParamSchema<SkinYCbCrOtsuParams>& SkinYCbCrOtsuParams::schema() {
@@ -28,15 +30,7 @@ void write_skin_model(const std::string& path, const SkinGaussian& g, const YAML
   for (double v : g.cov) n["cov"].push_back(v);
   n["training"] = training;
   e << n;
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    f << e.c_str() << "\n";
-    if (!f.flush()) throw std::runtime_error(path + ": cannot write");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw std::runtime_error(path + ": cannot write (" + ec.message() + ")");
+  write_file_atomic(path, std::string(e.c_str()) + "\n");
 }
 
 SkinGaussian read_skin_model(const std::string& path) {

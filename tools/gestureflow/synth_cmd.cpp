@@ -3,9 +3,9 @@
 #include "synth_cmd.hpp"
 
 #include <filesystem>
-#include <sstream>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>

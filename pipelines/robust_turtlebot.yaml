@@ -4,7 +4,7 @@
 # The built-in source is a synthetic person in a cluttered room showing the script, a raised thumb held sideways;
 # the model is trained on such scenes with the person's own face beside the hand too:
 #   1. train the SVM on rendered scenes (out/models/robust_synth.model):
-#        gestureflow synth --out out/robust_synth --per-class 80 --persons 16 --difficulty medium --extras face,thumb --force
+#        gestureflow synth --out out/robust_synth --per-class 150 --persons 24 --difficulty medium --extras face,thumb --force
 #        gestureflow train pipelines/robust_turtlebot.yaml --source dataset:out/robust_synth/manifest.csv --split person
 #   2. gestureflow run pipelines/robust_turtlebot.yaml            (or --source camera:0 live)
 # Writes out/robust_turtlebot/overlay.avi, trajectory.png and results.jsonl.

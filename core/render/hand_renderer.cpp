@@ -184,14 +184,27 @@ void draw_extras_behind(const Scene& s, cv::Mat& img) {
     cv::rectangle(img, c + cv::Point(-fw * 2, fw * 3), cv::Point(c.x, H), cv::Scalar(s.shirt_color[0], s.shirt_color[1], s.shirt_color[2]), cv::FILLED);
     cv::rectangle(img, c + cv::Point(-fw * 2 / 5, 0), c + cv::Point(fw * 2 / 5, fw * 2), scaled(tone, 0.9), cv::FILLED);
     cv::ellipse(img, c, cv::Size(fw * 3 / 4, fw), 0, 0, 360, sk, cv::FILLED, cv::LINE_8);
-    const cv::Scalar dark = scaled(tone, 0.3);
-    cv::ellipse(img, c + cv::Point(0, -fw * 4 / 5), cv::Size(fw * 3 / 4, fw / 3), 0, 180, 360, cv::Scalar(30, 40, 55), cv::FILLED);  // hair
-    cv::ellipse(img, c + cv::Point(-fw / 3, -fw / 6), cv::Size(fw / 8, fw / 14), 0, 0, 360, dark, cv::FILLED);
-    cv::ellipse(img, c + cv::Point(fw / 3, -fw / 6), cv::Size(fw / 8, fw / 14), 0, 0, 360, dark, cv::FILLED);
-    cv::line(img, c + cv::Point(-fw / 2, -fw / 3), c + cv::Point(-fw / 6, -fw / 3), dark, std::max(1, fw / 20));
-    cv::line(img, c + cv::Point(fw / 6, -fw / 3), c + cv::Point(fw / 2, -fw / 3), dark, std::max(1, fw / 20));
-    cv::line(img, c + cv::Point(0, -fw / 10), c + cv::Point(-fw / 12, fw / 4), scaled(tone, 0.75), std::max(1, fw / 16));
-    cv::ellipse(img, c + cv::Point(0, fw / 2), cv::Size(fw / 4, fw / 12), 0, 0, 360, scaled(tone, 0.55), cv::FILLED);
+    // Shaded like a photo: hair, eye sockets, brows, eyes, the nose's shadow, nostrils, lips, cheeks; then softened.
+    auto at = [&](double x, double y) { return c + cv::Point(static_cast<int>(x * fw), static_cast<int>(y * fw)); };
+    auto sz = [&](double w, double h) { return cv::Size(std::max(1, static_cast<int>(w * fw)), std::max(1, static_cast<int>(h * fw))); };
+    cv::ellipse(img, at(0, -0.8), sz(0.78, 0.38), 0, 180, 360, cv::Scalar(30, 40, 55), cv::FILLED);  // hair
+    for (int side : {-1, 1}) {
+      cv::ellipse(img, at(0.33 * side, 0.25), sz(0.17, 0.12), 0, 0, 360, scaled(tone, 1.08), cv::FILLED);   // cheek
+      cv::ellipse(img, at(0.32 * side, -0.17), sz(0.2, 0.11), 0, 0, 360, scaled(tone, 0.7), cv::FILLED);    // socket
+      cv::line(img, at(0.15 * side, -0.34), at(0.5 * side, -0.33), scaled(tone, 0.32), std::max(1, fw / 12));  // brow
+      cv::ellipse(img, at(0.32 * side, -0.17), sz(0.11, 0.05), 0, 0, 360, cv::Scalar(200, 205, 215), cv::FILLED);  // eye
+      cv::circle(img, at(0.32 * side, -0.17), std::max(1, fw / 22), cv::Scalar(35, 30, 30), cv::FILLED);
+      cv::ellipse(img, at(0.07 * side, 0.3), sz(0.045, 0.025), 0, 0, 360, scaled(tone, 0.35), cv::FILLED);   // nostril
+    }
+    cv::line(img, at(0.03, -0.12), at(0.08, 0.25), scaled(tone, 0.78), std::max(1, fw / 14));        // nose shadow
+    cv::line(img, at(-0.03, -0.12), at(-0.03, 0.22), scaled(tone, 1.1), std::max(1, fw / 20));       // nose ridge
+    cv::ellipse(img, at(0, 0.55), sz(0.25, 0.075), 0, 0, 360, scaled(tone, 0.62), cv::FILLED);        // lips
+    cv::line(img, at(-0.22, 0.55), at(0.22, 0.55), scaled(tone, 0.35), std::max(1, fw / 30));
+    const cv::Rect head = cv::Rect(at(-0.85, -1.2), at(0.85, 1.1)) & cv::Rect(0, 0, W, H);
+    if (head.area() > 0) {
+      cv::Mat roi = img(head);
+      cv::GaussianBlur(roi, roi, cv::Size(0, 0), std::max(0.8, fw / 28.0));
+    }
   }
 }
 

@@ -395,3 +395,35 @@ TEST(SynthExtras, MasksStayPixelExactAndScenesWithoutExtrasAreUnchanged) {
     EXPECT_STREQ(e.what(), "extra 'sofa' is not one of desk, face, backlight, warm, thumb, all");
   }
 }
+
+TEST(FaceDetect, FindsThePersonsOwnShadedFaceAndNothingElse) {
+  // `synth --extras face` draws the person's face shaded like a photo; Debian's cascade finds some of them (the
+  // others are small, dark or low in contrast) and never a hand, a wall or clutter.
+  test::load_plugins();
+  bool any = false;
+  for (auto& p : default_cascade_paths()) any = any || std::filesystem::exists(p);
+  if (!any) GTEST_SKIP() << "opencv-data is not installed (apt-get install opencv-data): FaceDetect test skipped";
+  NodeRunner r("FaceDetect");
+  ASSERT_TRUE(r.ok()) << r.error();
+  synth::Renderer rr(3);
+  synth::Options o;
+  o.difficulty = synth::Difficulty::Easy;
+  o.extras = synth::parse_extras({"face"});
+  int faces = 0, found = 0, on_face = 0;
+  for (int i = 0; i < 40; ++i) {
+    const synth::Person p = rr.sample_person(o);
+    const synth::Scene s = rr.sample_scene(p, i % 6, o);
+    Frame f;
+    f.bgr = rr.render(s).bgr;
+    r.push("FRAME", f);
+    ASSERT_TRUE(r.run().is_ok());
+    const auto& boxes = r.last<Faces>("FACES").boxes;
+    faces += s.own_face;
+    found += static_cast<int>(boxes.size());
+    for (auto& b : boxes) on_face += s.own_face && b.contains(cv::Point(static_cast<int>(s.face_x), static_cast<int>(s.face_y)));
+  }
+  std::cout << "scenes with a face " << faces << ", boxes " << found << ", on the face " << on_face << "\n";
+  EXPECT_EQ(faces, 15);
+  EXPECT_EQ(found, on_face);  // no false face
+  EXPECT_GE(on_face, 5);
+}

@@ -79,9 +79,9 @@ int components_with_stats(const cv::Mat& mask, cv::Mat& labels, cv::Mat& stats, 
   return n;
 }
 
-std::vector<cv::Point> largest_outer_contour(const cv::Mat& mask, const cv::Rect& roi) {
+std::vector<cv::Point> largest_outer_contour(const cv::Mat& mask, const cv::Rect& roi, cv::Point origin) {
   std::vector<std::vector<cv::Point>> c;
-  cv::findContours(mask(roi).clone(), c, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE, roi.tl());
+  cv::findContours(mask(roi).clone(), c, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE, roi.tl() + origin);
   std::vector<cv::Point> best;
   for (auto& x : c)
     if (x.size() > best.size()) best = std::move(x);

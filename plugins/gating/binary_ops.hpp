@@ -19,7 +19,8 @@ int largest_component(const cv::Mat& mask, int min_area, cv::Mat& out, int& tota
 int components_with_stats(const cv::Mat& mask, cv::Mat& labels, cv::Mat& stats, cv::Mat& centroids);
 
 /// The longest outer contour of the on pixels inside `roi` (all pixels, image coordinates); empty when none.
-std::vector<cv::Point> largest_outer_contour(const cv::Mat& mask, const cv::Rect& roi);
+/// `origin`: where mask(0, 0) lies in the image, for a mask that is a crop of it.
+std::vector<cv::Point> largest_outer_contour(const cv::Mat& mask, const cv::Rect& roi, cv::Point origin = {0, 0});
 
 /// The bounding rectangle of the on pixels by row and column scans (empty when there are none).
 cv::Rect scan_bounds(const cv::Mat& mask);

@@ -3,7 +3,7 @@
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc objdetect)
 add_library(gf_robust_model STATIC skin_bayes.cpp hand_geometry.cpp hand_select.cpp faces.cpp hand_shape_features_node.cpp)
 target_include_directories(gf_robust_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(gf_robust_model PUBLIC gestureflow_core opencv_core opencv_imgproc opencv_objdetect)
+target_link_libraries(gf_robust_model PUBLIC gestureflow_core opencv_core opencv_imgproc opencv_objdetect gf_binary_ops)
 set_target_properties(gf_robust_model PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 gf_add_plugin(gf_robust plugin.cpp face_detect_node.cpp skin_adaptive_node.cpp hand_select_node.cpp

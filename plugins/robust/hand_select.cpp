@@ -5,6 +5,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "binary_ops.hpp"
 #include "faces.hpp"
 
 namespace gf::robust {
@@ -63,7 +64,7 @@ std::vector<HandCandidate> select_hands(const cv::Mat& skin_in, const std::vecto
   cv::Mat skin = skin_in.clone();
   for (auto& f : faces) skin(face_and_neck(f, skin.size())).setTo(0);
   cv::Mat labels, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(skin, labels, stats, centroids, 8, CV_32S);
+  const int n = components_with_stats(skin, labels, stats, centroids);
   const double image_area = static_cast<double>(skin.total());
   std::vector<int> big;
   for (int i = 1; i < n; ++i)

@@ -5,6 +5,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "binary_ops.hpp"
+
 namespace gf::robust {
 
 NodeSpec HandSelectNode::spec() {
@@ -47,12 +49,7 @@ Status HandSelectNode::process(ProcessContext& ctx) {
       cv::Mat roi = hand.mask(c.box);
       cv::bitwise_or(roi, c.crop, roi);
       HandRegion r;
-      std::vector<std::vector<cv::Point>> contours;
-      cv::findContours(c.crop, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE, c.box.tl());
-      std::size_t best = 0;
-      for (std::size_t k = 1; k < contours.size(); ++k)
-        if (contours[k].size() > contours[best].size()) best = k;
-      if (!contours.empty()) r.contour = std::move(contours[best]);
+      r.contour = largest_outer_contour(c.crop, cv::Rect(0, 0, c.crop.cols, c.crop.rows), c.box.tl());
       r.box = cv::boundingRect(r.contour.empty() ? std::vector<cv::Point>{c.box.tl()} : r.contour);
       const cv::Moments m = cv::moments(c.crop, true);
       r.area = m.m00;

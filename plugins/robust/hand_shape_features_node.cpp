@@ -126,12 +126,13 @@ NodeSpec HandShapeFeaturesNode::spec() {
   NodeSpec s;
   s.type = "HandShapeFeatures";
   s.summary = "robust features: HOG, finger rings and extents of the hand normalised by its palm and arm";
-  s.doc = "The hand mask rotated so the arm points down and scaled by the palm radius; HOG of that silhouette, runs of "
-          "hand pixels on four circles around the palm (the raised fingers, a sideways thumb included), the extent in "
-          "24 directions, area, solidity, holes and whether the arm enters from the border. For SvmClassifier, trained "
-          "with gestureflow train. Passes the regions' rejection on. See docs/robust.md.";
+  s.doc = "The hand mask rotated so the arm points down, its bounding square scaled to size x size (frame); HOG of that "
+          "silhouette and (FRAME connected) of its grey levels, runs of hand pixels on four circles around the palm (the "
+          "raised fingers, a sideways thumb included), the extent in 24 directions, area, solidity, holes and whether the "
+          "arm enters from the border. For SvmClassifier, trained with gestureflow train. Passes the regions' rejection "
+          "on. See docs/robust.md.";
   s.input(kRegions).input(kPoses).input(kMask).input(kFrame).output(kFeatures).params_from(HandShapeParams::schema());
-  s.example = "- id: shape\n  type: HandShapeFeatures\n  inputs: {REGIONS: regions, POSES: poses, MASK: hand}\n"
+  s.example = "- id: shape\n  type: HandShapeFeatures\n  inputs: {REGIONS: regions, POSES: poses, MASK: hand, FRAME: frames}\n"
               "  outputs: {FEATURES: features}";
   return s;
 }

@@ -1,8 +1,9 @@
 #pragma once
 // HandShapeFeatures — shape features of the normalised hand (robust pipeline), for a classifier trained by
-// `gestureflow train` (SvmClassifier). The hand mask (holes kept: an "O" has one) is rotated so the arm points down
-// and scaled by the palm radius (hand_geometry.hpp: normalised_crop), so the features do not change with the
-// hand's size, position or in-plane rotation, and a thumb held sideways stays where a thumb is. Features:
+// `gestureflow train` (SvmClassifier). The hand mask (holes kept: an "O" has one) is rotated about the palm so the
+// arm points down and its bounding square scaled to size x size (`frame: arm_box`; `box`: upright; `palm`: scaled by
+// the palm radius, hand_geometry.hpp's normalised_crop), so the features do not change with the hand's size,
+// position or in-plane rotation, and a thumb held sideways stays where a thumb is. Features:
 //   hog1..hogN   HOG of the normalised silhouette (size x size, 8 px cells, 16 px blocks, 8 px stride, 9 bins)
 //   ring1..ring4 runs of hand pixels on circles of 1.5, 1.9, 2.3 and 2.7 palm radii (the fingers crossing them),
 //                leaving out the arm's sector
@@ -10,7 +11,7 @@
 //   area, solidity, holes, border  hand area / r^2, area / convex hull area, hole area / area, arm from the border
 //   app1..appN   with FRAME connected: HOG of the normalised grey crop inside the hand (what the silhouette hides:
 //                fingers folded in front of the palm)
-// points = the palm centre and the ends of the ring-2 runs (for overlays).
+// points = the palm centre (for overlays).
 //
 // Inputs:  REGIONS (HandRegions), POSES (HandPoses, optional: else computed here), MASK (Mask, optional: the hand mask
 //          with holes; else the filled contour), FRAME (Frame, optional: adds app*)

@@ -64,17 +64,18 @@ Status fit_hist(TrainContext& c, TrainReport& r) {
   std::snprintf(b, sizeof b, "# fitted from %s: %zu skin and %zu non-skin pixels, %d x %d (Cb, Cr) bins", path.c_str(),
                 h.n_skin, h.n_other, kBins, kBins);
   r.line(b);
-  for (double at : {d.low, 0.0, d.high}) {
-    std::snprintf(b, sizeof b, "# on the same table at log-likelihood ratio >= %.1f: true positive rate %.4f, false positive rate %.4f",
-                  at, rate(skin, at), rate(other, at));
-    r.line(b);
-  }
   r.figures["skin"]["pixels_skin"] = h.n_skin;
   r.figures["skin"]["pixels_non_skin"] = h.n_other;
-  r.figures["skin"]["tpr_at_high"] = rate(skin, d.high);
-  r.figures["skin"]["fpr_at_high"] = rate(other, d.high);
-  r.figures["skin"]["tpr_at_low"] = rate(skin, d.low);
-  r.figures["skin"]["fpr_at_low"] = rate(other, d.low);
+  for (auto [at, name] : {std::pair<double, const char*>{d.low, "low"}, {0.0, nullptr}, {d.high, "high"}}) {
+    const double tpr = rate(skin, at), fpr = rate(other, at);
+    std::snprintf(b, sizeof b, "# on the same table at log-likelihood ratio >= %.1f: true positive rate %.4f, false positive rate %.4f",
+                  at, tpr, fpr);
+    r.line(b);
+    if (name) {
+      r.figures["skin"][std::string("tpr_at_") + name] = tpr;
+      r.figures["skin"][std::string("fpr_at_") + name] = fpr;
+    }
+  }
   if (c.artifact.empty()) return Status::error("give --out FILE: the histogram model to write");
   YAML::Node t = YAML::Clone(c.provenance);
   t["table"] = path;
@@ -94,8 +95,9 @@ NodeSpec SkinAdaptiveNode::spec() {
   s.type = "SkinAdaptive";
   s.summary = "robust skin: a learned (Cb,Cr) Bayes ratio adapted to the person in view, hysteresis mask";
   s.doc = "A per-pixel log-likelihood ratio of skin over non-skin from two (Cb, Cr) histograms fitted on labeled pixels "
-          "(its trainer), mixed with a Gaussian of the person's skin sampled from detected faces or from the core of the "
-          "frame's confident skin; the update is refused when the samples' mean leaves the prior's skin by more than "
+          "(its trainer, or fit_from), mixed with a Gaussian of the person's skin sampled from detected faces, from the "
+          "colour group whose mask holds the best hand (adapt: hand), or from the core of the frame's confident skin; "
+          "the update is refused when the samples' mean leaves the prior's skin by more than "
           "max_shift, and rate < 1 keeps a running model over a recording (reset when the frame source changes). Mask = "
           "weak skin joined to strong skin, opened and closed; faces and necks blanked. See docs/robust.md.";
   s.input(kFrame).input(kFaces).output(kMask).output(kScore).params_from(SkinAdaptiveParams::schema());
@@ -123,8 +125,6 @@ Status SkinAdaptiveNode::open(const Params& params) {
     try {
       std::vector<cv::Vec3b> skin, other;
       read_skin_table(p_.fit_from, skin, other);
-      const auto dir = std::filesystem::path(p_.model).parent_path();
-      if (!dir.empty()) std::filesystem::create_directories(dir);
       YAML::Node t;
       t["table"] = p_.fit_from;
       t["by"] = "SkinAdaptive fit_from";
@@ -212,10 +212,12 @@ Status SkinAdaptiveNode::process(ProcessContext& ctx) {
         data.at<float>(i, 2) = static_cast<float>(0.5 * px[static_cast<std::size_t>(i)][2]);
       }
       const int K = std::min(p_.clusters, data.rows);
-      cv::setRNGSeed(12345);  // deterministic k-means++ seeding
+      // Deterministic k-means++ seeding, without changing the thread's RNG for anyone else.
+      const cv::RNG saved = cv::theRNG();
+      cv::theRNG() = cv::RNG(12345);
       cv::kmeans(data, K, labels, cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 10, 0.5), 1,
                  cv::KMEANS_PP_CENTERS, centres);
-      PersonModel chosen = person_;
+      cv::theRNG() = saved;
       cv::Mat chosen_mask;
       for (int c = 0; c < K; ++c) {
         std::vector<cv::Vec3d> group;
@@ -233,7 +235,6 @@ Status SkinAdaptiveNode::process(ProcessContext& ctx) {
         const double sc = hand_score(m, faces);
         if (sc > best) {
           best = sc;
-          chosen = h;
           chosen_mask = m;
           score = s;
         }

@@ -60,6 +60,12 @@ cv::Mat drawn_hand(cv::Size size, cv::Point c, int r, int fingers, bool forearm 
   return m;
 }
 
+bool have_cascade() {
+  for (auto& p : default_cascade_paths())
+    if (std::filesystem::exists(p)) return true;
+  return false;
+}
+
 }  // namespace
 
 TEST(SkinBayes, HistogramRatioSeparatesSkinFromBackgroundAndRoundTrips) {
@@ -293,9 +299,7 @@ TEST(GestureSmoother, OneCleanChangeInsteadOfFlicker) {
 
 TEST(FaceDetect, DebiansCascadeLoadsAndFindsNoFaceInAHandScene) {
   test::load_plugins();
-  bool any = false;
-  for (auto& p : default_cascade_paths()) any = any || std::filesystem::exists(p);
-  if (!any) GTEST_SKIP() << "opencv-data is not installed (apt-get install opencv-data): FaceDetect test skipped";
+  if (!have_cascade()) GTEST_SKIP() << "opencv-data is not installed (apt-get install opencv-data): FaceDetect test skipped";
   NodeRunner r("FaceDetect");
   ASSERT_TRUE(r.ok()) << r.error();
   synth::Renderer rr(2);
@@ -400,9 +404,7 @@ TEST(FaceDetect, FindsThePersonsOwnShadedFaceAndNothingElse) {
   // `synth --extras face` draws the person's face shaded like a photo; Debian's cascade finds some of them (the
   // others are small, dark or low in contrast) and never a hand, a wall or clutter.
   test::load_plugins();
-  bool any = false;
-  for (auto& p : default_cascade_paths()) any = any || std::filesystem::exists(p);
-  if (!any) GTEST_SKIP() << "opencv-data is not installed (apt-get install opencv-data): FaceDetect test skipped";
+  if (!have_cascade()) GTEST_SKIP() << "opencv-data is not installed (apt-get install opencv-data): FaceDetect test skipped";
   NodeRunner r("FaceDetect");
   ASSERT_TRUE(r.ok()) << r.error();
   synth::Renderer rr(3);

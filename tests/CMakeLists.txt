@@ -121,11 +121,12 @@ add_dependencies(compare_tests gestureflow gf_basic gf_sources gf_synth gf_sinks
 gtest_discover_tests(compare_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # Gestures to commands, and the robot backends.
-add_executable(robot_tests core/test_env.cpp io/io_env.cpp robots/policy_test.cpp robots/turtlebot_test.cpp)
+add_executable(robot_tests core/test_env.cpp io/io_env.cpp robots/policy_test.cpp robots/turtlebot_test.cpp robots/nao_test.cpp)
 target_include_directories(robot_tests PRIVATE core io)
-target_link_libraries(robot_tests PRIVATE gestureflow_testing gf_diff_drive GTest::gtest GTest::gtest_main)
+target_link_libraries(robot_tests PRIVATE gestureflow_testing gf_diff_drive gf_nao_sim GTest::gtest GTest::gtest_main)
 gf_test_definitions(robot_tests)
-add_dependencies(robot_tests gestureflow gf_basic gf_policy gf_turtlebot gf_test_nodes)
+add_dependencies(robot_tests gestureflow gf_basic gf_policy gf_turtlebot gf_nao gf_test_nodes gf_synth gf_skin gf_gating gf_features
+  gf_classifiers gf_sinks gf_sources gestureflow-nao-sweep)
 gtest_discover_tests(robot_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # The robust plugin: its model code directly, its nodes through the registry, its pipelines end to end.

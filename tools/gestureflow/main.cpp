@@ -1,8 +1,12 @@
 // gestureflow — run, validate and inspect YAML gesture pipelines built from plugin nodes.
 #include <unistd.h>
 
+#include <algorithm>
+#include <cerrno>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -54,6 +58,26 @@ std::vector<std::string> plugin_dirs_in(int argc, char** argv) {
   return dirs;
 }
 
+// External commands: `gestureflow NAME ...` runs `gestureflow-NAME ...` from the folder of this binary (like git),
+// so tools that link robot or plugin code (gestureflow-nao-sweep) stay out of the command itself.
+bool has_subcommand(CLI::App& app, const std::string& name) {
+  for (const CLI::App* sub : app.get_subcommands({}))
+    if (sub->check_name(name)) return true;
+  return false;
+}
+
+std::vector<std::string> external_commands(const std::string& exe) {
+  std::vector<std::string> names;
+  std::error_code ec;
+  const auto dir = std::filesystem::path(exe).parent_path();
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string f = e.path().filename().string();
+    if (f.rfind("gestureflow-", 0) == 0 && e.is_regular_file(ec) && access(e.path().c_str(), X_OK) == 0) names.push_back(f.substr(12));
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -88,6 +112,10 @@ int main(int argc, char** argv) {
                   "replace the pipeline's frame source (same id) by whichever source opens it: synth-sequence, "
                   "camera[:DEVICE], video:PATH, dataset:PATH, bag:PATH, or a file/folder (gestureflow plugins lists the sources)");
   run->add_flag("--stats", run_stats, "print per-node latency (median, p99) and per-stream drop counts at the end");
+  std::string run_robot_video;
+  run->add_option("--robot-video", run_robot_video,
+                  "write a video of the simulated robot (every node with a robot_video param: the robot backends; "
+                  "with several, each file gets the node id before its extension)");
 
   // validate
   auto* validate = app.add_subcommand("validate", "Check pipelines without building any node; lists every error");
@@ -118,6 +146,23 @@ int main(int argc, char** argv) {
   auto run_train = gf::cli::add_train_commands(app);
   auto run_compare = gf::cli::add_compare_command(app, [&] { return plugins_ok; });
   auto* compare = app.get_subcommand("compare");
+
+  const auto externals = external_commands(exe);
+  if (!externals.empty()) {
+    std::string list;
+    for (const auto& n : externals) list += "\n  " + n + "  (gestureflow " + n + " --help)";
+    app.footer("External commands:" + list);
+  }
+  if (argc >= 2 && argv[1][0] != '-' && !has_subcommand(app, argv[1]) &&
+      std::find(externals.begin(), externals.end(), argv[1]) != externals.end()) {
+    const std::string tool = (std::filesystem::path(exe).parent_path() / ("gestureflow-" + std::string(argv[1]))).string();
+    std::vector<char*> args{const_cast<char*>(tool.c_str())};
+    for (int i = 2; i < argc; ++i) args.push_back(argv[i]);
+    args.push_back(nullptr);
+    execv(tool.c_str(), args.data());
+    std::cerr << "error: cannot run " << tool << ": " << std::strerror(errno) << "\n";
+    return kExitRuntime;
+  }
 
   try {
     app.parse(argc, argv);
@@ -206,6 +251,7 @@ int main(int argc, char** argv) {
   if (*run) {
     gf::GraphConfig cfg;
     if (!gf::cli::prepare(run_file, run_sets, cfg, run_source)) return kExitInvalid;
+    if (!run_robot_video.empty() && !gf::cli::set_robot_video(cfg, run_file, run_robot_video)) return kExitInvalid;
     gf::Diagnostics diag;
     auto graph = gf::Graph::create(cfg, gf::Registry::global(), diag);
     if (!graph) {

@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "gf/graph.hpp"
+#include "gf/registry.hpp"
 
 #include "gf/log.hpp"
 
@@ -127,6 +128,32 @@ StopOnSignal::~StopOnSignal() {
   g_stop_target = nullptr;
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
+}
+
+bool set_robot_video(gf::GraphConfig& cfg, const std::string& pipeline, const std::string& file) {
+  std::vector<gf::NodeConfig*> robots;
+  for (auto& n : cfg.nodes) {
+    const gf::NodeTypeInfo* info = gf::Registry::global().find(n.type);
+    if (!info) continue;
+    for (const auto& p : info->spec.params)
+      if (p.name == "robot_video") robots.push_back(&n);
+  }
+  if (robots.empty()) {
+    std::cerr << "error: --robot-video: no node in " << pipeline
+              << " takes a robot video (robot backends declare a robot_video param; gestureflow inspect TYPE shows it)\n";
+    return false;
+  }
+  for (gf::NodeConfig* n : robots) {
+    std::string path = file;
+    if (robots.size() > 1) {
+      const std::filesystem::path f(file);
+      path = (f.parent_path() / (f.stem().string() + "-" + n->id + f.extension().string())).string();
+    }
+    gf::SourceLoc loc{"<command line>", 0, 0, "--robot-video " + file};
+    n->params["robot_video"] = gf::ParamValue{YAML::Node(path), loc, loc};
+    gf::log().info("robot video of {}: {}", n->id, path);
+  }
+  return true;
 }
 
 int guarded(const std::function<int()>& fn) {

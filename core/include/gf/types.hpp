@@ -110,7 +110,11 @@ struct RobotState {
   double x = 0, y = 0, theta = 0;  ///< ground-truth pose
   double v = 0, w = 0;             ///< velocities
   double odom_x = 0, odom_y = 0, odom_theta = 0;
-  std::string mode;
+  std::string mode;   ///< the action or motion being executed
+  double z = 0;       ///< height of the body's origin (walking robots: the torso)
+  std::string phase;  ///< where in its motion (walking robots: standing, stepping, stopping, keyframe k/n, fallen)
+  int steps = 0;      ///< steps taken so far, counted from foot contacts (walking robots)
+  bool fallen = false;
 };
 
 /// One node's share of a frame's path through the graph.

@@ -1,0 +1,171 @@
+#include "nao_bullet_node.hpp"
+
+#include <cmath>
+#include <filesystem>
+
+#include "gf/log.hpp"
+#include "nao_view.hpp"
+
+namespace gf {
+
+namespace nao = robots::nao;
+
+const ParamSchema<NaoBulletParams>& NaoBulletParams::schema() {
+  static const auto s = ParamSchema<NaoBulletParams>::build([](auto& d) {
+    using P = NaoBulletParams;
+    d.field(&P::model, "model", "robot description (.yaml, docs/nao.md); empty = the built-in NAO V5");
+    d.field(&P::max_steps, "max_steps", "a walk takes at most this many steps (P1: 16)").range(1, 100);
+    d.field(&P::step_length, "step_length", "m between successive footprints").range(0.01, 0.08);
+    d.field(&P::step_time, "step_time", "s per step, single + double support").range(0.3, 1.5);
+    d.field(&P::rate, "rate", "physics steps per second (control runs at 100 Hz)").range(200, 2000);
+    d.field(&P::iterations, "iterations", "constraint solver iterations per physics step").range(10, 500);
+    d.field(&P::friction, "friction", "ground friction coefficient").above(0).at_most(5);
+    d.field(&P::footprints, "footprints", "top-down plot of every footprint and the torso's path, written at the end (.png; empty = none)");
+    d.field(&P::robot_video, "robot_video", "video of the simulated robot (.avi, MJPG; empty = none); `run --robot-video` sets it");
+    d.field(&P::video_fps, "video_fps", "robot video frames per simulated second").range(1, 120);
+    d.field(&P::video_width, "video_width", "robot video width (px)").range(64, 3840);
+    d.field(&P::video_height, "video_height", "robot video height (px)").range(48, 2160);
+    d.field(&P::finish, "finish", "at the end, simulated seconds allowed to finish the motion under way").range(0, 600);
+  });
+  return s;
+}
+
+NodeSpec NaoBulletNode::spec() {
+  NodeSpec s;
+  s.type = "NaoBullet";
+  s.summary = "Robot backend: a NAO V5 humanoid simulated in Bullet that balances, walks, turns, sits and stands on commands";
+  s.doc = "A free btMultiBody NAO (26 joints, position motors with the real torque limits) on a ground plane. Walks by "
+          "footstep plan -> ZMP preview control -> leg IK, turns 90/180 degrees by stepping, sits into a crouched "
+          "rest and stands up by keyframes; a new command ends the running motion at its next safe phase. Detects "
+          "falls. Follows the stream's timestamps. Publishes the torso pose, motion, phase, steps and fallen; writes "
+          "a footprint plot and a robot video at the end.";
+  s.input(kCommand).output(kState).params_from(NaoBulletParams::schema());
+  s.blocking_io = true;
+  s.example =
+      "- id: robot\n  type: NaoBullet\n  params: {footprints: out/p1_nao/footprints.png, robot_video: out/p1_nao/robot.avi}\n"
+      "  inputs: {COMMAND: command}\n  outputs: {STATE: robot_state}";
+  return s;
+}
+
+Status NaoBulletNode::open(const Params& p) {
+  cfg_ = NaoBulletParams::schema().read(p);
+  nao::Model model;
+  try {
+    model = nao::load_model(cfg_.model);
+  } catch (const nao::ModelError& e) {
+    return Status::error(std::string("model: ") + e.what());
+  }
+  nao::SimParams sp;
+  sp.rate = cfg_.rate;
+  sp.iterations = cfg_.iterations;
+  sp.friction = cfg_.friction;
+  nao::MotionParams mp;
+  mp.max_steps = cfg_.max_steps;
+  mp.gait.step_length = cfg_.step_length;
+  mp.gait.step_time = cfg_.step_time;
+  try {
+    robot_ = std::make_unique<nao::NaoRobot>(model, sp, mp);
+  } catch (const std::exception& e) {
+    return Status::error(std::string("model: ") + e.what());
+  }
+  if (!cfg_.robot_video.empty()) {
+    std::error_code ec;
+    const auto dir = std::filesystem::path(cfg_.robot_video).parent_path();
+    if (!dir.empty()) std::filesystem::create_directories(dir, ec);
+    video_.open(cfg_.robot_video, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), cfg_.video_fps,
+                cv::Size(cfg_.video_width, cfg_.video_height));
+    if (!video_.isOpened()) return Status::error("robot_video: cannot write " + cfg_.robot_video);
+    robot_->on_tick = [this](const nao::NaoRobot& r) { capture(r); };
+  }
+  return Status::ok();
+}
+
+void NaoBulletNode::capture(const nao::NaoRobot& r) {
+  if (r.time() + 1e-9 < next_frame_) return;
+  next_frame_ += 1.0 / cfg_.video_fps;
+  video_.write(nao::render_frame(r, {cfg_.video_width, cfg_.video_height}, nao::follow_camera(r.status())));
+}
+
+namespace {
+std::string motion_of(const std::string& action) {
+  if (action == "forward") return "walk_forward";
+  if (action == "backward") return "walk_backward";
+  if (action == "stop") return "stand";
+  return action;  // turn_left, turn_right, turn_back, sit_down, stand_up
+}
+}  // namespace
+
+Status NaoBulletNode::process(ProcessContext& ctx) {
+  const Command& c = ctx.in(kCommand);
+  if (!started_) {
+    t0_ = ctx.timestamp();  // the simulation clock starts at the first command
+    started_ = true;
+  }
+  robot_->advance_to(ctx.timestamp() - t0_);
+  const bool fresh = c.reason.rfind("hold", 0) != 0 || (c.action != last_action_ && !last_action_.empty());
+  const bool first_stop = last_action_.empty() && c.action == "stop";
+  if (fresh && !first_stop && !(c.action == "stop" && c.reason.rfind("step_cap", 0) == 0)) {
+    const std::string motion = motion_of(c.action);
+    std::string why;
+    try {
+      ++requests_;
+      if (robot_->request(motion, c.steps, &why)) {
+        log().info("nao: t {:.2f} s: {} ({})", robot_->time(), motion, c.reason);
+      } else {
+        ++refused_;
+        log().info("nao: t {:.2f} s: {} refused: {} ({})", robot_->time(), motion, why, c.reason);
+      }
+    } catch (const std::invalid_argument&) {
+      ++refused_;
+      log().warn("nao: t {:.2f} s: '{}' is not a NAO motion; ignored", robot_->time(), c.action);
+    }
+  }
+  last_action_ = c.action;
+  const nao::NaoStatus st = robot_->status();
+  RobotState s;
+  s.x = st.x;
+  s.y = st.y;
+  s.z = st.z;
+  s.theta = st.heading;
+  s.odom_x = st.x;
+  s.odom_y = st.y;
+  s.odom_theta = st.heading;
+  s.mode = st.motion;
+  s.phase = st.phase;
+  s.steps = st.steps;
+  s.fallen = st.fallen;
+  ctx.emit(kState, std::move(s));
+  return Status::ok();
+}
+
+Status NaoBulletNode::close() {
+  if (!robot_) return Status::ok();
+  const bool done = robot_->settle(cfg_.finish);
+  if (!done) log().warn("nao: the motion under way did not finish within {:.0f} s", cfg_.finish);
+  robot_->advance_to(robot_->time() + 0.5);
+  for (const auto& r : robot_->records()) {
+    if (r.motion == "stand" && r.t_end == r.t_start) continue;
+    log().info("nao: {} at {:.2f} s -> {:.2f} s: {} steps{}, moved {:.3f} m, turned {:.1f} deg{}{}", r.motion, r.t_start, r.t_end,
+               r.steps_taken, r.steps_requested > 0 ? " of " + std::to_string(r.steps_requested) + " planned" : "",
+               std::hypot(r.x1 - r.x0, r.y1 - r.y0), std::remainder(r.heading1 - r.heading0, 2 * M_PI) * 180 / M_PI,
+               r.preempted ? ", cut short by the next command" : "", r.fell ? ", FELL" : "");
+  }
+  const nao::NaoStatus st = robot_->status();
+  log().info("nao: {:.1f} s simulated, {} steps, final pose ({:.3f}, {:.3f}, {:.1f} deg), {}", robot_->time(), st.steps, st.x, st.y,
+             st.heading * 180 / M_PI, st.fallen ? "FALLEN (" + st.fall_reason + ")" : "standing" );
+  if (video_.isOpened()) {
+    video_.release();
+    log().info("nao: robot video {}", cfg_.robot_video);
+  }
+  if (!cfg_.footprints.empty()) {
+    std::error_code ec;
+    const auto dir = std::filesystem::path(cfg_.footprints).parent_path();
+    if (!dir.empty()) std::filesystem::create_directories(dir, ec);
+    const std::string title = cv::format("NaoBullet: %.0f s, %d steps, %s", robot_->time(), st.steps, st.fallen ? "fell" : "no falls");
+    if (!nao::write_footprint_plot(cfg_.footprints, *robot_, title)) return Status::error("footprints: cannot write " + cfg_.footprints);
+    log().info("nao: footprint plot {}", cfg_.footprints);
+  }
+  return Status::ok();
+}
+
+}  // namespace gf

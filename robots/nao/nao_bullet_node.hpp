@@ -1,0 +1,59 @@
+#pragma once
+// NaoBullet — robot backend: P1's NAO humanoid simulated in Bullet (nao_motion.hpp): a free-standing biped that
+// balances, walks by ZMP preview control, turns by stepping, sits and stands. Each new COMMAND (its reason is not
+// "hold...") becomes a motion request: forward -> walk_forward(steps, or max_steps), backward -> walk_backward,
+// turn_left / turn_right / turn_back, sit_down, stand_up, stop -> stand (a running walk ends at its next safe
+// phase). A `stop` that only says the policy's step cap ran out ("step_cap: ...") is not a request: the NAO's walk
+// ends by itself after its steps. The simulation follows the stream's clock (faster than real time on recorded
+// input, paced by a live camera's timestamps). At the end it finishes the motion under way, logs every motion
+// with its steps and displacement, and writes the footprint plot and the robot video if asked for.
+//
+// Inputs:  COMMAND (Command)
+// Outputs: STATE (RobotState): torso pose and heading, motion and phase, steps taken, fallen
+//
+//   - id: robot
+//     type: NaoBullet
+//     params: {footprints: out/p1_nao/footprints.png, robot_video: out/p1_nao/robot.avi}
+//     inputs: {COMMAND: command}
+//     outputs: {STATE: robot_state}
+#include <memory>
+#include <string>
+
+#include <opencv2/videoio.hpp>
+
+#include "gf/param_schema.hpp"
+#include "nao_motion.hpp"
+
+namespace gf {
+
+struct NaoBulletParams {
+  std::string model;  ///< robot description; empty = the built-in NAO V5
+  int max_steps = 16, rate = 500, iterations = 50;
+  double friction = 1.0, step_length = 0.05, step_time = 0.5;
+  std::string footprints, robot_video;
+  int video_fps = 25, video_width = 480, video_height = 360;
+  double finish = 30;  ///< at most this long (simulated s) to finish the motion under way at the end
+  static const ParamSchema<NaoBulletParams>& schema();
+};
+
+class NaoBulletNode : public Node {
+ public:
+  static constexpr In<Command> kCommand{"COMMAND", "the active command (CommandPolicy)"};
+  static constexpr Out<RobotState> kState{"STATE", "torso pose, motion, phase, steps, fallen"};
+  static NodeSpec spec();
+  Status open(const Params& p) override;
+  Status process(ProcessContext& ctx) override;
+  Status close() override;
+
+ private:
+  void capture(const robots::nao::NaoRobot& r);
+  NaoBulletParams cfg_;
+  std::unique_ptr<robots::nao::NaoRobot> robot_;
+  cv::VideoWriter video_;
+  double next_frame_ = 0, t0_ = 0;
+  bool started_ = false;
+  std::string last_action_;
+  int requests_ = 0, refused_ = 0;
+};
+
+}  // namespace gf

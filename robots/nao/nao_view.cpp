@@ -1,0 +1,134 @@
+#include "nao_view.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace gf::robots::nao {
+
+std::vector<Primitive> primitives_of(const NaoSim& sim) {
+  std::vector<Primitive> out;
+  for (const DrawShape& d : sim.shapes()) {
+    const Shape& s = d.shape;
+    if (!s.collide) continue;
+    const std::string& name = sim.model().links[static_cast<std::size_t>(d.link)].name;
+    Primitive p;
+    p.R = d.pose.R;
+    p.p = d.pose.p;
+    // White shell, grey joints and feet, an orange-grey head like the real robot's.
+    p.color = name.find("Foot") != std::string::npos ? cv::Scalar(95, 95, 100)
+              : name == "Head"                       ? cv::Scalar(215, 225, 235)
+              : name.find("Hip") != std::string::npos || name.find("Hand") != std::string::npos ? cv::Scalar(140, 140, 145)
+                                                                                                  : cv::Scalar(232, 232, 232);
+    if (s.kind == Shape::Box) {
+      p.kind = Primitive::Box;
+      p.size = s.box;
+    } else if (s.kind == Shape::Capsule) {
+      p.kind = Primitive::Capsule;
+      p.size = {s.radius, s.length, static_cast<double>(s.axis)};
+    } else {
+      p.kind = Primitive::Sphere;
+      p.size = {s.radius, 0, 2};
+    }
+    out.push_back(p);
+  }
+  return out;
+}
+
+Camera follow_camera(const NaoStatus& s) {
+  Camera c;
+  c.target = {s.x, s.y, 0.2};
+  c.distance = 1.25;
+  c.azimuth = 0.9;  // a fixed direction (front left at the start): turns are seen as turns
+  c.elevation = 0.32;
+  return c;
+}
+
+cv::Mat render_frame(const NaoRobot& robot, const cv::Size& size, const Camera& cam) {
+  cv::Mat img(size, CV_8UC3);
+  render_scene(img, primitives_of(robot.sim()), cam);
+  const NaoStatus s = robot.status();
+  std::vector<std::string> lines = {cv::format("NaoBullet  t %.2f s", robot.time()),
+                                    "motion: " + s.motion + " (" + s.phase + ")",
+                                    cv::format("steps %d   x %.2f  y %.2f m   heading %.0f deg", s.steps, s.x, s.y, s.heading * 180 / M_PI)};
+  if (s.fallen) lines.push_back("FALLEN: " + s.fall_reason);
+  draw_caption(img, lines);
+  return img;
+}
+
+bool write_footprint_plot(const std::string& path, const NaoRobot& robot, const std::string& title) {
+  const int W = 900, H = 900, M = 70;
+  const auto& path_pts = robot.path();
+  const auto& tds = robot.touchdowns();
+  double x0 = -0.3, x1 = 0.3, y0 = -0.3, y1 = 0.3;
+  for (const auto& p : path_pts) x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
+  for (const auto& t : tds) x0 = std::min(x0, t.x), x1 = std::max(x1, t.x), y0 = std::min(y0, t.y), y1 = std::max(y1, t.y);
+  const double span = std::max(x1 - x0, y1 - y0) + 0.3, cx = (x0 + x1) / 2, cy = (y0 + y1) / 2;
+  const double k = (W - 2 * M) / span;
+  auto px = [&](double x, double y) {
+    return cv::Point(static_cast<int>(std::lround(W / 2 + (x - cx) * k)), static_cast<int>(std::lround(H / 2 - (y - cy) * k)));
+  };
+  cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
+  const double step = span > 3 ? 0.5 : span > 1.2 ? 0.2 : 0.1;
+  const cv::Rect plot(M, M, W - 2 * M, H - 2 * M);
+  cv::rectangle(img, plot, cv::Scalar(200, 200, 200), 1);
+  for (double g = std::ceil((cx - span / 2) / step) * step; g <= cx + span / 2 + 1e-9; g += step) {
+    const cv::Point a = px(g, cy - span / 2), b = px(g, cy + span / 2);
+    cv::line(img, {a.x, plot.y}, {a.x, plot.br().y}, cv::Scalar(232, 232, 232), 1);
+    (void)b;
+    cv::putText(img, cv::format("%.1f", g), {a.x - 12, plot.br().y + 18}, cv::FONT_HERSHEY_SIMPLEX, 0.42, cv::Scalar(110, 110, 110), 1, cv::LINE_AA);
+  }
+  for (double g = std::ceil((cy - span / 2) / step) * step; g <= cy + span / 2 + 1e-9; g += step) {
+    const cv::Point a = px(cx - span / 2, g);
+    cv::line(img, {plot.x, a.y}, {plot.br().x, a.y}, cv::Scalar(232, 232, 232), 1);
+    cv::putText(img, cv::format("%.1f", g), {8, a.y + 5}, cv::FONT_HERSHEY_SIMPLEX, 0.42, cv::Scalar(110, 110, 110), 1, cv::LINE_AA);
+  }
+  cv::putText(img, "x (m)", {W / 2 - 20, H - 12}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
+  cv::putText(img, "y (m)", {8, M - 12}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
+  // Footprints: the sole (0.16 x 0.06 m about its centre ahead of the ankle), numbered within each motion.
+  const Model& m = robot.sim().model();
+  const LegChain leg = LegChain::of(m, true);
+  const Shape& foot = m.links[static_cast<std::size_t>(leg.links[5])].shape;
+  const double fl = foot.kind == Shape::Box ? foot.box[0] : 0.16, fw = foot.kind == Shape::Box ? foot.box[1] : 0.06;
+  int last_motion = -2, n = 0;
+  for (const auto& t : tds) {
+    if (t.motion != last_motion) n = 0, last_motion = t.motion;
+    ++n;
+    const double c = std::cos(t.yaw), s = std::sin(t.yaw);
+    const double fx = t.x + c * leg.sole_x, fy = t.y + s * leg.sole_x;
+    cv::Point pts[4];
+    const double hx[4] = {fl / 2, fl / 2, -fl / 2, -fl / 2}, hy[4] = {fw / 2, -fw / 2, -fw / 2, fw / 2};
+    for (int i = 0; i < 4; ++i) pts[i] = px(fx + c * hx[i] - s * hy[i], fy + s * hx[i] + c * hy[i]);
+    const cv::Scalar col = t.left ? cv::Scalar(200, 120, 40) : cv::Scalar(50, 60, 210);
+    cv::polylines(img, std::vector<std::vector<cv::Point>>{{pts, pts + 4}}, true, col, 1, cv::LINE_AA);
+    cv::putText(img, std::to_string(n), px(fx, fy) + cv::Point(-4, 4), cv::FONT_HERSHEY_SIMPLEX, 0.32, col, 1, cv::LINE_AA);
+  }
+  for (std::size_t i = 1; i < path_pts.size(); ++i)
+    cv::line(img, px(path_pts[i - 1].x, path_pts[i - 1].y), px(path_pts[i].x, path_pts[i].y), cv::Scalar(40, 40, 40), 2, cv::LINE_AA);
+  // Each motion's name where it began.
+  for (const auto& r : robot.records()) {
+    if (r.motion == "stand") continue;
+    cv::circle(img, px(r.x0, r.y0), 4, cv::Scalar(0, 140, 0), cv::FILLED, cv::LINE_AA);
+    std::string label = r.motion;
+    if (r.steps_requested > 0 && r.motion.rfind("walk", 0) == 0) label += cv::format("(%d)", r.steps_requested);
+    if (r.fell) label += " FELL";
+    cv::putText(img, label, px(r.x0, r.y0) + cv::Point(6, -6), cv::FONT_HERSHEY_SIMPLEX, 0.42, cv::Scalar(0, 110, 0), 1, cv::LINE_AA);
+  }
+  if (!path_pts.empty()) {
+    const auto& e = path_pts.back();
+    cv::arrowedLine(img, px(e.x, e.y), px(e.x + 0.08 * std::cos(e.heading), e.y + 0.08 * std::sin(e.heading)), cv::Scalar(0, 0, 0), 2,
+                    cv::LINE_AA, 0, 0.35);
+  }
+  cv::putText(img, title, {M, 30}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  cv::putText(img, cv::format("grid %.1f m; left foot blue, right foot red (numbered per motion); torso path black; end = arrow", step),
+              {M, 52}, cv::FONT_HERSHEY_SIMPLEX, 0.42, cv::Scalar(90, 90, 90), 1, cv::LINE_AA);
+  try {
+    return cv::imwrite(path, img);
+  } catch (const cv::Exception&) {
+    return false;
+  }
+}
+
+}  // namespace gf::robots::nao

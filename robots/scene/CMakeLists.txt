@@ -1,0 +1,6 @@
+# The offscreen robot renderer (OpenCV only), shared by the robot backends.
+add_library(gf_scene_render STATIC scene_render.cpp)
+target_include_directories(gf_scene_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(gf_scene_render SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(gf_scene_render PUBLIC ${OpenCV_LIBS})
+set_target_properties(gf_scene_render PROPERTIES POSITION_INDEPENDENT_CODE ON)

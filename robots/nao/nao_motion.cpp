@@ -361,21 +361,18 @@ void NaoRobot::count_touchdowns() {
 void NaoRobot::check_fall() {
   if (fallen_) return;
   const Pose3 b = sim_->base_pose();
-  const bool seated = mode_ == Mode::Sitting || mode_ == Mode::Keyframes;
+  // The crouched sit brings the torso down to about 0.23 m: the height limit is lower while sitting.
+  const bool crouched = mode_ == Mode::Sitting || mode_ == Mode::Keyframes;
+  const double low = crouched ? mp_.sit_fall_height : mp_.fall_height;
   std::string why;
-  if (!seated && b.p[2] < mp_.fall_height) why = "torso at " + std::to_string(b.p[2]).substr(0, 5) + " m";
+  if (b.p[2] < low) why = cv::format("torso at %.3f m (below %.2f m)", b.p[2], low);
   const double tilt = sim_->tilt();
-  if (why.empty() && tilt > (seated ? mp_.sit_fall_tilt : mp_.fall_tilt))
-    why = "tilted " + std::to_string(static_cast<int>(std::lround(tilt * 180 / M_PI))) + " deg";
+  if (why.empty() && tilt > mp_.fall_tilt) why = cv::format("tilted %.0f deg", tilt * 180 / M_PI);
   if (why.empty()) {
     for (std::size_t i = 0; i < model_.links.size(); ++i) {
-      if (!sim_->link_on_ground(static_cast<int>(i))) continue;
       const int li = static_cast<int>(i);
-      if (li == legl_.links[5] || li == legr_.links[5]) continue;
-      const std::string& name = model_.links[i].name;
-      // While sitting down, sitting and standing up the seat and the hands may touch the ground; the head never.
-      if (seated && name != "Head") continue;
-      why = name + " touched the ground";
+      if (li == legl_.links[5] || li == legr_.links[5] || !sim_->link_on_ground(li)) continue;
+      why = model_.links[i].name + " touched the ground";
       break;
     }
   }

@@ -6,8 +6,8 @@
 //   sit_down / stand_up   keyframe motions: down to a crouched rest (`sit`) and back up to the stance
 // Preemption: a new motion requested while one runs ends the running one at its next safe phase (a walk or turn
 // finishes the step under way and closes its stance; a keyframe motion finishes), then starts. Only the latest
-// request waits. Fall detection (torso height, tilt, links other than the feet on the ground, with the seat
-// allowed while sitting) sets `fallen`; a fallen robot ignores motions until reset().
+// request waits. Fall detection (torso height, tilt, any link but the feet on the ground) sets `fallen`; a fallen
+// robot ignores motions until reset().
 #include <functional>
 #include <memory>
 #include <optional>
@@ -23,9 +23,9 @@ struct MotionParams {
   GaitParams gait;
   int control_rate = 100;       ///< Hz
   int max_steps = 16;           ///< a walk request is capped at this many steps
-  double fall_height = 0.22;    ///< torso origin below this (m) while on its feet = fallen
-  double fall_tilt = 0.70;      ///< torso tilt beyond this (rad) = fallen
-  double sit_fall_tilt = 1.2;   ///< tilt allowed while sitting
+  double fall_height = 0.22;      ///< torso origin below this (m) = fallen
+  double sit_fall_height = 0.18;  ///< ... while sitting down, sitting and standing up (the crouch is at 0.23 m)
+  double fall_tilt = 0.70;        ///< torso tilt beyond this (rad, 40 degrees) = fallen
   /// Ankle feedback on the torso's measured pitch and roll (rad of ankle per rad of tilt) on the feet that carry
   /// weight: a forward lean presses the toes down. 0.5 raised the forward shove a standing robot survives from
   /// 0.60 to 0.65 m/s (docs/nao.md).

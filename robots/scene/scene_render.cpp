@@ -157,38 +157,45 @@ void render_scene(cv::Mat& img, const std::vector<Primitive>& prims, const Camer
       if (ok) cv::fillConvexPoly(img, pts, 3, shade, cv::LINE_8, 4);
     }
   }
+  // Painter's algorithm per primitive: the shapes are convex, so drawing each one's front faces, farthest
+  // primitive first, is exact for shapes that do not interpenetrate (sorting single triangles is not: a large
+  // cap triangle of a body can sort in front of a plate lying on it).
   struct Drawn {
     double depth;
-    cv::Point pts[3];
-    cv::Scalar color;
+    std::vector<std::pair<std::array<cv::Point, 3>, cv::Scalar>> faces;
   };
   std::vector<Drawn> drawn;
-  drawn.reserve(tris.size());
-  for (const auto& t : tris) {
-    V3 n = (t.v[1] - t.v[0]).cross(t.v[2] - t.v[0]);
-    const double nn = cv::norm(n);
-    if (nn < 1e-14) continue;
-    n *= 1.0 / nn;
-    const V3 centre = (t.v[0] + t.v[1] + t.v[2]) * (1.0 / 3);
-    if (n.dot(v.eye - centre) <= 0) continue;  // facing away
+  drawn.reserve(prims.size());
+  for (const auto& p : prims) {
+    std::vector<Tri> own;
+    tessellate(p, own);
     Drawn d;
-    bool ok = true;
-    double depth = 0;
-    for (int i = 0; i < 3 && ok; ++i) {
-      cv::Point2d px;
-      double z;
-      ok = v.project(t.v[i], px, z);
-      depth += z;
-      d.pts[i] = cv::Point(cvRound(px.x * 16), cvRound(px.y * 16));
+    cv::Point2d c;
+    if (!v.project(p.p, c, d.depth)) continue;
+    for (const auto& t : own) {
+      V3 n = (t.v[1] - t.v[0]).cross(t.v[2] - t.v[0]);
+      const double nn = cv::norm(n);
+      if (nn < 1e-14) continue;
+      n *= 1.0 / nn;
+      const V3 centre = (t.v[0] + t.v[1] + t.v[2]) * (1.0 / 3);
+      if (n.dot(v.eye - centre) <= 0) continue;  // facing away
+      std::array<cv::Point, 3> pts;
+      bool ok = true;
+      for (int i = 0; i < 3 && ok; ++i) {
+        cv::Point2d px;
+        double z;
+        ok = v.project(t.v[i], px, z);
+        pts[static_cast<std::size_t>(i)] = cv::Point(cvRound(px.x * 16), cvRound(px.y * 16));
+      }
+      if (!ok) continue;
+      const double lambert = 0.45 + 0.55 * std::max(0.0, n.dot(light));
+      d.faces.push_back({pts, t.color * lambert});
     }
-    if (!ok) continue;
-    d.depth = depth;
-    const double lambert = 0.45 + 0.55 * std::max(0.0, n.dot(light));
-    d.color = t.color * lambert;
-    drawn.push_back(d);
+    drawn.push_back(std::move(d));
   }
   std::sort(drawn.begin(), drawn.end(), [](const Drawn& a, const Drawn& b) { return a.depth > b.depth; });
-  for (const auto& d : drawn) cv::fillConvexPoly(img, d.pts, 3, d.color, cv::LINE_AA, 4);
+  for (const auto& d : drawn)
+    for (const auto& [pts, col] : d.faces) cv::fillConvexPoly(img, pts.data(), 3, col, cv::LINE_AA, 4);
 }
 
 void draw_caption(cv::Mat& img, const std::vector<std::string>& lines) {

@@ -152,6 +152,45 @@ void DiffDriveSim::step() {
   }
 }
 
+std::vector<Primitive> DiffDriveSim::primitives() const {
+  std::vector<Primitive> out;
+  auto pose_of = [](const btRigidBody* b, Primitive& p) {
+    const btTransform& t = b->getCenterOfMassTransform();
+    const btMatrix3x3& m = t.getBasis();
+    p.R = cv::Matx33d(m[0][0], m[0][1], m[0][2], m[1][0], m[1][1], m[1][2], m[2][0], m[2][1], m[2][2]);
+    p.p = cv::Vec3d(t.getOrigin().x(), t.getOrigin().y(), t.getOrigin().z());
+  };
+  Primitive body;
+  body.kind = Primitive::Cylinder;
+  body.size = {p_.body_radius, p_.body_height, 2};
+  body.color = cv::Scalar(70, 70, 75);  // the Kobuki's dark shell
+  pose_of(w_->chassis, body);
+  out.push_back(body);
+  Primitive top = body;  // the TurtleBot's plate, lighter, and a marker at the front
+  top.size = {p_.body_radius * 0.96, 0.008, 2};
+  top.p = body.p + body.R * cv::Vec3d(0, 0, p_.body_height / 2 + 0.004);
+  top.color = cv::Scalar(200, 200, 200);
+  out.push_back(top);
+  Primitive nose;
+  nose.kind = Primitive::Box;
+  nose.size = {0.05, 0.10, 0.012};
+  nose.R = body.R;
+  nose.p = body.p + body.R * cv::Vec3d(p_.body_radius * 0.7, 0, p_.body_height / 2 + 0.012);
+  nose.color = cv::Scalar(40, 140, 230);
+  out.push_back(nose);
+  for (const btRigidBody* w : {w_->left, w_->right}) {
+    Primitive wheel;
+    wheel.kind = Primitive::Cylinder;
+    wheel.size = {p_.wheel_radius, 0.02, 1};
+    wheel.color = cv::Scalar(30, 30, 30);
+    pose_of(w, wheel);
+    // The wheel's collider is a sphere: draw the chassis-aligned disc it stands for.
+    wheel.R = body.R;
+    out.push_back(wheel);
+  }
+  return out;
+}
+
 Pose2 DiffDriveSim::truth() const {
   const btTransform tr = w_->chassis->getCenterOfMassTransform();
   return {t_, tr.getOrigin().x(), tr.getOrigin().y(), yaw_of(tr)};

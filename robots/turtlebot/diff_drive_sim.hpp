@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "scene_render.hpp"
+
 namespace gf::robots {
 
 struct DiffDriveParams {
@@ -60,6 +62,8 @@ class DiffDriveSim {
   double commanded_v() const { return sv_; }  ///< the smoother's output
   double commanded_w() const { return sw_; }
   double distance() const { return dist_; }  ///< path length travelled (ground truth)
+  /// The robot's bodies for the offscreen renderer: chassis, wheels, casters and a heading marker.
+  std::vector<Primitive> primitives() const;
   /// Poses every 50 ms, for plots.
   const std::vector<Pose2>& truth_track() const { return track_truth_; }
   const std::vector<Pose2>& odom_track() const { return track_odom_; }

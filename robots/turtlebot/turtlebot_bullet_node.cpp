@@ -1,6 +1,7 @@
 #include "turtlebot_bullet_node.hpp"
 
 #include <cmath>
+#include <filesystem>
 
 #include "gf/command.hpp"
 #include "gf/log.hpp"
@@ -20,6 +21,10 @@ const ParamSchema<TurtlebotBulletParams>& TurtlebotBulletParams::schema() {
     d.field(&P::friction, "friction", "wheel-ground friction coefficient").above(0).at_most(5);
     d.field(&P::rate, "rate", "simulation steps per second").range(60, 10000);
     d.field(&P::trajectory, "trajectory", "top-down plot of the run, written at the end (.png; empty = none)");
+    d.field(&P::robot_video, "robot_video", "video of the simulated robot (.avi, MJPG; empty = none); `run --robot-video` sets it");
+    d.field(&P::video_fps, "video_fps", "robot video frames per simulated second").range(1, 120);
+    d.field(&P::video_width, "video_width", "robot video width (px)").range(64, 3840);
+    d.field(&P::video_height, "video_height", "robot video height (px)").range(48, 2160);
   });
   return s;
 }
@@ -53,7 +58,37 @@ Status TurtlebotBulletNode::open(const Params& p) {
   dp_.rate = cfg.rate;
   trajectory_ = cfg.trajectory;
   sim_ = std::make_unique<robots::DiffDriveSim>(dp_);
+  if (!cfg.robot_video.empty()) {
+    std::error_code ec;
+    const auto dir = std::filesystem::path(cfg.robot_video).parent_path();
+    if (!dir.empty()) std::filesystem::create_directories(dir, ec);
+    video_fps_ = cfg.video_fps;
+    video_size_ = {cfg.video_width, cfg.video_height};
+    video_.open(cfg.robot_video, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), video_fps_, video_size_);
+    if (!video_.isOpened()) return Status::error("robot_video: cannot write " + cfg.robot_video);
+  }
   return Status::ok();
+}
+
+// Steps the simulation to t, writing a video frame at every 1/fps of simulated time on the way.
+void TurtlebotBulletNode::capture_until(double t) {
+  while (video_.isOpened() && next_frame_ <= t + 1e-9) {
+    sim_->advance_to(next_frame_);
+    cv::Mat img(video_size_, CV_8UC3);
+    const auto tr = sim_->truth();
+    robots::Camera cam;
+    cam.target = {tr.x, tr.y, 0.08};
+    cam.distance = 1.6;
+    cam.azimuth = 0.9;
+    cam.elevation = 0.5;
+    robots::render_scene(img, sim_->primitives(), cam);
+    robots::draw_caption(img, {cv::format("TurtlebotBullet  t %.2f s", sim_->time()), "command: " + (action_.empty() ? std::string("-") : action_),
+                               cv::format("v %.2f m/s   w %.2f rad/s", sim_->speed(), sim_->turn_rate()),
+                               cv::format("x %.2f  y %.2f m   heading %.0f deg", tr.x, tr.y, tr.theta * 180 / M_PI)});
+    video_.write(img);
+    next_frame_ += 1.0 / video_fps_;
+  }
+  sim_->advance_to(t);
 }
 
 Status TurtlebotBulletNode::process(ProcessContext& ctx) {
@@ -63,7 +98,7 @@ Status TurtlebotBulletNode::process(ProcessContext& ctx) {
     started_ = true;
   }
   const double t = ctx.timestamp() - t0_;
-  sim_->advance_to(t);
+  capture_until(t);
   const double heading = sim_->truth().theta;
   if (c.action != action_) {
     if (!action_.empty() || c.action != "stop") log().info("turtlebot: t {:.2f} s: {} ({})", t, c.action, c.reason);
@@ -104,12 +139,16 @@ Status TurtlebotBulletNode::close() {
   if (!sim_) return Status::ok();
   // Let the robot brake to a stop (the command timeout), then report.
   const double end = sim_->time() + dp_.command_timeout + dp_.max_linear / dp_.accel_linear + 1.0;
-  sim_->advance_to(end);
+  capture_until(end);
   const auto tr = sim_->truth();
   const auto od = sim_->odometry();
   const double err = std::hypot(tr.x - od.x, tr.y - od.y);
   log().info("turtlebot: {:.1f} s simulated, {:.2f} m travelled, final pose ({:.3f}, {:.3f}, {:.1f} deg), odometry error {:.3f} m",
              sim_->time(), sim_->distance(), tr.x, tr.y, tr.theta * 180 / M_PI, err);
+  if (video_.isOpened()) {
+    video_.release();
+    log().info("turtlebot: robot video written");
+  }
   if (!trajectory_.empty()) {
     const std::string title = "TurtlebotBullet: " + std::to_string(static_cast<int>(std::lround(sim_->time()))) + " s, " +
                               cv::format("%.2f m", sim_->distance());

@@ -5,7 +5,8 @@
 // turn_back = turn_left until the heading has turned by pi, stop/sit_down/stand_up = 0 (a command's own non-zero
 // linear/angular override the speeds). The simulation follows the stream's clock: faster than real time when
 // replaying recorded data, paced to the wall clock by a live camera's timestamps. At the end it lets the robot brake
-// to a stop, logs distance and odometry error, and writes a top-down trajectory plot (`trajectory`).
+// to a stop, logs distance and odometry error, and writes a top-down trajectory plot (`trajectory`) and, with
+// `robot_video` (or `gestureflow run --robot-video`), a rendered video of the simulated robot.
 //
 // Inputs:  COMMAND (Command)
 // Outputs: STATE (RobotState): ground-truth pose, velocities, odometry; mode = the action being executed
@@ -19,6 +20,8 @@
 #include <optional>
 #include <string>
 
+#include <opencv2/videoio.hpp>
+
 #include "diff_drive_sim.hpp"
 #include "gf/param_schema.hpp"
 
@@ -29,7 +32,8 @@ struct TurtlebotBulletParams {
   double max_linear = 0.7, max_angular = 3.1416, accel_linear = 0.3, accel_angular = 3.5;
   double command_timeout = 0.5, friction = 1.0;
   int rate = 240;
-  std::string trajectory;
+  std::string trajectory, robot_video;
+  int video_fps = 25, video_width = 480, video_height = 360;
   static const ParamSchema<TurtlebotBulletParams>& schema();
 };
 
@@ -50,6 +54,11 @@ class TurtlebotBulletNode : public Node {
   std::string trajectory_, action_;
   std::optional<double> turn_back_from_;  ///< heading when turn_back began
   double turned_ = 0, last_heading_ = 0;
+  void capture_until(double t);
+  cv::VideoWriter video_;
+  int video_fps_ = 25;
+  cv::Size video_size_{480, 360};
+  double next_frame_ = 0;
 };
 
 }  // namespace gf

@@ -49,3 +49,8 @@ target_compile_definitions(robust_bench PRIVATE GF_PLUGIN_DIR="${GF_PLUGIN_OUTPU
 add_dependencies(robust_bench gf_robust gf_skin gf_gating gf_features gf_classifiers)
 add_test(NAME robust_bench_quick COMMAND robust_bench --quick)
 set_tests_properties(robust_bench_quick PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "robust graph \\(threads: 0\\)")
+
+add_executable(nao_bench nao_bench.cpp)
+target_link_libraries(nao_bench PRIVATE gf_nao_sim)
+add_test(NAME nao_bench_quick COMMAND nao_bench --quick)
+set_tests_properties(nao_bench_quick PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "NaoBullet real-time factor")

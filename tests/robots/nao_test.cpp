@@ -134,6 +134,7 @@ TEST(NaoSimulation, StandsSixtySecondsWithLessThanOneCentimetreDrift) {
   EXPECT_LT(std::hypot(c[0] - c0[0], c[1] - c0[1]), 0.01);
   EXPECT_LT(worst_tilt, 1 * kDeg);
   EXPECT_NEAR(sim.time(), 60, 1e-6);
+  std::printf("stand 60 s: centre of mass drift %.4f m, worst tilt %.3f deg\n", std::hypot(c[0] - c0[0], c[1] - c0[1]), worst_tilt / kDeg);
 }
 
 TEST(NaoMotion, WalksSixteenStepsStraight) {
@@ -144,6 +145,8 @@ TEST(NaoMotion, WalksSixteenStepsStraight) {
   EXPECT_LE(std::abs(turned(r)), 5 * kDeg);
   EXPECT_EQ(r.steps_taken, 16);
   EXPECT_FALSE(r.fell);
+  std::printf("walk_forward(16): %d steps, %.3f m, lateral %.3f m, heading %.2f deg, %.1f s\n", r.steps_taken, dist, r.y1 - r.y0,
+              turned(r) / kDeg, r.t_end - r.t_start);
 }
 
 TEST(NaoMotion, WalkOfNStepsTakesNStepsCountedFromContacts) {
@@ -166,6 +169,9 @@ TEST(NaoMotion, TurnsByStepping) {
   const MotionRecord b = run_motion("turn_back");
   EXPECT_NEAR(std::abs(turned(b)), 180 * kDeg, 8 * kDeg);
   EXPECT_LE(std::hypot(b.x1 - b.x0, b.y1 - b.y0), 0.05);
+  for (const MotionRecord* m : {&l, &r, &b})
+    std::printf("%s: %.1f deg in %d steps, position drift %.3f m\n", m->motion.c_str(), turned(*m) / kDeg, m->steps_taken,
+                std::hypot(m->x1 - m->x0, m->y1 - m->y0));
 }
 
 TEST(NaoMotion, SitsDownAndStandsUpAndOnlyStandsUpWhenSitting) {

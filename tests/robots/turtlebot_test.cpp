@@ -6,6 +6,8 @@
 #include <filesystem>
 
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
 
 #include "diff_drive_sim.hpp"
 #include "gf/graph.hpp"
@@ -139,7 +141,7 @@ TEST(TurtlebotBullet, FollowsGesturesThroughThePolicyAndPlotsTheRun) {
       "  - {id: g, type: TestGestureSource, params: {fps: 30, script: " +
       std::string(90, 'F') + std::string(45, 'L') + std::string(60, 'F') + std::string(30, 'S') + "}, outputs: {GESTURE: gesture}}\n"
       "  - {id: policy, type: CommandPolicy, params: {commands: {F: forward, L: turn_left, S: stop}}, inputs: {GESTURE: gesture}, outputs: {COMMAND: command}}\n"
-      "  - {id: robot, type: TurtlebotBullet, params: {trajectory: " + d.str("traj.png") + "}, inputs: {COMMAND: command}, outputs: {STATE: state}}\n";
+      "  - {id: robot, type: TurtlebotBullet, params: {trajectory: " + d.str("traj.png") + ", robot_video: " + d.str("robot.avi") + "}, inputs: {COMMAND: command}, outputs: {STATE: state}}\n";
   RunResult r = test::run_yaml(yaml, nullptr, {{"state", [&](const Packet& p) { states.push_back(p.get<RobotState>()); }}});
   ASSERT_TRUE(r.ok) << r.stop_reason;
   ASSERT_EQ(states.size(), 225u);
@@ -151,4 +153,18 @@ TEST(TurtlebotBullet, FollowsGesturesThroughThePolicyAndPlotsTheRun) {
   const cv::Mat plot = cv::imread(d.str("traj.png"));
   ASSERT_FALSE(plot.empty());
   EXPECT_EQ(plot.cols, 800);
+  // The robot video: 25 frames per simulated second (7.5 s of commands, then the brake to a stop), the dark
+  // Kobuki shell in the middle of every frame (the camera follows it).
+  cv::VideoCapture cap(d.str("robot.avi"));
+  ASSERT_TRUE(cap.isOpened());
+  int frames = 0, with_robot = 0;
+  cv::Mat f;
+  while (cap.read(f)) {
+    ++frames;
+    cv::Mat dark;
+    cv::inRange(f(cv::Rect(f.cols / 2 - 40, f.rows / 2 - 30, 80, 60)), cv::Scalar(0, 0, 0), cv::Scalar(90, 90, 90), dark);
+    with_robot += cv::countNonZero(dark) > 300 ? 1 : 0;
+  }
+  EXPECT_GE(frames, 25 * 8);
+  EXPECT_EQ(with_robot, frames);
 }

@@ -109,9 +109,9 @@ bool LegChain::solve(const Pose3& ankle, double q[6]) const {
 
 // ---------------------------------------------------------------------------------------------------------------
 namespace {
-Foot2 offset(const Foot2& f, double fwd, double left, double turn = 0) {
+Foot2 offset(const Foot2& f, double fwd, double left) {
   const double c = std::cos(f.yaw), s = std::sin(f.yaw);
-  return {f.x + c * fwd - s * left, f.y + s * fwd + c * left, wrap_angle(f.yaw + turn)};
+  return {f.x + c * fwd - s * left, f.y + s * fwd + c * left, f.yaw};
 }
 double smooth(double t) { return t * t * t * (10 + t * (-15 + 6 * t)); }
 }  // namespace

@@ -37,8 +37,6 @@ NaoRobot::NaoRobot(const Model& model, const SimParams& sp, const MotionParams& 
 NaoRobot::~NaoRobot() = default;
 
 void NaoRobot::reset() {
-  const double t = sim_ ? sim_->time() : 0;
-  (void)t;
   sim_->reset(0, 0, 0, "stand");
   const auto fk = forward_kinematics(model_, stand_q_, sim_->base_pose());
   auto foot = [&](const LegChain& leg) {

@@ -75,9 +75,8 @@ bool write_footprint_plot(const std::string& path, const NaoRobot& robot, const 
   const cv::Rect plot(M, M, W - 2 * M, H - 2 * M);
   cv::rectangle(img, plot, cv::Scalar(200, 200, 200), 1);
   for (double g = std::ceil((cx - span / 2) / step) * step; g <= cx + span / 2 + 1e-9; g += step) {
-    const cv::Point a = px(g, cy - span / 2), b = px(g, cy + span / 2);
+    const cv::Point a = px(g, cy - span / 2);
     cv::line(img, {a.x, plot.y}, {a.x, plot.br().y}, cv::Scalar(232, 232, 232), 1);
-    (void)b;
     cv::putText(img, cv::format("%.1f", g), {a.x - 12, plot.br().y + 18}, cv::FONT_HERSHEY_SIMPLEX, 0.42, cv::Scalar(110, 110, 110), 1, cv::LINE_AA);
   }
   for (double g = std::ceil((cy - span / 2) / step) * step; g <= cy + span / 2 + 1e-9; g += step) {
@@ -107,15 +106,25 @@ bool write_footprint_plot(const std::string& path, const NaoRobot& robot, const 
   }
   for (std::size_t i = 1; i < path_pts.size(); ++i)
     cv::line(img, px(path_pts[i - 1].x, path_pts[i - 1].y), px(path_pts[i].x, path_pts[i].y), cv::Scalar(40, 40, 40), 2, cv::LINE_AA);
-  // Each motion's name where it began.
+  // Each motion: a numbered dot where it began, and a line in the list at the bottom left.
+  std::vector<std::string> lines;
   for (const auto& r : robot.records()) {
-    if (r.motion == "stand") continue;
+    if (r.motion == "stand" && r.t_end <= r.t_start) continue;
+    const int k = static_cast<int>(lines.size()) + 1;
     cv::circle(img, px(r.x0, r.y0), 4, cv::Scalar(0, 140, 0), cv::FILLED, cv::LINE_AA);
-    std::string label = r.motion;
+    cv::putText(img, std::to_string(k), px(r.x0, r.y0) + cv::Point(5, -5 - 10 * ((k - 1) % 3)), cv::FONT_HERSHEY_SIMPLEX, 0.4,
+                cv::Scalar(0, 110, 0), 1, cv::LINE_AA);
+    std::string label = cv::format("%d  %.1f-%.1f s  %s", k, r.t_start, r.t_end, r.motion.c_str());
     if (r.steps_requested > 0 && r.motion.rfind("walk", 0) == 0) label += cv::format("(%d)", r.steps_requested);
-    if (r.fell) label += " FELL";
-    cv::putText(img, label, px(r.x0, r.y0) + cv::Point(6, -6), cv::FONT_HERSHEY_SIMPLEX, 0.42, cv::Scalar(0, 110, 0), 1, cv::LINE_AA);
+    label += cv::format(": %d steps, %.2f m, %+.0f deg", r.steps_taken, std::hypot(r.x1 - r.x0, r.y1 - r.y0),
+                        std::remainder(r.heading1 - r.heading0, 2 * M_PI) * 180 / M_PI);
+    if (r.preempted) label += ", cut short";
+    if (r.fell) label += ", FELL";
+    lines.push_back(label);
   }
+  for (std::size_t i = 0; i < lines.size(); ++i)
+    cv::putText(img, lines[i], {plot.x + 8, plot.br().y - 10 - 16 * static_cast<int>(lines.size() - 1 - i)}, cv::FONT_HERSHEY_SIMPLEX,
+                0.42, cv::Scalar(0, 90, 0), 1, cv::LINE_AA);
   if (!path_pts.empty()) {
     const auto& e = path_pts.back();
     cv::arrowedLine(img, px(e.x, e.y), px(e.x + 0.08 * std::cos(e.heading), e.y + 0.08 * std::sin(e.heading)), cv::Scalar(0, 0, 0), 2,

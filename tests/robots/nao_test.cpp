@@ -314,3 +314,19 @@ TEST(NaoPipeline, RobotVideoNeedsARobotBackend) {
   EXPECT_EQ(rc, 2) << out;
   EXPECT_NE(out.find("error: --robot-video: no node in pipelines/p2_rules.yaml takes a robot video"), std::string::npos) << out;
 }
+
+TEST(NaoSweepCli, RunsAsAnExternalCommandOfGestureflow) {
+  std::string out;
+  ASSERT_EQ(gf::test::shell(kCli + " --help 2>&1", out), 0) << out;
+  EXPECT_NE(out.find("External commands:\n  nao-sweep"), std::string::npos) << out;
+  ASSERT_EQ(gf::test::shell(kCli + " nao-sweep --help 2>&1", out), 0) << out;
+  EXPECT_NE(out.find("the NAO robustness sweep"), std::string::npos) << out;
+  gf::test::TempDir dir("nao_sweep");
+  ASSERT_EQ(gf::test::shell(kCli + " nao-sweep --sequences 1 --commands 2 --mode nominal -q --out " + dir.str("s.json") + " 2>&1", out), 0)
+      << out;
+  EXPECT_NE(out.find("nominal: 1 sequences x 2 commands: 0 falls"), std::string::npos) << out;
+  const std::string json = gf::test::read_file(dir.str("s.json"));
+  EXPECT_NE(json.find("\"nominal\""), std::string::npos);
+  EXPECT_NE(json.find("\"commands\""), std::string::npos);
+  EXPECT_EQ(gf::test::shell(kCli + " nao-sweep --mode sideways 2>&1", out), 2) << out;
+}

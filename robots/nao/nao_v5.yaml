@@ -28,8 +28,8 @@ links:
      joint: {name: LElbowRoll, at: [0, 0, 0], axis: [0, 0, 1], limits: [-1.5446, -0.0349], effort: 1.3, velocity: 7.19}}
   - {name: LWrist, parent: LForeArm, mass: 0.15533, shape: {capsule: [0.020, 0.025], axis: x, at: [0.035, 0, 0]},
      joint: {name: LWristYaw, at: [0.05595, 0, 0], axis: [1, 0, 0], limits: [-1.8239, 1.8239], effort: 0.4, velocity: 24.6}}
-  - {name: LHand, parent: LWrist, mass: 0.03000, shape: {sphere: 0.015, at: [0.05775, 0, 0]},
-     joint: {name: LHand, at: [0, 0, 0], axis: [1, 0, 0], limits: [0, 1], effort: 0.3, velocity: 8.3}}
+  - {name: LHand, parent: LWrist, mass: 0.03000, shape: {sphere: 0.015, at: [0.005, 0, 0]},
+     joint: {name: LHand, at: [0.05775, 0, 0], axis: [1, 0, 0], limits: [0, 1], effort: 0.3, velocity: 8.3}}
 
   - {name: RShoulder, parent: torso, mass: 0.09304, shape: {sphere: 0.005, collide: false},
      joint: {name: RShoulderPitch, at: [0, -0.098, 0.100], axis: [0, 1, 0], limits: [-2.0857, 2.0857], effort: 1.3, velocity: 8.27}}
@@ -41,8 +41,8 @@ links:
      joint: {name: RElbowRoll, at: [0, 0, 0], axis: [0, 0, 1], limits: [0.0349, 1.5446], effort: 1.3, velocity: 7.19}}
   - {name: RWrist, parent: RForeArm, mass: 0.15533, shape: {capsule: [0.020, 0.025], axis: x, at: [0.035, 0, 0]},
      joint: {name: RWristYaw, at: [0.05595, 0, 0], axis: [1, 0, 0], limits: [-1.8239, 1.8239], effort: 0.4, velocity: 24.6}}
-  - {name: RHand, parent: RWrist, mass: 0.03000, shape: {sphere: 0.015, at: [0.05775, 0, 0]},
-     joint: {name: RHand, at: [0, 0, 0], axis: [1, 0, 0], limits: [0, 1], effort: 0.3, velocity: 8.3}}
+  - {name: RHand, parent: RWrist, mass: 0.03000, shape: {sphere: 0.015, at: [0.005, 0, 0]},
+     joint: {name: RHand, at: [0.05775, 0, 0], axis: [1, 0, 0], limits: [0, 1], effort: 0.3, velocity: 8.3}}
 
   - {name: LPelvis, parent: torso, mass: 0.06981, shape: {sphere: 0.005, collide: false},
      joint: {name: LHipYawPitch, at: [0, 0.050, -0.085], axis: [0, 0.70710678, -0.70710678], limits: [-1.1453, 0.7407],

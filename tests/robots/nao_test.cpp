@@ -330,3 +330,53 @@ TEST(NaoSweepCli, RunsAsAnExternalCommandOfGestureflow) {
   EXPECT_NE(json.find("\"commands\""), std::string::npos);
   EXPECT_EQ(gf::test::shell(kCli + " nao-sweep --mode sideways 2>&1", out), 2) << out;
 }
+
+// The project's model against the reference URDF beside the repository (read in place; skipped without it):
+// every joint both have agrees on its limits and its offset from the parent joint, every link both name on its
+// mass. Centres of mass and inertias are the model's own estimates (uniform colliders): their differences are
+// printed, not asserted.
+TEST(NaoModel, AgreesWithTheReferenceUrdf) {
+  const std::string shared = gf::test::shared_data();
+  const std::string urdf_path = shared.empty() ? "" : (std::filesystem::path(shared).parent_path() / "robots/nao/nao_v50.urdf").string();
+  if (urdf_path.empty() || !std::filesystem::exists(urdf_path)) GTEST_SKIP() << "../shared/robots/nao/nao_v50.urdf not found: skipped";
+  const std::string urdf = gf::test::read_file(urdf_path);
+  const Model& m = builtin_model();
+  int joints = 0, links = 0;
+  const std::regex joint_re(R"re(<joint name="(\w+)" type="revolute">([\s\S]*?)</joint>)re");
+  const std::regex origin_re(R"re(<origin rpy="[^"]*" xyz="([-0-9.e]+) ([-0-9.e]+) ([-0-9.e]+)"/>)re");
+  const std::regex limit_re(R"re(<limit effort="([-0-9.e]+)" lower="([-0-9.e]+)" upper="([-0-9.e]+)" velocity="([-0-9.e]+)"/>)re");
+  for (auto it = std::sregex_iterator(urdf.begin(), urdf.end(), joint_re); it != std::sregex_iterator(); ++it) {
+    const std::string name = (*it)[1], body = (*it)[2];
+    const int i = m.joint_index(name);
+    if (i < 0) continue;
+    const Link& l = m.links[static_cast<std::size_t>(i)];
+    std::smatch o, lim;
+    ASSERT_TRUE(std::regex_search(body, o, origin_re)) << name;
+    ASSERT_TRUE(std::regex_search(body, lim, limit_re)) << name;
+    ++joints;
+    EXPECT_NEAR(l.lo, std::stod(lim[2]), 2e-3) << name;
+    EXPECT_NEAR(l.hi, std::stod(lim[3]), 2e-3) << name;
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(l.origin[k], std::stod(o[k + 1]), 0.016) << name << " offset " << k;
+    if (name.find("Hip") != std::string::npos || name.find("Knee") != std::string::npos || name.find("Ankle") != std::string::npos) {
+      EXPECT_NEAR(l.effort, std::stod(lim[1]), 0.35) << name;
+      EXPECT_NEAR(l.velocity, std::stod(lim[4]), 0.05) << name;
+    }
+  }
+  const std::regex link_re(
+      R"re(<link name="(\w+)">\s*<inertial>\s*<mass value="([-0-9.e]+)"/>\s*<inertia[^>]*/>\s*<origin rpy="[^"]*" xyz="([-0-9.e]+) ([-0-9.e]+) ([-0-9.e]+)"/>)re");
+  double worst_com = 0;
+  std::string worst_link;
+  for (auto it = std::sregex_iterator(urdf.begin(), urdf.end(), link_re); it != std::sregex_iterator(); ++it) {
+    const int i = m.link_index((*it)[1]);
+    if (i < 0) continue;
+    ++links;
+    const Link& l = m.links[static_cast<std::size_t>(i)];
+    EXPECT_NEAR(l.mass, std::stod((*it)[2]), 1e-4) << l.name;
+    const double d = cv::norm(l.shape.at - Vec3(std::stod((*it)[3]), std::stod((*it)[4]), std::stod((*it)[5])));
+    if (d > worst_com) worst_com = d, worst_link = l.name;
+  }
+  EXPECT_GE(joints, 20);
+  EXPECT_GE(links, 15);
+  std::printf("reference URDF: %d joints and %d links compared; centre of mass estimates differ by up to %.3f m (%s)\n", joints, links,
+              worst_com, worst_link.c_str());
+}

@@ -218,6 +218,30 @@ Model parse_model(const std::string& yaml, const std::string& label) {
       m.postures[pname] = q;
     }
   }
+  // Keyframe motions: name: [[posture, seconds], ...]; every posture must exist.
+  if (const YAML::Node ks = root["keyframes"]) {
+    for (const auto& kv : ks) {
+      const std::string kname = kv.first.Scalar();
+      const std::string f = "keyframes." + kname;
+      if (!kv.second.IsSequence() || kv.second.size() == 0) fail(label, kv.second, f, "expected [[posture, seconds], ...]");
+      auto& seq = m.keyframes[kname];
+      for (const auto& item : kv.second) {
+        if (!item.IsSequence() || item.size() != 2) fail(label, item, f, "expected [posture, seconds]");
+        const std::string posture = item[0].Scalar();
+        if (!m.postures.count(posture)) fail(label, item[0], f, "unknown posture '" + posture + "'");
+        const double secs = number(label, item[1], f);
+        if (secs <= 0 || secs > 60) fail(label, item[1], f, "seconds must be in (0, 60]");
+        seq.emplace_back(posture, secs);
+      }
+    }
+  }
+  if (const YAML::Node seat = root["seat"]) {
+    if (!seat.IsSequence()) fail(label, seat, "seat", "expected a list of link names");
+    for (const auto& l : seat) {
+      if (m.link_index(l.Scalar()) < 0) fail(label, l, "seat", "unknown link '" + l.Scalar() + "'");
+      m.seat.push_back(l.Scalar());
+    }
+  }
   return m;
 }
 

@@ -56,6 +56,10 @@ struct Model {
   std::string name, source;
   std::vector<Link> links;  ///< links[0] is the base (torso); parents come before children
   std::map<std::string, std::vector<double>> postures;  ///< name -> one angle per link (index 0 unused)
+  /// Keyframe motions: name -> (posture, seconds to reach it) in order (`keyframes:` in the file).
+  std::map<std::string, std::vector<std::pair<std::string, double>>> keyframes;
+  /// Links that may touch the ground while sitting down, sitting and standing up (`seat:`); none by default.
+  std::vector<std::string> seat;
   double total_mass() const;
   /// Link index of a joint name, -1 when unknown.
   int joint_index(const std::string& joint) const;

@@ -165,14 +165,15 @@ void NaoRobot::begin(const std::string& motion, int steps, double t_request) {
   }
   // Keyframe motions: joint-space postures with eased interpolation.
   keys_.clear();
-  auto key = [&](const char* posture, double seconds) { keys_.push_back({model_.posture(posture), seconds}); };
-  if (motion == "sit_down") {
-    key("squat", mp_.sit_times.at(0));
-    key("sit", mp_.sit_times.at(1));
-  } else {  // stand_up: from here on the robot counts as getting up (requests wait for it instead of being refused)
-    sitting_ = false;
-    key("squat", mp_.stand_times.at(0));
-    keys_.push_back({stand_q_, mp_.stand_times.at(1)});
+  // The model's keyframes (robots/nao/nao_v5.yaml, `keyframes:`), or a plain default.
+  if (motion == "stand_up") sitting_ = false;  // from here on the robot counts as getting up
+  auto kf = model_.keyframes.find(motion);
+  if (kf != model_.keyframes.end()) {
+    for (const auto& [posture, seconds] : kf->second) keys_.push_back({model_.posture(posture), seconds});
+  } else if (motion == "sit_down") {
+    keys_.push_back({model_.posture(model_.postures.count("sit") ? "sit" : "stand"), 2.0});
+  } else {
+    keys_.push_back({stand_q_, 2.0});
   }
   key_ = 0;
   key_t_ = 0;
@@ -370,6 +371,7 @@ void NaoRobot::check_fall() {
     for (std::size_t i = 0; i < model_.links.size(); ++i) {
       const int li = static_cast<int>(i);
       if (li == legl_.links[5] || li == legr_.links[5] || !sim_->link_on_ground(li)) continue;
+      if (crouched && std::find(model_.seat.begin(), model_.seat.end(), model_.links[i].name) != model_.seat.end()) continue;
       why = model_.links[i].name + " touched the ground";
       break;
     }

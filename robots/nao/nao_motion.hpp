@@ -33,8 +33,6 @@ struct MotionParams {
   /// ... and on the tilt rates (rad per rad/s). Off: the 100 Hz difference of sub-degree tilts is noise, and
   /// 0.02-0.03 made walks fall under mass and friction changes.
   double rate_gain = 0;
-  /// Keyframe durations (s): sit_down = squat, sit; stand_up = squat, stand.
-  std::vector<double> sit_times{1.6, 1.0}, stand_times{1.0, 1.6};
 };
 
 /// A motion the engine ran, for logs and tests.

@@ -81,3 +81,10 @@ postures:
   # seat does not reach the ground with these joint limits); stand_up rises through `squat` to `stand`.
   squat: {HipPitch: -1.1, KneePitch: 2.0, AnklePitch: -1.0, ShoulderPitch: 0.6, ShoulderRoll: 0.15, ElbowYaw: -1.2, ElbowRoll: -0.5}
   sit: {HipPitch: -1.2, KneePitch: 2.1, AnklePitch: -1.05, ShoulderPitch: 0.9, ShoulderRoll: 0.1, ElbowYaw: -1.4, ElbowRoll: -0.3}
+
+# Keyframe motions: [posture, seconds to reach it from the previous one], eased. `seat:` would list the links
+# allowed to touch the ground while sitting down, sitting and standing up (for a sit that rests on the ground);
+# the crouched sit needs none, so every link but the feet touching the ground is a fall.
+keyframes:
+  sit_down: [[squat, 1.6], [sit, 1.0]]
+  stand_up: [[squat, 1.0], [stand, 1.6]]

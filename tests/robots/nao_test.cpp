@@ -85,6 +85,29 @@ TEST(NaoModel, ErrorsNameFileLineAndField) {
     EXPECT_NE(std::string(e.what()).find("links[1].parent: unknown link 'body'"), std::string::npos) << e.what();
   }
   EXPECT_THROW(load_model("/nonexistent/nao.yaml"), ModelError);
+  // Keyframe motions and the seat name what exists.
+  const std::string base = "links:\n  - {name: torso, mass: 1, shape: {sphere: 0.1}}\npostures:\n  rest: {}\n";
+  const Model ok = parse_model(base + "keyframes:\n  sit_down: [[rest, 1.5]]\nseat: [torso]\n", "ok.yaml");
+  ASSERT_EQ(ok.keyframes.at("sit_down").size(), 1u);
+  EXPECT_EQ(ok.keyframes.at("sit_down")[0].first, "rest");
+  EXPECT_EQ(ok.seat, std::vector<std::string>{"torso"});
+  try {
+    parse_model(base + "keyframes:\n  sit_down: [[nap, 1.5]]\n", "k.yaml");
+    FAIL() << "no error";
+  } catch (const ModelError& e) {
+    EXPECT_STREQ(e.what(), "k.yaml:6:15: keyframes.sit_down: unknown posture 'nap'");
+  }
+  try {
+    parse_model(base + "seat: [chair]\n", "s.yaml");
+    FAIL() << "no error";
+  } catch (const ModelError& e) {
+    EXPECT_STREQ(e.what(), "s.yaml:5:8: seat: unknown link 'chair'");
+  }
+  // The built-in motions.
+  const Model& m = builtin_model();
+  EXPECT_EQ(m.keyframes.at("sit_down").back().first, "sit");
+  EXPECT_EQ(m.keyframes.at("stand_up").back().first, "stand");
+  EXPECT_TRUE(m.seat.empty());
 }
 
 TEST(NaoGait, LegInverseKinematicsInvertsForwardKinematics) {

@@ -9,7 +9,8 @@
 #   turn back short) · 2 (blocked: sitting) · 5 (stand up)
 #   gestureflow run pipelines/p1_nao.yaml
 #   gestureflow run pipelines/p1_nao.yaml --source camera       (a live camera: the NAO follows you)
-# Writes out/p1_nao/overlay.avi (what P1 saw), robot.avi (the simulated NAO), footprints.png and results.jsonl;
+# Writes out/p1_nao/overlay.avi (what P1 saw, with the simulated NAO beside it at every frame), robot.avi (the NAO
+# alone, 25 frames per simulated second, to the end of its last motion), footprints.png and results.jsonl;
 # the log lists every accepted, suppressed and executed command.
 name: p1_nao
 include: [include/p1_tips_core.yaml]
@@ -35,14 +36,15 @@ nodes:
 
   - id: robot
     type: NaoBullet
-    params: {max_steps: 16, footprints: out/p1_nao/footprints.png, robot_video: out/p1_nao/robot.avi}
+    params: {max_steps: 16, footprints: out/p1_nao/footprints.png, robot_video: out/p1_nao/robot.avi, view: true}
     inputs: {COMMAND: command}
-    outputs: {STATE: robot_state}
+    outputs: {STATE: robot_state, VIEW: robot_view}
 
   - id: overlay
     type: OverlayWriter
     params: {path: out/p1_nao/overlay.avi}
-    inputs: {FRAME: frames, MASK: p1.hand, REGIONS: p1.regions, FEATURES: p1.features, GESTURE: p1t.gesture, COMMAND: command}
+    inputs: {FRAME: frames, MASK: p1.hand, REGIONS: p1.regions, FEATURES: p1.features, GESTURE: p1t.gesture, COMMAND: command,
+             SIDE: robot_view}
 
   - id: results
     type: ResultsWriter

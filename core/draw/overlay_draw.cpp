@@ -8,7 +8,7 @@ namespace gf {
 
 void add_overlay_ports(NodeSpec& s) {
   using P = OverlayPorts;
-  s.input(P::kFrame).input(P::kMask).input(P::kRegions).input(P::kFeatures).input(P::kGesture).input(P::kCommand);
+  s.input(P::kFrame).input(P::kMask).input(P::kRegions).input(P::kFeatures).input(P::kGesture).input(P::kCommand).input(P::kSide);
 }
 
 OverlayInputs overlay_inputs(const ProcessContext& ctx) {
@@ -20,6 +20,7 @@ OverlayInputs overlay_inputs(const ProcessContext& ctx) {
   if (ctx.has(P::kFeatures)) in.features = &ctx.in(P::kFeatures);
   if (ctx.has(P::kGesture)) in.gesture = &ctx.in(P::kGesture);
   if (ctx.has(P::kCommand)) in.command = &ctx.in(P::kCommand);
+  if (ctx.has(P::kSide)) in.side = &ctx.in(P::kSide);
   return in;
 }
 
@@ -94,6 +95,15 @@ cv::Mat draw_overlay(const OverlayInputs& in) {
     std::snprintf(buf, sizeof buf, "%.1f fps", in.fps);
     label(img, buf, cv::Point(img.cols - static_cast<int>(110 * s), static_cast<int>(24 * s)), 0.55 * s,
           cv::Scalar(255, 255, 255));
+  }
+  if (in.side && !in.side->bgr.empty() && in.side->bgr.type() == CV_8UC3) {
+    // Beside it, at the overlay's height.
+    cv::Mat side;
+    const int w = std::max(1, static_cast<int>(std::lround(in.side->bgr.cols * static_cast<double>(img.rows) / in.side->bgr.rows)));
+    cv::resize(in.side->bgr, side, {w, img.rows}, 0, 0, cv::INTER_AREA);
+    cv::Mat both;
+    cv::hconcat(img, side, both);
+    return both;
   }
   return img;
 }

@@ -14,6 +14,7 @@ struct OverlayInputs {
   const Features* features = nullptr;
   const Gesture* gesture = nullptr;
   const Command* command = nullptr;
+  const Frame* side = nullptr;  ///< drawn beside the overlay, scaled to its height (e.g. a robot backend's VIEW)
   double fps = 0;
   bool show_truth = true;
 };
@@ -30,6 +31,8 @@ struct OverlayPorts {
   static constexpr In<Features> kFeatures = optional_in<Features>("FEATURES", "features: their keypoints (fingertips) as red dots");
   static constexpr In<Gesture> kGesture = optional_in<Gesture>("GESTURE", "the recognized gesture and score, or the rejection reason");
   static constexpr In<Command> kCommand = optional_in<Command>("COMMAND", "the robot command");
+  static constexpr In<Frame> kSide =
+      optional_in<Frame>("SIDE", "an image put beside the overlay at its height: a robot backend's VIEW (its param view: true)");
 };
 void add_overlay_ports(NodeSpec& s);
 /// Collects the connected overlay inputs of a process() call.

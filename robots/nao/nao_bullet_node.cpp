@@ -25,6 +25,7 @@ const ParamSchema<NaoBulletParams>& NaoBulletParams::schema() {
     d.field(&P::video_fps, "video_fps", "robot video frames per simulated second").range(1, 120);
     d.field(&P::video_width, "video_width", "robot video width (px)").range(64, 3840);
     d.field(&P::video_height, "video_height", "robot video height (px)").range(48, 2160);
+    d.field(&P::view, "view", "render the robot on VIEW at every frame (for OverlayWriter's SIDE input; video_width x video_height)");
     d.field(&P::finish, "finish", "at the end, simulated seconds allowed to finish the motion under way").range(0, 600);
   });
   return s;
@@ -39,7 +40,7 @@ NodeSpec NaoBulletNode::spec() {
           "rest and stands up by keyframes; a new command ends the running motion at its next safe phase. Detects "
           "falls. Follows the stream's timestamps. Publishes the torso pose, motion, phase, steps and fallen; writes "
           "a footprint plot and a robot video at the end.";
-  s.input(kCommand).output(kState).params_from(NaoBulletParams::schema());
+  s.input(kCommand).output(kState).output(kView).params_from(NaoBulletParams::schema());
   s.blocking_io = true;
   s.example =
       "- id: robot\n  type: NaoBullet\n  params: {footprints: out/p1_nao/footprints.png, robot_video: out/p1_nao/robot.avi}\n"
@@ -135,6 +136,10 @@ Status NaoBulletNode::process(ProcessContext& ctx) {
   s.steps = st.steps;
   s.fallen = st.fallen;
   ctx.emit(kState, std::move(s));
+  Frame view;
+  view.source = "NaoBullet";
+  if (cfg_.view) view.bgr = nao::render_frame(*robot_, {cfg_.video_width, cfg_.video_height}, nao::follow_camera(st));
+  ctx.emit(kView, std::move(view));
   return Status::ok();
 }
 

@@ -10,6 +10,8 @@
 //
 // Inputs:  COMMAND (Command)
 // Outputs: STATE (RobotState): torso pose and heading, motion and phase, steps taken, fallen
+//          VIEW (Frame): with `view: true`, the rendered robot at every frame, for OverlayWriter's SIDE input
+//          (one video with what the camera saw and what the robot did); otherwise an empty image
 //
 //   - id: robot
 //     type: NaoBullet
@@ -32,6 +34,7 @@ struct NaoBulletParams {
   double friction = 1.0, step_length = 0.05, step_time = 0.5;
   std::string footprints, robot_video;
   int video_fps = 25, video_width = 480, video_height = 360;
+  bool view = false;
   double finish = 30;  ///< at most this long (simulated s) to finish the motion under way at the end
   static const ParamSchema<NaoBulletParams>& schema();
 };
@@ -40,6 +43,7 @@ class NaoBulletNode : public Node {
  public:
   static constexpr In<Command> kCommand{"COMMAND", "the active command (CommandPolicy)"};
   static constexpr Out<RobotState> kState{"STATE", "torso pose, motion, phase, steps, fallen"};
+  static constexpr Out<Frame> kView{"VIEW", "the rendered robot at this frame (param view: true; else an empty image)"};
   static NodeSpec spec();
   Status open(const Params& p) override;
   Status process(ProcessContext& ctx) override;

@@ -25,6 +25,7 @@ const ParamSchema<TurtlebotBulletParams>& TurtlebotBulletParams::schema() {
     d.field(&P::video_fps, "video_fps", "robot video frames per simulated second").range(1, 120);
     d.field(&P::video_width, "video_width", "robot video width (px)").range(64, 3840);
     d.field(&P::video_height, "video_height", "robot video height (px)").range(48, 2160);
+    d.field(&P::view, "view", "render the robot on VIEW at every frame (for OverlayWriter's SIDE input; video_width x video_height)");
   });
   return s;
 }
@@ -37,7 +38,7 @@ NodeSpec TurtlebotBulletNode::spec() {
           "speed/acceleration limits and a command timeout. forward/backward = +-linear_speed, turn_left/right = "
           "+-angular_speed, turn_back = a half turn, anything else stops. The simulation follows the stream's "
           "timestamps. Publishes ground truth and wheel odometry; writes a trajectory plot at the end.";
-  s.input(kCommand).output(kState).params_from(TurtlebotBulletParams::schema());
+  s.input(kCommand).output(kState).output(kView).params_from(TurtlebotBulletParams::schema());
   s.blocking_io = true;
   s.example =
       "- id: robot\n  type: TurtlebotBullet\n  params: {trajectory: out/p2_turtlebot/trajectory.png}\n"
@@ -58,12 +59,13 @@ Status TurtlebotBulletNode::open(const Params& p) {
   dp_.rate = cfg.rate;
   trajectory_ = cfg.trajectory;
   sim_ = std::make_unique<robots::DiffDriveSim>(dp_);
+  view_ = cfg.view;
+  video_size_ = {cfg.video_width, cfg.video_height};
   if (!cfg.robot_video.empty()) {
     std::error_code ec;
     const auto dir = std::filesystem::path(cfg.robot_video).parent_path();
     if (!dir.empty()) std::filesystem::create_directories(dir, ec);
     video_fps_ = cfg.video_fps;
-    video_size_ = {cfg.video_width, cfg.video_height};
     video_.open(cfg.robot_video, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), video_fps_, video_size_);
     if (!video_.isOpened()) return Status::error("robot_video: cannot write " + cfg.robot_video);
   }
@@ -71,21 +73,26 @@ Status TurtlebotBulletNode::open(const Params& p) {
 }
 
 // Steps the simulation to t, writing a video frame at every 1/fps of simulated time on the way.
+cv::Mat TurtlebotBulletNode::render() const {
+  cv::Mat img(video_size_, CV_8UC3);
+  const auto tr = sim_->truth();
+  robots::Camera cam;
+  cam.target = {tr.x, tr.y, 0.08};
+  cam.distance = 1.6;
+  cam.azimuth = 0.9;
+  cam.elevation = 0.5;
+  robots::render_scene(img, sim_->primitives(), cam);
+  robots::draw_caption(img, {cv::format("TurtlebotBullet  t %.2f s", sim_->time()), "command: " + (action_.empty() ? std::string("-") : action_),
+                             cv::format("v %.2f m/s   w %.2f rad/s", sim_->speed(), sim_->turn_rate()),
+                             cv::format("x %.2f  y %.2f m   heading %.0f deg", tr.x, tr.y, tr.theta * 180 / M_PI)});
+  return img;
+}
+
+// Steps the simulation to t, writing a video frame at every 1/fps of simulated time on the way.
 void TurtlebotBulletNode::capture_until(double t) {
   while (video_.isOpened() && next_frame_ <= t + 1e-9) {
     sim_->advance_to(next_frame_);
-    cv::Mat img(video_size_, CV_8UC3);
-    const auto tr = sim_->truth();
-    robots::Camera cam;
-    cam.target = {tr.x, tr.y, 0.08};
-    cam.distance = 1.6;
-    cam.azimuth = 0.9;
-    cam.elevation = 0.5;
-    robots::render_scene(img, sim_->primitives(), cam);
-    robots::draw_caption(img, {cv::format("TurtlebotBullet  t %.2f s", sim_->time()), "command: " + (action_.empty() ? std::string("-") : action_),
-                               cv::format("v %.2f m/s   w %.2f rad/s", sim_->speed(), sim_->turn_rate()),
-                               cv::format("x %.2f  y %.2f m   heading %.0f deg", tr.x, tr.y, tr.theta * 180 / M_PI)});
-    video_.write(img);
+    video_.write(render());
     next_frame_ += 1.0 / video_fps_;
   }
   sim_->advance_to(t);
@@ -132,6 +139,10 @@ Status TurtlebotBulletNode::process(ProcessContext& ctx) {
   s.odom_theta = od.theta;
   s.mode = c.action;
   ctx.emit(kState, std::move(s));
+  Frame view;
+  view.source = "TurtlebotBullet";
+  if (view_) view.bgr = render();
+  ctx.emit(kView, std::move(view));
   return Status::ok();
 }
 

@@ -10,6 +10,7 @@
 //
 // Inputs:  COMMAND (Command)
 // Outputs: STATE (RobotState): ground-truth pose, velocities, odometry; mode = the action being executed
+//          VIEW (Frame): with `view: true`, the rendered robot at every frame (for OverlayWriter's SIDE input)
 //
 //   - id: robot
 //     type: TurtlebotBullet
@@ -34,6 +35,7 @@ struct TurtlebotBulletParams {
   int rate = 240;
   std::string trajectory, robot_video;
   int video_fps = 25, video_width = 480, video_height = 360;
+  bool view = false;
   static const ParamSchema<TurtlebotBulletParams>& schema();
 };
 
@@ -41,6 +43,7 @@ class TurtlebotBulletNode : public Node {
  public:
   static constexpr In<Command> kCommand{"COMMAND", "the active command (CommandPolicy)"};
   static constexpr Out<RobotState> kState{"STATE", "pose, velocities, odometry"};
+  static constexpr Out<Frame> kView{"VIEW", "the rendered robot at this frame (param view: true; else an empty image)"};
   static NodeSpec spec();
   Status open(const Params& p) override;
   Status process(ProcessContext& ctx) override;
@@ -55,6 +58,8 @@ class TurtlebotBulletNode : public Node {
   std::optional<double> turn_back_from_;  ///< heading when turn_back began
   double turned_ = 0, last_heading_ = 0;
   void capture_until(double t);
+  cv::Mat render() const;
+  bool view_ = false;
   cv::VideoWriter video_;
   int video_fps_ = 25;
   cv::Size video_size_{480, 360};

@@ -328,7 +328,11 @@ TEST(NaoPipeline, P1NaoRunsItsScriptExactlyAndNeverFalls) {
   while (cap.read(f)) ++frames;
   EXPECT_GT(frames, 25 * 30);
   EXPECT_TRUE(std::filesystem::exists(dir.str("footprints.png")));
-  EXPECT_TRUE(std::filesystem::exists(dir.str("overlay.avi")));
+  // The overlay has the robot beside it (NaoBullet's VIEW on OverlayWriter's SIDE): 640 + 480 x 480/360 wide.
+  cv::VideoCapture ov(dir.str("overlay.avi"));
+  ASSERT_TRUE(ov.isOpened());
+  ASSERT_TRUE(ov.read(f));
+  EXPECT_EQ(f.size(), cv::Size(1280, 480));
 }
 
 TEST(NaoPipeline, RobotVideoNeedsARobotBackend) {

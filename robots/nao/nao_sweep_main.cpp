@@ -72,7 +72,8 @@ int main(int argc, char** argv) {
                       {"steps", r.steps}, {"preempted", r.preempted}, {"simulated_s", r.simulated}});
     }
     std::printf("%s: %d sequences x %d commands: %d falls; %d motions cut short mid-motion, %d requests refused "
-                "(sitting, fallen), %d steps; %.0f s simulated in %.1f s (%.1fx real time)\n",
+                "by the robot's rules (only stand_up while sitting, no stand_up while standing, none once fallen), %d steps; "
+                "%.0f s simulated in %.1f s wall (%.1fx real time)\n",
                 name, sequences, commands, rep.falls(), preempted, refused, steps, rep.simulated(), rep.wall,
                 rep.simulated() / std::max(1e-9, rep.wall));
     report[name] = {{"sequences", sequences}, {"commands", commands}, {"falls", rep.falls()}, {"preempted", preempted},

@@ -21,11 +21,7 @@ const ParamSchema<NaoBulletParams>& NaoBulletParams::schema() {
     d.field(&P::iterations, "iterations", "constraint solver iterations per physics step").range(10, 500);
     d.field(&P::friction, "friction", "ground friction coefficient").above(0).at_most(5);
     d.field(&P::footprints, "footprints", "top-down plot of every footprint and the torso's path, written at the end (.png; empty = none)");
-    d.field(&P::robot_video, "robot_video", "video of the simulated robot (.avi, MJPG; empty = none); `run --robot-video` sets it");
-    d.field(&P::video_fps, "video_fps", "robot video frames per simulated second").range(1, 120);
-    d.field(&P::video_width, "video_width", "robot video width (px)").range(64, 3840);
-    d.field(&P::video_height, "video_height", "robot video height (px)").range(48, 2160);
-    d.field(&P::view, "view", "render the robot on VIEW at every frame (for OverlayWriter's SIDE input; video_width x video_height)");
+    robots::declare_robot_video_params<P>(d);
     d.field(&P::finish, "finish", "at the end, simulated seconds allowed to finish the motion under way").range(0, 600);
   });
   return s;
@@ -70,21 +66,13 @@ Status NaoBulletNode::open(const Params& p) {
     return Status::error(std::string("model: ") + e.what());
   }
   if (!cfg_.robot_video.empty()) {
-    std::error_code ec;
-    const auto dir = std::filesystem::path(cfg_.robot_video).parent_path();
-    if (!dir.empty()) std::filesystem::create_directories(dir, ec);
-    video_.open(cfg_.robot_video, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), cfg_.video_fps,
-                cv::Size(cfg_.video_width, cfg_.video_height));
-    if (!video_.isOpened()) return Status::error("robot_video: cannot write " + cfg_.robot_video);
-    robot_->on_tick = [this](const nao::NaoRobot& r) { capture(r); };
+    if (!video_.open(cfg_.robot_video, cfg_.video_fps, cfg_.video_size())) return Status::error("robot_video: cannot write " + cfg_.robot_video);
+    // A frame whenever the simulation's clock passes the next one due (control ticks are 10 ms apart).
+    robot_->on_tick = [this](const nao::NaoRobot& r) {
+      if (r.time() + 1e-9 >= video_.next()) video_.write(nao::render_frame(r, cfg_.video_size(), nao::follow_camera(r.status())));
+    };
   }
   return Status::ok();
-}
-
-void NaoBulletNode::capture(const nao::NaoRobot& r) {
-  if (r.time() + 1e-9 < next_frame_) return;
-  next_frame_ += 1.0 / cfg_.video_fps;
-  video_.write(nao::render_frame(r, {cfg_.video_width, cfg_.video_height}, nao::follow_camera(r.status())));
 }
 
 namespace {
@@ -109,15 +97,12 @@ Status NaoBulletNode::process(ProcessContext& ctx) {
     const std::string motion = motion_of(c.action);
     std::string why;
     try {
-      ++requests_;
       if (robot_->request(motion, c.steps, &why)) {
         log().info("nao: t {:.2f} s: {} ({})", robot_->time(), motion, c.reason);
       } else {
-        ++refused_;
         log().info("nao: t {:.2f} s: {} refused: {} ({})", robot_->time(), motion, why, c.reason);
       }
     } catch (const std::invalid_argument&) {
-      ++refused_;
       log().warn("nao: t {:.2f} s: '{}' is not a NAO motion; ignored", robot_->time(), c.action);
     }
   }
@@ -138,7 +123,7 @@ Status NaoBulletNode::process(ProcessContext& ctx) {
   ctx.emit(kState, std::move(s));
   Frame view;
   view.source = "NaoBullet";
-  if (cfg_.view) view.bgr = nao::render_frame(*robot_, {cfg_.video_width, cfg_.video_height}, nao::follow_camera(st));
+  if (cfg_.view) view.bgr = nao::render_frame(*robot_, cfg_.video_size(), nao::follow_camera(st));
   ctx.emit(kView, std::move(view));
   return Status::ok();
 }
@@ -158,8 +143,8 @@ Status NaoBulletNode::close() {
   const nao::NaoStatus st = robot_->status();
   log().info("nao: {:.1f} s simulated, {} steps, final pose ({:.3f}, {:.3f}, {:.1f} deg), {}", robot_->time(), st.steps, st.x, st.y,
              st.heading * 180 / M_PI, st.fallen ? "FALLEN (" + st.fall_reason + ")" : "standing" );
-  if (video_.isOpened()) {
-    video_.release();
+  if (video_.is_open()) {
+    video_.close();
     log().info("nao: robot video {}", cfg_.robot_video);
   }
   if (!cfg_.footprints.empty()) {

@@ -21,20 +21,17 @@
 #include <memory>
 #include <string>
 
-#include <opencv2/videoio.hpp>
-
 #include "gf/param_schema.hpp"
 #include "nao_motion.hpp"
+#include "robot_video.hpp"
 
 namespace gf {
 
-struct NaoBulletParams {
+struct NaoBulletParams : robots::RobotVideoParams {
   std::string model;  ///< robot description; empty = the built-in NAO V5
   int max_steps = 16, rate = 500, iterations = 50;
   double friction = 1.0, step_length = 0.05, step_time = 0.5;
-  std::string footprints, robot_video;
-  int video_fps = 25, video_width = 480, video_height = 360;
-  bool view = false;
+  std::string footprints;
   double finish = 30;  ///< at most this long (simulated s) to finish the motion under way at the end
   static const ParamSchema<NaoBulletParams>& schema();
 };
@@ -50,14 +47,12 @@ class NaoBulletNode : public Node {
   Status close() override;
 
  private:
-  void capture(const robots::nao::NaoRobot& r);
   NaoBulletParams cfg_;
   std::unique_ptr<robots::nao::NaoRobot> robot_;
-  cv::VideoWriter video_;
-  double next_frame_ = 0, t0_ = 0;
+  robots::RobotVideo video_;
+  double t0_ = 0;
   bool started_ = false;
   std::string last_action_;
-  int requests_ = 0, refused_ = 0;
 };
 
 }  // namespace gf

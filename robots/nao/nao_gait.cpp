@@ -8,6 +8,10 @@ namespace gf::robots::nao {
 
 double wrap_angle(double a) { return std::atan2(std::sin(a), std::cos(a)); }
 
+Foot2 midpoint(const Foot2& a, const Foot2& b) {
+  return {(a.x + b.x) / 2, (a.y + b.y) / 2, std::atan2(std::sin(a.yaw) + std::sin(b.yaw), std::cos(a.yaw) + std::cos(b.yaw))};
+}
+
 // ---------------------------------------------------------------------------------------------------------------
 // Preview control. Plant: x(k+1) = A x(k) + B u(k), zmp = C x, with x = (c, c', c''), u = jerk. The augmented
 // system (summed ZMP error first) gives the LQ gains Gi, Gx and the preview gains Gd(j) from the Riccati solution.
@@ -120,8 +124,7 @@ std::vector<Footstep> plan_walk(const Foot2& left, const Foot2& right, int steps
   std::vector<Footstep> out;
   if (steps <= 0) return out;
   // Walk along the mean heading from the midpoint of the feet.
-  const double yaw = std::atan2(std::sin(left.yaw) + std::sin(right.yaw), std::cos(left.yaw) + std::cos(right.yaw));
-  const Foot2 mid{(left.x + right.x) / 2, (left.y + right.y) / 2, yaw};
+  const Foot2 mid = midpoint(left, right);
   bool left_moves = true;
   for (int k = 1; k <= steps; ++k) {
     // Steps 1..n-1 advance by `length` each; the last one closes the stance beside the other foot.
@@ -134,8 +137,7 @@ std::vector<Footstep> plan_walk(const Foot2& left, const Foot2& right, int steps
 
 std::vector<Footstep> plan_turn(const Foot2& left, const Foot2& right, double angle, const GaitParams& g) {
   std::vector<Footstep> out;
-  const double yaw = std::atan2(std::sin(left.yaw) + std::sin(right.yaw), std::cos(left.yaw) + std::cos(right.yaw));
-  const Foot2 mid{(left.x + right.x) / 2, (left.y + right.y) / 2, yaw};
+  const Foot2 mid = midpoint(left, right);
   const int pairs = std::max(1, static_cast<int>(std::ceil(std::abs(angle) / g.turn_per_step - 1e-9)));
   const bool left_first = angle > 0;  // the foot on the side of the turn opens first
   for (int k = 1; k <= pairs; ++k) {
@@ -165,9 +167,7 @@ void Gait::start(const Foot2& left, const Foot2& right, std::vector<Footstep> st
 void Gait::build_phases() {
   // Phase k's timing and ZMP depend only on steps 0..k, so rebuilding after a cut keeps the past unchanged.
   const double ss = g_.step_time * (1 - g_.double_support), ds = g_.step_time * g_.double_support;
-  auto mid = [&](const Foot2& l, const Foot2& r) {
-    return zmp_of({(l.x + r.x) / 2, (l.y + r.y) / 2, std::atan2(std::sin(l.yaw) + std::sin(r.yaw), std::cos(l.yaw) + std::cos(r.yaw))});
-  };
+  auto mid = [&](const Foot2& l, const Foot2& r) { return zmp_of(midpoint(l, r)); };
   phases_.clear();
   double t = 0;
   Foot2 z = mid(left_at_[0], right_at_[0]);
@@ -279,7 +279,7 @@ GaitSample Gait::tick() {
       s.support = 1;
     }
   }
-  s.torso_yaw = std::atan2(std::sin(s.left.yaw) + std::sin(s.right.yaw), std::cos(s.left.yaw) + std::cos(s.right.yaw));
+  s.torso_yaw = midpoint(s.left, s.right).yaw;
   return s;
 }
 

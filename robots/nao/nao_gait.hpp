@@ -127,5 +127,7 @@ class Gait {
 };
 
 double wrap_angle(double a);
+/// Halfway between two feet: the mean position and the mean heading.
+Foot2 midpoint(const Foot2& a, const Foot2& b);
 
 }  // namespace gf::robots::nao

@@ -38,13 +38,8 @@ NaoRobot::~NaoRobot() = default;
 
 void NaoRobot::reset() {
   sim_->reset(0, 0, 0, "stand");
-  const auto fk = forward_kinematics(model_, stand_q_, sim_->base_pose());
-  auto foot = [&](const LegChain& leg) {
-    const Pose3& a = fk[static_cast<std::size_t>(leg.links[5])];
-    return Foot2{a.p[0], a.p[1], heading_of(a.R)};
-  };
-  plan_left_ = foot(legl_);
-  plan_right_ = foot(legr_);
+  plan_left_ = foot_at(stand_q_, true);  // the posture as planned (the simulation holds it in float)
+  plan_right_ = foot_at(stand_q_, false);
   const Vec3 c = sim_->centre_of_mass();
   plan_com_x_ = c[0];
   plan_com_y_ = c[1];
@@ -106,13 +101,14 @@ void NaoRobot::advance_to(double t) {
     }
     // Targets move linearly from the last tick's to this tick's over the control period.
     const double a = static_cast<double>(physics_steps_ % substeps_ + 1) / substeps_;
-    std::vector<double> q(q_cmd_.size()), qd(q_cmd_.size());
     const double Tc = 1.0 / mp_.control_rate;
-    for (std::size_t i = 0; i < q.size(); ++i) {
-      q[i] = q_prev_[i] + (q_cmd_[i] - q_prev_[i]) * a;
-      qd[i] = (q_cmd_[i] - q_prev_[i]) / Tc;
+    q_step_.resize(q_cmd_.size());
+    qd_step_.resize(q_cmd_.size());
+    for (std::size_t i = 0; i < q_cmd_.size(); ++i) {
+      q_step_[i] = q_prev_[i] + (q_cmd_[i] - q_prev_[i]) * a;
+      qd_step_[i] = (q_cmd_[i] - q_prev_[i]) / Tc;
     }
-    sim_->set_targets(q, qd);
+    sim_->set_targets(q_step_, qd_step_);
     sim_->step();
     ++physics_steps_;
     if (physics_steps_ % substeps_ == 0) {
@@ -230,8 +226,7 @@ void NaoRobot::legs_for(Pose3& torso, const Foot2& left, double left_lift, const
 }
 
 void NaoRobot::hold_stance(std::vector<double>& q) {
-  const double yaw = std::atan2(std::sin(plan_left_.yaw) + std::sin(plan_right_.yaw), std::cos(plan_left_.yaw) + std::cos(plan_right_.yaw));
-  const Mat3 R = rot_z(yaw);
+  const Mat3 R = rot_z(midpoint(plan_left_, plan_right_).yaw);
   const Vec3 p(plan_com_x_, plan_com_y_, 0);
   const Vec3 off = R * com_in_torso_;
   Pose3 torso{R, Vec3(p[0] - off[0], p[1] - off[1], torso_height_)};
@@ -327,22 +322,23 @@ void NaoRobot::control_tick() {
   q_cmd_ = q;
 }
 
-Foot2 NaoRobot::foot_now(bool left) const {
-  const auto fk = forward_kinematics(model_, sim_->joint_positions(), sim_->base_pose());
+Foot2 NaoRobot::foot_at(const std::vector<double>& q, bool left) const {
+  const auto fk = forward_kinematics(model_, q, sim_->base_pose());
   const Pose3& a = fk[static_cast<std::size_t>((left ? legl_ : legr_).links[5])];
   return {a.p[0], a.p[1], heading_of(a.R)};
 }
 
+Foot2 NaoRobot::foot_now(bool left) const { return foot_at(sim_->joint_positions(), left); }
+
 void NaoRobot::count_touchdowns() {
   // A step is a foot that left the ground, rose at least 5 mm, and came down again (a foot that only unloads
   // while the weight shifts is not a step).
-  const auto shapes = sim_->shapes();
   for (int side = 0; side < 2; ++side) {
     const LegChain& leg = side == 0 ? legl_ : legr_;
     const bool down = sim_->link_on_ground(leg.links[5]);
     const Shape& fs = model_.links[static_cast<std::size_t>(leg.links[5])].shape;
     const double rest = fs.kind == Shape::Box ? fs.box[2] / 2 : fs.radius;
-    const double lift = shapes[static_cast<std::size_t>(leg.links[5])].pose.p[2] - rest;
+    const double lift = sim_->link_pose(leg.links[5]).p[2] - rest;
     if (!down) {
       foot_air_[side] = foot_air_[side] || lift > 0.005;
       continue;

@@ -27,8 +27,8 @@ struct MotionParams {
   double sit_fall_height = 0.18;  ///< ... while sitting down, sitting and standing up (the crouch is at 0.23 m)
   double fall_tilt = 0.70;        ///< torso tilt beyond this (rad, 40 degrees) = fallen
   /// Ankle feedback on the torso's measured pitch and roll (rad of ankle per rad of tilt) on the feet that carry
-  /// weight: a forward lean presses the toes down. 0.5 raised the forward shove a standing robot survives from
-  /// 0.60 to 0.65 m/s (docs/nao.md).
+  /// weight: a forward lean presses the toes down. In a development experiment 0.5 raised the forward shove a
+  /// standing robot survives from 0.60 to 0.65 m/s (docs/nao.md).
   double pitch_gain = 0.5, roll_gain = 0.5;
   /// ... and on the tilt rates (rad per rad/s). Off: the 100 Hz difference of sub-degree tilts is noise, and
   /// 0.02-0.03 made walks fall under mass and friction changes.
@@ -103,13 +103,15 @@ class NaoRobot {
   void feedback(std::vector<double>& q, int support);
   void check_fall();
   void count_touchdowns();
-  Foot2 foot_now(bool left) const;
+  Foot2 foot_at(const std::vector<double>& q, bool left) const;  ///< a foot's place for joint angles q
+  Foot2 foot_now(bool left) const;                                 ///< ... for the simulated robot's angles
 
   Model model_;
   MotionParams mp_;
   std::unique_ptr<NaoSim> sim_;
   LegChain legl_, legr_;
   std::vector<double> stand_q_, q_prev_, q_cmd_;
+  std::vector<double> q_step_, qd_step_;  ///< one physics step's targets (kept: no allocation per step)
   double torso_height_ = 0.3;   ///< torso origin above the soles in the stance
   Vec3 com_in_torso_{0, 0, 0};  ///< stance CoM in the torso frame
   Mode mode_ = Mode::Stand;

@@ -80,6 +80,10 @@ struct NaoSim::World {
 
 NaoSim::NaoSim(const Model& model, const SimParams& p, const std::string& posture)
     : model_(model), p_(p), w_(std::make_unique<World>()) {
+  // One value per motor: every joint of a shared motor (HipYawPitch) follows the first joint that names it.
+  std::map<std::string, std::size_t> first;
+  motor_source_.resize(model_.links.size(), 0);
+  for (std::size_t i = 1; i < model_.links.size(); ++i) motor_source_[i] = first.emplace(model_.links[i].motor, i).first->second;
   World& w = *w_;
   w.world.setGravity(btVector3(0, 0, -9.81f));
   w.world.getSolverInfo().m_numIterations = p_.iterations;
@@ -183,11 +187,9 @@ void NaoSim::build(const std::string& posture, double x, double y, double yaw) {
 
 void NaoSim::set_targets(const std::vector<double>& q, const std::vector<double>& qd) {
   const std::size_t n = model_.links.size();
-  std::map<std::string, std::size_t> first;  // one value per motor
   for (std::size_t i = 1; i < n && i < q.size(); ++i) {
     const Link& l = model_.links[i];
-    auto [it, fresh] = first.emplace(l.motor, i);
-    const std::size_t src = fresh ? i : it->second;
+    const std::size_t src = motor_source_[i];
     target_[i] = std::clamp(q[src], l.lo, l.hi);
     target_vel_[i] = src < qd.size() ? std::clamp(qd[src], -l.velocity, l.velocity) : 0.0;
   }
@@ -243,7 +245,7 @@ Vec3 NaoSim::centre_of_mass() const {
   const std::size_t n = model_.links.size();
   for (std::size_t i = 0; i < n; ++i) {
     const double m = (i == 0 ? w_->body->getBaseMass() : w_->body->getLink(static_cast<int>(i - 1)).m_mass);
-    c += m * vec(w_->colliders[i]->getWorldTransform().getOrigin());
+    c += m * link_pose(static_cast<int>(i)).p;
     total += m;
   }
   return c * (1.0 / total);
@@ -254,12 +256,15 @@ double NaoSim::tilt() const {
   return std::acos(std::clamp(b.R(2, 2), -1.0, 1.0));
 }
 
+Pose3 NaoSim::link_pose(int link) const {
+  const btTransform& t = w_->colliders[static_cast<std::size_t>(link)]->getWorldTransform();
+  return {mat(t.getBasis()), vec(t.getOrigin())};
+}
+
 std::vector<DrawShape> NaoSim::shapes() const {
   std::vector<DrawShape> out;
-  for (std::size_t i = 0; i < model_.links.size(); ++i) {
-    const btTransform& t = w_->colliders[i]->getWorldTransform();
-    out.push_back({Pose3{mat(t.getBasis()), vec(t.getOrigin())}, model_.links[i].shape, static_cast<int>(i)});
-  }
+  for (std::size_t i = 0; i < model_.links.size(); ++i)
+    out.push_back({link_pose(static_cast<int>(i)), model_.links[i].shape, static_cast<int>(i)});
   return out;
 }
 

@@ -56,6 +56,8 @@ class NaoSim {
   double tilt() const;
   /// A shove: adds `dv` (m/s, world) to the torso's velocity (tests, the sweep's disturbances).
   void push(const Vec3& dv);
+  /// A link's collider pose in the world (at the collider's centre).
+  Pose3 link_pose(int link) const;
   /// Colliders for drawing.
   std::vector<DrawShape> shapes() const;
   /// Resets the robot to standing in `posture` at (x, y, yaw) on the ground.
@@ -69,6 +71,7 @@ class NaoSim {
   SimParams p_;
   std::unique_ptr<World> w_;
   std::vector<double> target_, target_vel_;
+  std::vector<std::size_t> motor_source_;  ///< per link: the link whose target its motor takes
   std::vector<bool> contact_;
   double t_ = 0;
 };

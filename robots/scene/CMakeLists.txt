@@ -1,5 +1,5 @@
-# The offscreen robot renderer (OpenCV only), shared by the robot backends.
-add_library(gf_scene_render STATIC scene_render.cpp)
+# The offscreen robot renderer and the robot video (OpenCV only), shared by the robot backends.
+add_library(gf_scene_render STATIC scene_render.cpp robot_video.cpp)
 target_include_directories(gf_scene_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(gf_scene_render SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(gf_scene_render PUBLIC ${OpenCV_LIBS})

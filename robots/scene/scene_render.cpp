@@ -137,24 +137,27 @@ void render_scene(cv::Mat& img, const std::vector<Primitive>& prims, const Camer
     const bool metre_y = std::abs(std::remainder(gy + d, 1.0)) < 1e-6;
     ground_line(img, v, V3(gx - e, gy + d, 0), V3(gx + e, gy + d, 0), metre_y ? style.grid * 0.8 : style.grid);
   }
-  std::vector<Tri> tris;
-  for (const auto& p : prims) tessellate(p, tris);
+  // Each primitive's triangles, once: for its shadow and for itself.
+  std::vector<std::vector<Tri>> tris(prims.size());
+  for (std::size_t k = 0; k < prims.size(); ++k) tessellate(prims[k], tris[k]);
   const V3 light = V3(0.4, 0.3, 1.0) * (1.0 / cv::norm(V3(0.4, 0.3, 1.0)));
   // Shadows: every triangle flattened onto the ground along the light.
   if (style.shadows) {
     const cv::Scalar shade = style.ground * 0.78;
-    for (const auto& t : tris) {
-      cv::Point pts[3];
-      bool ok = true;
-      for (int i = 0; i < 3 && ok; ++i) {
-        const V3 w = t.v[i];
-        const V3 g = w - light * (std::max(0.0, w[2]) / light[2]);
-        cv::Point2d px;
-        double z;
-        ok = v.project(V3(g[0], g[1], 0.0005), px, z);
-        pts[i] = cv::Point(cvRound(px.x * 16), cvRound(px.y * 16));
+    for (const auto& own : tris) {
+      for (const auto& t : own) {
+        cv::Point pts[3];
+        bool ok = true;
+        for (int i = 0; i < 3 && ok; ++i) {
+          const V3 w = t.v[i];
+          const V3 g = w - light * (std::max(0.0, w[2]) / light[2]);
+          cv::Point2d px;
+          double z;
+          ok = v.project(V3(g[0], g[1], 0.0005), px, z);
+          pts[i] = cv::Point(cvRound(px.x * 16), cvRound(px.y * 16));
+        }
+        if (ok) cv::fillConvexPoly(img, pts, 3, shade, cv::LINE_8, 4);
       }
-      if (ok) cv::fillConvexPoly(img, pts, 3, shade, cv::LINE_8, 4);
     }
   }
   // Painter's algorithm per primitive: the shapes are convex, so drawing each one's front faces, farthest
@@ -166,9 +169,9 @@ void render_scene(cv::Mat& img, const std::vector<Primitive>& prims, const Camer
   };
   std::vector<Drawn> drawn;
   drawn.reserve(prims.size());
-  for (const auto& p : prims) {
-    std::vector<Tri> own;
-    tessellate(p, own);
+  for (std::size_t k = 0; k < prims.size(); ++k) {
+    const Primitive& p = prims[k];
+    const std::vector<Tri>& own = tris[k];
     Drawn d;
     cv::Point2d c;
     if (!v.project(p.p, c, d.depth)) continue;

@@ -1,7 +1,6 @@
 #include "turtlebot_bullet_node.hpp"
 
 #include <cmath>
-#include <filesystem>
 
 #include "gf/command.hpp"
 #include "gf/log.hpp"
@@ -21,11 +20,7 @@ const ParamSchema<TurtlebotBulletParams>& TurtlebotBulletParams::schema() {
     d.field(&P::friction, "friction", "wheel-ground friction coefficient").above(0).at_most(5);
     d.field(&P::rate, "rate", "simulation steps per second").range(60, 10000);
     d.field(&P::trajectory, "trajectory", "top-down plot of the run, written at the end (.png; empty = none)");
-    d.field(&P::robot_video, "robot_video", "video of the simulated robot (.avi, MJPG; empty = none); `run --robot-video` sets it");
-    d.field(&P::video_fps, "video_fps", "robot video frames per simulated second").range(1, 120);
-    d.field(&P::video_width, "video_width", "robot video width (px)").range(64, 3840);
-    d.field(&P::video_height, "video_height", "robot video height (px)").range(48, 2160);
-    d.field(&P::view, "view", "render the robot on VIEW at every frame (for OverlayWriter's SIDE input; video_width x video_height)");
+    robots::declare_robot_video_params<P>(d);
   });
   return s;
 }
@@ -60,19 +55,12 @@ Status TurtlebotBulletNode::open(const Params& p) {
   trajectory_ = cfg.trajectory;
   sim_ = std::make_unique<robots::DiffDriveSim>(dp_);
   view_ = cfg.view;
-  video_size_ = {cfg.video_width, cfg.video_height};
-  if (!cfg.robot_video.empty()) {
-    std::error_code ec;
-    const auto dir = std::filesystem::path(cfg.robot_video).parent_path();
-    if (!dir.empty()) std::filesystem::create_directories(dir, ec);
-    video_fps_ = cfg.video_fps;
-    video_.open(cfg.robot_video, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), video_fps_, video_size_);
-    if (!video_.isOpened()) return Status::error("robot_video: cannot write " + cfg.robot_video);
-  }
+  video_size_ = cfg.video_size();
+  if (!cfg.robot_video.empty() && !video_.open(cfg.robot_video, cfg.video_fps, video_size_))
+    return Status::error("robot_video: cannot write " + cfg.robot_video);
   return Status::ok();
 }
 
-// Steps the simulation to t, writing a video frame at every 1/fps of simulated time on the way.
 cv::Mat TurtlebotBulletNode::render() const {
   cv::Mat img(video_size_, CV_8UC3);
   const auto tr = sim_->truth();
@@ -90,10 +78,9 @@ cv::Mat TurtlebotBulletNode::render() const {
 
 // Steps the simulation to t, writing a video frame at every 1/fps of simulated time on the way.
 void TurtlebotBulletNode::capture_until(double t) {
-  while (video_.isOpened() && next_frame_ <= t + 1e-9) {
-    sim_->advance_to(next_frame_);
+  while (video_.is_open() && video_.next() <= t + 1e-9) {
+    sim_->advance_to(video_.next());
     video_.write(render());
-    next_frame_ += 1.0 / video_fps_;
   }
   sim_->advance_to(t);
 }
@@ -156,8 +143,8 @@ Status TurtlebotBulletNode::close() {
   const double err = std::hypot(tr.x - od.x, tr.y - od.y);
   log().info("turtlebot: {:.1f} s simulated, {:.2f} m travelled, final pose ({:.3f}, {:.3f}, {:.1f} deg), odometry error {:.3f} m",
              sim_->time(), sim_->distance(), tr.x, tr.y, tr.theta * 180 / M_PI, err);
-  if (video_.isOpened()) {
-    video_.release();
+  if (video_.is_open()) {
+    video_.close();
     log().info("turtlebot: robot video written");
   }
   if (!trajectory_.empty()) {

@@ -21,21 +21,19 @@
 #include <optional>
 #include <string>
 
-#include <opencv2/videoio.hpp>
 
 #include "diff_drive_sim.hpp"
 #include "gf/param_schema.hpp"
+#include "robot_video.hpp"
 
 namespace gf {
 
-struct TurtlebotBulletParams {
+struct TurtlebotBulletParams : robots::RobotVideoParams {
   double linear_speed = 0.2, angular_speed = 1.0;
   double max_linear = 0.7, max_angular = 3.1416, accel_linear = 0.3, accel_angular = 3.5;
   double command_timeout = 0.5, friction = 1.0;
   int rate = 240;
-  std::string trajectory, robot_video;
-  int video_fps = 25, video_width = 480, video_height = 360;
-  bool view = false;
+  std::string trajectory;
   static const ParamSchema<TurtlebotBulletParams>& schema();
 };
 
@@ -60,10 +58,8 @@ class TurtlebotBulletNode : public Node {
   void capture_until(double t);
   cv::Mat render() const;
   bool view_ = false;
-  cv::VideoWriter video_;
-  int video_fps_ = 25;
   cv::Size video_size_{480, 360};
-  double next_frame_ = 0;
+  robots::RobotVideo video_;
 };
 
 }  // namespace gf

@@ -1,0 +1,21 @@
+#include "robot_video.hpp"
+
+#include <filesystem>
+
+namespace gf::robots {
+
+bool RobotVideo::open(const std::string& path, int fps, cv::Size size) {
+  std::error_code ec;
+  const auto dir = std::filesystem::path(path).parent_path();
+  if (!dir.empty()) std::filesystem::create_directories(dir, ec);
+  fps_ = fps;
+  next_ = 0;
+  return writer_.open(path, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps, size);
+}
+
+void RobotVideo::write(const cv::Mat& img) {
+  writer_.write(img);
+  next_ += 1.0 / fps_;
+}
+
+}  // namespace gf::robots

@@ -67,7 +67,7 @@ Frame2 frame_of(const Scene& s) {
 // A raised finger: two segments from its base; returns joint and tip in local units.
 void finger_points(const Scene& s, int f, double& jx, double& jy, double& tx, double& ty) {
   const double a = (f == 0 && s.thumb_angle_deg != 0) ? rad(s.thumb_angle_deg) : rad(kAngle[f] * s.spread);
-  const double len = kLength[f] * s.person.length[f];
+  const double len = kLength[f] * s.person.length[f] * (f == 0 ? s.thumb_reach : 1.0);
   const double l1 = 0.55 * len, l2 = 0.45 * len;
   jx = kBaseX[f] + l1 * std::sin(a);
   jy = kBaseY[f] + l1 * std::cos(a);
@@ -226,7 +226,7 @@ void draw_hand(const Scene& s, cv::Mat& img, cv::Mat& mask) {
     cv::line(mask, a, b, cv::Scalar(255), t, cv::LINE_8);
   };
   // Forearm: skin from the wrist, then a sleeve (not skin) if the person wears one.
-  const double sleeve_at = s.person.sleeve ? -1.25 : -6.0;
+  const double sleeve_at = s.person.sleeve ? s.sleeve_from : -6.0;
   both_poly({F.map(-0.37, -0.40), F.map(0.37, -0.40), F.map(0.43, sleeve_at), F.map(-0.43, sleeve_at)}, sk);
   if (s.person.sleeve) {
     const cv::Scalar sc(s.person.sleeve_color[0], s.person.sleeve_color[1], s.person.sleeve_color[2]);
@@ -342,6 +342,13 @@ unsigned parse_extras(const std::vector<std::string>& names) {
 }
 
 int pose_count(int count) { return static_cast<int>(kPoses.at(count).size()); }
+std::array<bool, 5> paper_fingers(int count) {
+  if (count < 0 || count > 5) throw std::invalid_argument("finger count must be 0..5");
+  std::array<bool, 5> r{};
+  for (int f = 1; f <= std::min(count, 4); ++f) r[static_cast<std::size_t>(f)] = true;
+  r[0] = count == 5;
+  return r;
+}
 std::array<bool, 5> pose_fingers(int count, int pose) { return kPoses.at(count).at(pose % pose_count(count)); }
 
 Renderer::Renderer(std::uint64_t seed) : rng_(scramble(seed)) {
@@ -398,6 +405,24 @@ Scene Renderer::sample_scene(const Person& person, int fingers, const Options& o
   s.noise_sigma = rng_.uniform(0.0, d == Difficulty::Easy ? 3.0 : d == Difficulty::Medium ? 6.0 : 10.0);
   s.detail_seed = rng_.next();
   s.noise_seed = rng_.next();
+  if (o.paper) {
+    // The papers' stated conditions (the random numbers above were still drawn, so the rest of a seeded
+    // recording is unchanged): the canonical pose, a plain wall, a sleeve, upright, even light, no blur.
+    s.raised = paper_fingers(fingers);
+    s.background = "plain";
+    s.clutter = 0;
+    s.face = false;
+    s.distractors = 0;
+    s.person.sleeve = true;
+    s.sleeve_from = -1.0;   // a long sleeve, about 5 cm of wrist showing
+    s.palm_px *= 1.3;       // the hand near the camera, as both papers film it
+    s.rotation_deg = std::clamp(s.rotation_deg, -5.0, 5.0);
+    s.light_strength = std::min(s.light_strength, 0.05);
+    s.blur_sigma = 0;
+    // The open hand as both papers show it: the thumb spread up and out, its tip above the folded knuckles' line.
+    s.thumb_angle_deg = s.raised[0] ? -25 : 0;
+    s.thumb_reach = s.raised[0] ? 1.6 : 1;
+  }
   // Place the palm so that every raised fingertip is inside the image, with a margin.
   for (int attempt = 0; attempt < 50; ++attempt) {
     s.cx = rng_.uniform(0.28, 0.72) * o.width;
@@ -457,6 +482,10 @@ SequenceGenerator::SequenceGenerator(std::uint64_t seed, const Options& o, std::
       keep.fingers = s.fingers;
       keep.raised = s.raised;
       keep.bend_deg = s.bend_deg;
+      if (o.paper) {  // the thumb's pose belongs to the gesture
+        keep.thumb_angle_deg = s.thumb_angle_deg;
+        keep.thumb_reach = s.thumb_reach;
+      }
       s = keep;
     }
     starts_.push_back(total_);
@@ -570,6 +599,8 @@ std::string Renderer::to_json(const Scene& s) {
   j["cast_bgr"] = {s.cast[0], s.cast[1], s.cast[2]};
   j["blur_sigma"] = s.blur_sigma;
   j["noise_sigma"] = s.noise_sigma;
+  if (s.thumb_reach != 1 || s.sleeve_from != -1.25)  // conditions: paper
+    j["paper"] = {{"thumb_reach", s.thumb_reach}, {"thumb_angle_deg", s.thumb_angle_deg}, {"sleeve_from", s.sleeve_from}};
   if (s.desk || s.own_face || s.backlight || s.thumb_angle_deg != 0) {
     j["extras"] = {{"desk", s.desk}, {"own_face", s.own_face}, {"backlight", s.backlight}, {"thumb_angle_deg", s.thumb_angle_deg}};
     if (s.own_face) j["extras"]["face"] = {s.face_x, s.face_y, s.face_w};

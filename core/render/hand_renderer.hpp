@@ -60,6 +60,8 @@ struct Scene {
   cv::Vec3b shirt_color;
   bool backlight = false;               // a bright window behind, the hand in shadow
   double backlight_dim = 1;             // hand brightness factor under backlight
+  double sleeve_from = -1.25;           // hand-local y where a sleeve begins (the wrist is at -0.4)
+  double thumb_reach = 1;               // thumb length factor (the papers' open hand: the thumb spread up and out)
   double thumb_angle_deg = 0;           // non-zero: the raised thumb points this far from up (e.g. -90: sideways)
 };
 
@@ -78,7 +80,14 @@ struct Options {
   int width = 640, height = 480;
   Difficulty difficulty = Difficulty::Medium;
   unsigned extras = 0;  ///< Extra bits; each extra is drawn in about half the scenes (thumb: whenever the thumb is up)
+  /// The papers' conditions: each count in its one canonical pose (1 = index, 2 = index + middle, 3 = index to
+  /// ring, 4 = the four fingers, 5 = the open hand, 0 = a fist), a plain wall, long sleeves, a frontal upright hand,
+  /// even light. Draws the same random numbers as without it, then overrides those traits.
+  bool paper = false;
 };
+
+/// The one pose both papers show for `count` (0..5): index first, the thumb only in 5.
+std::array<bool, 5> paper_fingers(int count);
 
 class Renderer {
  public:

@@ -16,6 +16,9 @@ const ParamSchema<SynthSourceParams>& SynthSourceParams::schema() {
     d.field(&P::classes, "classes", "finger counts to show (random mode)");
     d.field(&P::persons, "persons", "simulated persons (random mode)").range(1, 1000);
     d.field(&P::live, "live", "pace frames to the wall clock at fps");
+    d.choice(&P::conditions, "conditions", {"any", "paper"},
+             "paper: the papers' gestures (1 = index finger, 2 = index + middle, 3 = index to ring, 4 = four fingers, "
+             "5 = open hand, 0 = fist) under their stated conditions (plain wall, long sleeves, frontal upright hand)");
     d.field(&P::extras, "extras", "scene extras: desk, face, backlight, warm, thumb, all (as gestureflow synth --extras)");
   });
   return s;
@@ -43,6 +46,7 @@ Status SynthSourceNode::open(const Params& p) {
   opts_.width = cfg.width;
   opts_.height = cfg.height;
   opts_.difficulty = synth::parse_difficulty(cfg.difficulty);
+  opts_.paper = cfg.conditions == "paper";
   try {
     opts_.extras = synth::parse_extras(cfg.extras);
   } catch (const std::exception& e) {

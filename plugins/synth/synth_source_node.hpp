@@ -8,7 +8,8 @@
 // Params:  count int = 120 (random mode; 0 = endless), sequence string = "" (sequence mode), seed int = 1,
 //          width int = 640, height int = 480, fps double = 30, difficulty easy|medium|hard = medium,
 //          classes list of string = [0..5], persons int [1, 1000] = 6, live bool = false,
-//          extras list of string = [] (desk, face, backlight, warm, thumb, all: as gestureflow synth --extras)
+//          extras list of string = [] (desk, face, backlight, warm, thumb, all: as gestureflow synth --extras),
+//          conditions any|paper = any (paper: the papers' canonical poses on a plain wall, sleeves, frontal hand)
 //
 //   - id: camera
 //     type: SynthSource
@@ -28,6 +29,7 @@ struct SynthSourceParams {
   int width = 640, height = 480;
   double fps = 30;
   std::string difficulty = "medium";
+  std::string conditions = "any";
   std::vector<std::string> classes{"0", "1", "2", "3", "4", "5"};
   std::vector<std::string> extras;
   long long persons = 6;

@@ -123,6 +123,52 @@ TEST(Synth, SequencesFollowTheirScript) {
   EXPECT_EQ(labels[15], 2);
 }
 
+TEST(Synth, PaperConditionsShowTheCanonicalPoseOnAPlainWallInASleeve) {
+  // Index first, the thumb only in the open hand.
+  EXPECT_EQ(paper_fingers(0), (std::array<bool, 5>{false, false, false, false, false}));
+  EXPECT_EQ(paper_fingers(1), (std::array<bool, 5>{false, true, false, false, false}));
+  EXPECT_EQ(paper_fingers(3), (std::array<bool, 5>{false, true, true, true, false}));
+  EXPECT_EQ(paper_fingers(4), (std::array<bool, 5>{false, true, true, true, true}));
+  EXPECT_EQ(paper_fingers(5), (std::array<bool, 5>{true, true, true, true, true}));
+  EXPECT_THROW(paper_fingers(6), std::invalid_argument);
+  Options paper;
+  paper.difficulty = Difficulty::Medium;
+  paper.paper = true;
+  for (int seed = 1; seed <= 20; ++seed) {
+    Renderer r(static_cast<std::uint64_t>(seed));
+    const Person p = r.sample_person(paper);
+    for (int c = 0; c <= 5; ++c) {
+      const Scene s = r.sample_scene(p, c, paper);
+      EXPECT_EQ(s.raised, paper_fingers(c)) << seed << " " << c;
+      EXPECT_EQ(s.background, "plain");
+      EXPECT_TRUE(s.person.sleeve);
+      EXPECT_LE(std::abs(s.rotation_deg), 5.0);
+      EXPECT_EQ(s.face, false);
+      EXPECT_EQ(s.distractors, 0);
+      // Every raised fingertip is in the image.
+      for (auto& t : fingertips(s)) EXPECT_TRUE(t.x > 0 && t.y > 0 && t.x < s.width && t.y < s.height) << seed << " " << c;
+    }
+  }
+  // Without it, the same seed draws the same scene as before (the option only overrides traits afterwards).
+  Renderer a(4), b(4);
+  Options any, pap;
+  pap.paper = true;
+  const Person pa = a.sample_person(any), pb = b.sample_person(pap);
+  EXPECT_EQ(pa.skin, pb.skin);
+  const Scene sa = a.sample_scene(pa, 2, any), sb = b.sample_scene(pb, 2, pap);
+  EXPECT_EQ(sa.noise_seed, sb.noise_seed);
+  EXPECT_EQ(sa.detail_seed, sb.detail_seed);
+  // In a sequence, each segment gets its own canonical pose (the thumb's too).
+  SequenceGenerator g(5, pap, parse_sequence("1:0.2,5:0.2,0:0.2"), 10);
+  for (long long n = 0; n < g.total_frames(); ++n) {
+    int f = -1;
+    Scene s;
+    g.frame(n, f, &s);
+    EXPECT_EQ(s.raised, paper_fingers(f));
+    EXPECT_EQ(s.thumb_angle_deg != 0, f == 5);
+  }
+}
+
 TEST(SynthSource, EmitsLabeledFramesWithMasks) {
   test::load_plugins();
   gf::testing::NodeRunner r("SynthSource", "{count: 7, width: 160, height: 120, classes: ['1', '4'], persons: 2}");

@@ -33,7 +33,7 @@ struct SynthArgs {
   int per_class = 50, persons = 10, width = 640, height = 480;
   long long seed = 1;
   double fps = 30;
-  bool force = false;
+  bool force = false, paper = false;
 };
 
 int write_dataset(const SynthArgs& a) {
@@ -62,7 +62,7 @@ int write_dataset(const SynthArgs& a) {
     std::cerr << "error: cannot create " << a.out << ": " << ec.message() << "\n";
     return 1;
   }
-  synth::Options o{a.width, a.height, synth::parse_difficulty(a.difficulty), synth_extras(a.extras)};
+  synth::Options o{a.width, a.height, synth::parse_difficulty(a.difficulty), synth_extras(a.extras), a.paper};
   synth::Renderer r(static_cast<std::uint64_t>(a.seed));
   std::vector<synth::Person> persons;
   for (int i = 0; i < a.persons; ++i) persons.push_back(r.sample_person(o));
@@ -121,7 +121,7 @@ int write_video(const SynthArgs& a) {
     std::cerr << "error: cannot write video " << a.video << " (use .avi for MJPG, or .mp4)\n";
     return 1;
   }
-  synth::Options o{a.width, a.height, synth::parse_difficulty(a.difficulty), synth_extras(a.extras)};
+  synth::Options o{a.width, a.height, synth::parse_difficulty(a.difficulty), synth_extras(a.extras), a.paper};
   synth::SequenceGenerator gen(static_cast<std::uint64_t>(a.seed), o, segs, a.fps);
   std::ofstream labels(a.video + ".labels.csv");
   labels << "frame,label\n";
@@ -176,6 +176,9 @@ std::function<int()> add_synth_command(CLI::App& app) {
           return std::string(e.what());
         }
       });
+  c->add_flag("--paper", a->paper,
+              "the papers' gestures (1 = index finger ... 4 = four fingers, 5 = open hand, 0 = fist) under their stated "
+              "conditions: plain wall, long sleeves, frontal upright hand");
   c->add_option("--format", a->format, "dataset image format")->default_val("png")->check(CLI::IsMember({"png", "jpg"}));
   c->add_flag("--force", a->force, "write into a non-empty folder / over an existing video");
   return [a, c]() -> int {

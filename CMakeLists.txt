@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(gestureflow VERSION 0.1.0 LANGUAGES CXX)
+project(gestureflow VERSION 0.1.0 LANGUAGES CXX C)  # C: the DDS type code idlc generates (robots/ros2)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -58,3 +58,21 @@ if(GF_BUILD_TESTS)
 endif()
 
 install(DIRECTORY pipelines/ DESTINATION ${CMAKE_INSTALL_DATADIR}/gestureflow/pipelines)
+install(FILES LICENSE README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY docs/examples DESTINATION ${CMAKE_INSTALL_DOCDIR})
+
+# Packaging: `cpack -G DEB` (in the build folder) makes gestureflow_<version>_<arch>.deb. Its dependencies are the
+# Debian library packages the binaries link, found by dpkg-shlibdeps; the SDK's -dev packages are recommended.
+set(CPACK_PACKAGE_NAME gestureflow)
+set(CPACK_PACKAGE_VENDOR "the gestureflow authors")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "camera hand gestures to robot motion: YAML pipelines of plugins, two papers reproduced")
+set(CPACK_PACKAGE_CONTACT "gestureflow developers <gestureflow@localhost>")
+set(CPACK_RESOURCE_FILE_LICENSE ${PROJECT_SOURCE_DIR}/LICENSE)
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_STRIP_FILES ON)
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "libopencv-dev, libyaml-cpp-dev, libspdlog-dev, cmake, opencv-data")
+set(CPACK_DEBIAN_PACKAGE_DESCRIPTION "gestureflow turns a camera's view of a hand into robot motion.\n Pipelines are YAML graphs of shared-library plugins; ships P1 (skin + SVM, NAO) and P2\n (rules, TurtleBot), simulated robots, compare reports, and the SDK to build plugins\n (find_package(gestureflow), pkg-config gestureflow).")
+include(CPack)

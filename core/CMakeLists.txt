@@ -19,15 +19,37 @@ target_link_libraries(gestureflow_core
   PUBLIC ${OpenCV_LIBS} yaml-cpp spdlog::spdlog Threads::Threads
   PRIVATE ${CMAKE_DL_LIBS} nlohmann_json::nlohmann_json)
 target_include_directories(gestureflow_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
-set_target_properties(gestureflow_core PROPERTIES OUTPUT_NAME gestureflow_core VERSION ${PROJECT_VERSION} SOVERSION 0)
-install(TARGETS gestureflow_core LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+set_target_properties(gestureflow_core PROPERTIES OUTPUT_NAME gestureflow_core VERSION ${PROJECT_VERSION} SOVERSION 0
+                      EXPORT_NAME core)
+# Consumers of the installed SDK get C++20 with the target (the in-tree ROS 1 plugins build as C++17).
+target_compile_features(gestureflow_core INTERFACE $<INSTALL_INTERFACE:cxx_std_20>)
+add_library(gestureflow::core ALIAS gestureflow_core)
+install(TARGETS gestureflow_core EXPORT gestureflowTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/gf DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
-# The one-node test harness: linked into tests only.
+# The one-node test harness: the project's tests and, installed, a plugin's own tests (gestureflow::testing).
 add_library(gestureflow_testing STATIC testing/node_runner.cpp)
-target_include_directories(gestureflow_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/testing)
+target_include_directories(gestureflow_testing PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/testing> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/gf/testing>)
 target_link_libraries(gestureflow_testing PUBLIC gestureflow_core)
-set_target_properties(gestureflow_testing PROPERTIES POSITION_INDEPENDENT_CODE ON)
+set_target_properties(gestureflow_testing PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME testing)
+add_library(gestureflow::testing ALIAS gestureflow_testing)
+install(TARGETS gestureflow_testing EXPORT gestureflowTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(FILES testing/node_runner.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/gf/testing)
+
+# The SDK: a CMake package (find_package(gestureflow)) and a pkg-config file (pkg-config gestureflow).
+include(CMakePackageConfigHelpers)
+set(GF_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/gestureflow)
+install(EXPORT gestureflowTargets NAMESPACE gestureflow:: DESTINATION ${GF_CMAKE_DIR})
+configure_package_config_file(cmake/gestureflowConfig.cmake.in ${PROJECT_BINARY_DIR}/gestureflowConfig.cmake
+  INSTALL_DESTINATION ${GF_CMAKE_DIR} PATH_VARS GF_PLUGIN_SUBDIR)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/gestureflowConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/gestureflowConfig.cmake ${PROJECT_BINARY_DIR}/gestureflowConfigVersion.cmake
+  DESTINATION ${GF_CMAKE_DIR})
+# The .pc file finds its prefix from where it lies (pkg-config's pcfiledir), so `cmake --install --prefix P` works.
+string(REGEX REPLACE "[^/]+" ".." GF_PC_UP "${CMAKE_INSTALL_LIBDIR}/pkgconfig")
+configure_file(cmake/gestureflow.pc.in ${PROJECT_BINARY_DIR}/gestureflow.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/gestureflow.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
 # Companion libraries beside the runtime, shared by plugins and the command (which links no plugin code):
 # drawing (overlays: OverlayWriter, OverlayWindow, compare's gallery) and the synthetic hand renderer

@@ -121,7 +121,8 @@ add_dependencies(compare_tests gestureflow gf_basic gf_sources gf_synth gf_sinks
 gtest_discover_tests(compare_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # Gestures to commands, and the robot backends.
-add_executable(robot_tests core/test_env.cpp io/io_env.cpp robots/policy_test.cpp robots/turtlebot_test.cpp robots/nao_test.cpp)
+add_executable(robot_tests core/test_env.cpp io/io_env.cpp robots/policy_test.cpp robots/turtlebot_test.cpp robots/nao_test.cpp
+  robots/side_by_side_test.cpp)
 target_include_directories(robot_tests PRIVATE core io)
 target_link_libraries(robot_tests PRIVATE gestureflow_testing gf_diff_drive gf_nao_sim GTest::gtest GTest::gtest_main)
 gf_test_definitions(robot_tests)
@@ -194,3 +195,19 @@ add_test(NAME TypedPorts.AWrongPayloadTypeDoesNotCompile
   COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER} "-DFLAGS=${GF_CHECK_FLAGS}"
           -DGOOD=${CMAKE_CURRENT_SOURCE_DIR}/sdk/typed_ports_good.cpp -DBAD=${CMAKE_CURRENT_SOURCE_DIR}/sdk/typed_ports_bad.cpp
           -P ${CMAKE_CURRENT_SOURCE_DIR}/sdk/compile_check.cmake)
+
+# The installed SDK end to end (tests/sdk/installed_sdk_test.sh): install, the example plugin and a new-plugin
+# scaffold built against the install with g++ and clang++, pkg-config, the main job from the installed tree, the .deb.
+add_test(NAME InstalledSdk.ExampleScaffoldPkgConfigMainJobAndDeb
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sdk/installed_sdk_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(InstalledSdk.ExampleScaffoldPkgConfigMainJobAndDeb PROPERTIES TIMEOUT 900)
+
+# Ros2TwistPublisher against a Cyclone DDS subscriber inside the test (loopback only).
+if(GF_CYCLONEDDS_FOUND)
+  add_executable(ros2_tests ros2/ros2_twist_test.cpp)
+  target_link_libraries(ros2_tests PRIVATE gf_ros2_twist_idl CycloneDDS::ddsc GTest::gtest GTest::gtest_main)
+  target_compile_definitions(ros2_tests PRIVATE GF_CLI="$<TARGET_FILE:gestureflow>"
+    GF_TEST_PLUGIN_DIR="${GF_TEST_PLUGIN_DIR}" GF_BUILD_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+  add_dependencies(ros2_tests gestureflow gf_ros2 gf_policy gf_test_nodes)
+  gtest_discover_tests(ros2_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+endif()

@@ -14,9 +14,9 @@ for a in "$@"; do
   esac
 done
 PKGS=(
-  build-essential cmake ninja-build pkg-config
+  build-essential cmake ninja-build pkg-config clang dpkg-dev
   libopencv-dev opencv-data libyaml-cpp-dev libspdlog-dev libcli11-dev nlohmann-json3-dev
-  libsvm-dev libsvm-tools libbullet-dev
+  libsvm-dev libsvm-tools libbullet-dev cyclonedds-dev cyclonedds-tools
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 missing=()

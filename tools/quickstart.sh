@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The README's quick start, on a fresh Debian 12 machine:
-#   bash tools/quickstart.sh demo   installs the packages, builds, runs the demo pipeline and a compare
+#   bash tools/quickstart.sh demo   installs the packages, builds, runs the main job (pipelines/side_by_side.yaml)
+#                                   and a compare of P1 and P2 on a labeled synthetic dataset
 #   bash tools/quickstart.sh test   installs the packages, builds, runs every test (what CI runs)
 #   bash tools/quickstart.sh build  installs and builds only
 # BUILD_DIR (default: build) and JOBS (default: all cores) may be set.
@@ -17,7 +18,9 @@ cmake --build "$BUILD_DIR" -j "$JOBS"
 
 case "$what" in
   demo)
-    "$BUILD_DIR/bin/gestureflow" run pipelines/demo.yaml --stats
+    # Both papers side by side on one stream, each driving its robot: out/side_by_side/ (video.mp4, plots, results,
+    # summary.md); the end of the log says where each file is.
+    "$BUILD_DIR/bin/gestureflow" run pipelines/side_by_side.yaml
     # P1 (its SVM trained here on the train persons) and P2 side by side on a labeled synthetic dataset.
     "$BUILD_DIR/bin/gestureflow" synth --out out/demo/data --per-class 30 --persons 10 --seed 1 --force
     "$BUILD_DIR/bin/gestureflow" compare --dataset out/demo/data/manifest.csv --train-split person --retrain \

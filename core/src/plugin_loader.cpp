@@ -61,9 +61,10 @@ std::string load_plugin_file(Registry& registry, const std::string& path, Plugin
   if (d->struct_size != sizeof(gf_plugin_descriptor))
     return "plugin " + path + " has a descriptor of " + std::to_string(d->struct_size) + " bytes but this gestureflow expects " +
            std::to_string(sizeof(gf_plugin_descriptor)) + "; rebuild the plugin against this core";
-  if (!d->build_id || std::strcmp(d->build_id, core_build_id()) != 0)
-    return "plugin " + path + " was built as '" + (d->build_id ? d->build_id : "(none)") + "' but core is '" +
-           core_build_id() + "'; rebuild the plugin against this core";
+  if (!d->build_id) return "plugin " + path + " records no build id; rebuild the plugin against this core";
+  if (const std::string why = build_id_mismatch(d->build_id, core_build_id()); !why.empty())
+    return "plugin " + path + " cannot share C++ objects with this core (" + why + "): it was built as '" + d->build_id +
+           "', core as '" + core_build_id() + "'; rebuild the plugin against this core";
   if (!d->register_nodes) return "plugin " + path + " has no registration function";
 
   Registrar registrar(path);

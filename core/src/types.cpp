@@ -2,7 +2,9 @@
 
 #include <chrono>
 #include <deque>
+#include <map>
 #include <mutex>
+#include <sstream>
 #include <stdexcept>
 #include <thread>
 
@@ -11,6 +13,45 @@
 namespace gf {
 
 const char* core_build_id() { return GF_BUILD_ID; }
+
+std::string build_id_mismatch(const std::string& plugin_id, const std::string& core_id) {
+  // "key-value" words; a value may itself hold dashes ("compiler-gcc-12").
+  auto words = [](const std::string& id) {
+    std::map<std::string, std::string> m;
+    std::istringstream in(id);
+    std::string w;
+    while (in >> w) {
+      const auto dash = w.find('-');
+      if (dash != std::string::npos) m[w.substr(0, dash)] = w.substr(dash + 1);
+    }
+    return m;
+  };
+  const auto p = words(plugin_id), c = words(core_id);
+  auto value = [](const std::map<std::string, std::string>& m, const std::string& k) {
+    auto it = m.find(k);
+    return it == m.end() ? std::string("(not recorded)") : it->second;
+  };
+  auto major_minor = [](std::string v) {  // "3.2.0" (an older build id) -> "3.2"
+    const auto a = v.find('.');
+    const auto b = a == std::string::npos ? a : v.find('.', a + 1);
+    return b == std::string::npos ? v : v.substr(0, b);
+  };
+  std::string out;
+  const struct {
+    const char* key;
+    const char* what;
+  } checked[] = {{"stdlib", "C++ standard library"}, {"cxx11abi", "libstdc++ string ABI (_GLIBCXX_USE_CXX11_ABI)"},
+                 {"opencv", "OpenCV major.minor"}};
+  for (const auto& k : checked) {
+    std::string pv = value(p, k.key), cv = value(c, k.key);
+    if (std::string(k.key) == "opencv") {
+      pv = major_minor(pv);
+      cv = major_minor(cv);
+    }
+    if (pv != cv) out += (out.empty() ? "" : "; ") + std::string(k.what) + ": plugin " + pv + ", core " + cv;
+  }
+  return out;
+}
 
 namespace {
 struct PacketTypes {

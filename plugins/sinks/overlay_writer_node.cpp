@@ -1,7 +1,9 @@
 #include "overlay_writer_node.hpp"
 
+#include <cstdlib>
 #include <filesystem>
 
+#include <opencv2/highgui.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -13,9 +15,13 @@ namespace gf {
 
 const ParamSchema<OverlayWriterParams>& OverlayWriterParams::schema() {
   static const auto s = ParamSchema<OverlayWriterParams>::build([](auto& d) {
-    d.field(&OverlayWriterParams::path, "path", "video file or image folder").require();
+    d.field(&OverlayWriterParams::path, "path", "video file or image folder").require().output();
     d.field(&OverlayWriterParams::fps, "fps", "video frame rate (0 = from the frame timestamps)").range(0, 1000);
     d.field(&OverlayWriterParams::show_truth, "show_truth", "draw the ground-truth mask outline and label");
+    d.field(&OverlayWriterParams::annotate, "annotate",
+            "draw the overlay (false: write FRAME as it comes, e.g. a Mosaic of OverlayImage outputs)");
+    d.field(&OverlayWriterParams::show, "show",
+            "also show the frames live in a window (q or Esc stops the run); `gestureflow run --show` sets it");
   });
   return s;
 }
@@ -26,6 +32,7 @@ NodeSpec OverlayWriterNode::spec() {
   s.summary = "Annotated video (or PNG sequence): mask, contour, hull, fingertips, box, gesture, command, fps";
   s.doc = "A path ending in .avi (MJPG), .mp4 or .mkv writes a video; any other path is a folder of "
           "frame_<seq>.png. The truth mask (thin magenta) and label are drawn when the frame has them.";
+  s.blocking_io = true;  // file and (with show) GUI calls stay on one thread
   add_overlay_ports(s);
   s.params_from(OverlayWriterParams::schema());
   s.example = "- id: overlay\n  type: OverlayWriter\n  params: {path: out/overlay.avi}\n  inputs: {FRAME: frames, MASK: mask, GESTURE: gesture}";
@@ -37,6 +44,17 @@ Status OverlayWriterNode::open(const Params& p) {
   path_ = cfg.path;
   fps_ = cfg.fps;
   show_truth_ = cfg.show_truth;
+  annotate_ = cfg.annotate;
+  show_ = cfg.show;
+  title_ = "gestureflow: " + path_;
+  if (show_) {
+    const char* x = std::getenv("DISPLAY");
+    const char* w = std::getenv("WAYLAND_DISPLAY");
+    if (!((x && *x) || (w && *w))) {
+      log().warn("--show: no display (DISPLAY and WAYLAND_DISPLAY are unset), so no window; {} is still written", path_);
+      show_ = false;
+    }
+  }
   const std::string ext = fs::path(path_).extension().string();
   video_ = ext == ".avi" || ext == ".mp4" || ext == ".mkv";
   std::error_code ec;
@@ -50,7 +68,17 @@ Status OverlayWriterNode::process(ProcessContext& ctx) {
   OverlayInputs in = overlay_inputs(ctx);
   in.fps = meter_.tick(ctx.timestamp());
   in.show_truth = show_truth_;
-  cv::Mat img = draw_overlay(in);
+  cv::Mat img = annotate_ ? draw_overlay(in) : in.frame->bgr;
+  if (show_) {
+    try {
+      cv::imshow(title_, img);
+      const int key = cv::waitKey(1);
+      if (key == 'q' || key == 'Q' || key == 27) ctx.request_stop();
+    } catch (const cv::Exception& e) {
+      log().warn("--show: cannot open a window ({}); {} is still written", e.what(), path_);
+      show_ = false;
+    }
+  }
   if (!video_) {
     char name[64];
     std::snprintf(name, sizeof name, "frame_%06llu.png", static_cast<unsigned long long>(ctx.seq()));
@@ -69,7 +97,11 @@ Status OverlayWriterNode::process(ProcessContext& ctx) {
       return Status::error("cannot write video " + path_ + " (no encoder for it? .avi always works)");
     frame_size_ = img.size();
   }
-  if (img.size() != frame_size_) cv::resize(img, img, frame_size_);
+  if (img.size() != frame_size_) {
+    cv::Mat scaled;
+    cv::resize(img, scaled, frame_size_);
+    img = scaled;
+  }
   writer_.write(img);
   ++written_;
   return Status::ok();

@@ -5,7 +5,8 @@
 //
 // Inputs:  FRAME (Frame); MASK, REGIONS, FEATURES, GESTURE, COMMAND (all optional)
 // Params:  path string (required), fps double [0, 1000] = 0 (0 = from the frame timestamps),
-//          show_truth bool = true
+//          show_truth bool = true, annotate bool = true (false: write FRAME as it comes, e.g. a Mosaic),
+//          show bool = false (also show the frames live in a window: `gestureflow run --show`)
 //
 //   - id: overlay
 //     type: OverlayWriter
@@ -22,6 +23,8 @@ struct OverlayWriterParams {
   std::string path;
   double fps = 0;
   bool show_truth = true;
+  bool annotate = true;
+  bool show = false;
   static const ParamSchema<OverlayWriterParams>& schema();
 };
 
@@ -34,7 +37,8 @@ class OverlayWriterNode : public Node {
 
  private:
   std::string path_;
-  bool video_ = false, show_truth_ = true;
+  bool video_ = false, show_truth_ = true, annotate_ = true, show_ = false;
+  std::string title_;
   double fps_ = 0, first_ts_ = -1;
   cv::VideoWriter writer_;
   cv::Size frame_size_;

@@ -11,7 +11,7 @@ namespace gf {
 
 const ParamSchema<ResultsWriterParams>& ResultsWriterParams::schema() {
   static const auto s = ParamSchema<ResultsWriterParams>::build([](auto& d) {
-    d.field(&ResultsWriterParams::path, "path", "JSON Lines file to write").require();
+    d.field(&ResultsWriterParams::path, "path", "JSON Lines file to write").require().output();
     d.field(&ResultsWriterParams::pipeline, "pipeline", "pipeline name in the records (default: this node's id)");
     d.field(&ResultsWriterParams::append, "append", "append to an existing file instead of replacing it");
   });

@@ -1,5 +1,7 @@
 #include "camera_source_node.hpp"
 
+#include <algorithm>
+#include <filesystem>
 #include <thread>
 
 #include "gf/log.hpp"
@@ -55,6 +57,22 @@ bool CameraSourceNode::connect() {
   return true;
 }
 
+// The V4L2 devices present (/dev/video*), for the error when a camera does not open.
+static std::string video_devices() {
+  std::vector<std::string> found;
+  std::error_code ec;
+  for (auto it = std::filesystem::directory_iterator("/dev", ec); !ec && it != std::filesystem::directory_iterator(); it.increment(ec)) {
+    const std::string n = it->path().filename().string();
+    if (n.rfind("video", 0) == 0 && n.size() > 5 && n.find_first_not_of("0123456789", 5) == std::string::npos)
+      found.push_back(it->path().string());
+  }
+  std::sort(found.begin(), found.end());
+  if (found.empty()) return "no camera devices present (/dev/video* is empty)";
+  std::string list = "devices present:";
+  for (auto& f : found) list += " " + f;
+  return list;
+}
+
 Status CameraSourceNode::open(const Params& p) {
   const CameraSourceParams cfg = CameraSourceParams::schema().read(p);
   device_ = cfg.device;
@@ -62,8 +80,14 @@ Status CameraSourceNode::open(const Params& p) {
   height_ = cfg.height;
   fps_ = cfg.fps;
   reconnect_timeout_ = cfg.reconnect_timeout;
+  // An index or /dev path that names no device fails at once (OpenCV would try every backend for seconds).
+  const bool is_index = !device_.empty() && device_.find_first_not_of("0123456789") == std::string::npos;
+  const std::string dev_path = is_index ? "/dev/video" + device_ : device_;
+  std::error_code ec;
+  if ((is_index || device_.rfind("/dev/", 0) == 0) && !std::filesystem::exists(dev_path, ec))
+    return Status::error("cannot open camera '" + device_ + "': " + dev_path + " does not exist; " + video_devices());
   if (!connect())
-    return Status::error("cannot open camera '" + device_ + "' (no such device, busy, or no permission)");
+    return Status::error("cannot open camera '" + device_ + "' (no such device, busy, or no permission); " + video_devices());
   t0_ = Clock::now();
   return Status::ok();
 }

@@ -20,7 +20,7 @@ const ParamSchema<NaoBulletParams>& NaoBulletParams::schema() {
     d.field(&P::rate, "rate", "physics steps per second (control runs at 100 Hz)").range(200, 2000);
     d.field(&P::iterations, "iterations", "constraint solver iterations per physics step").range(10, 500);
     d.field(&P::friction, "friction", "ground friction coefficient").above(0).at_most(5);
-    d.field(&P::footprints, "footprints", "top-down plot of every footprint and the torso's path, written at the end (.png; empty = none)");
+    d.field(&P::footprints, "footprints", "top-down plot of every footprint and the torso's path, written at the end (.png; empty = none)").output();
     robots::declare_robot_video_params<P>(d);
     d.field(&P::finish, "finish", "at the end, simulated seconds allowed to finish the motion under way").range(0, 600);
   });

@@ -1,6 +1,7 @@
 #include "ros_twist_publisher_node.hpp"
 
 #include <chrono>
+#include <thread>
 
 #include <geometry_msgs/Twist.h>
 #include <ros/ros.h>
@@ -80,86 +81,47 @@ Status RosTwistPublisherNode::open(const Params& p) {
   ros_->nh = std::make_unique<ros::NodeHandle>();
   ros_->pub = ros_->nh->advertise<geometry_msgs::Twist>(topic_, 10);
   log().info("ros: publishing geometry_msgs/Twist on {} at {} Hz (master {})", topic_, rate_, ros::master::getURI());
-  thread_ = std::thread([this] { loop(); });
+  last_check_ = now_s();
+  pump_ = std::make_unique<robots::TwistPump>(
+      rate_, timeout_,
+      [this](double v, double w) {
+        geometry_msgs::Twist t;
+        t.linear.x = v;
+        t.angular.z = w;
+        ros_->pub.publish(t);
+      },
+      [this] { check_master(); });
+  pump_->start();
   return Status::ok();
 }
 
 Status RosTwistPublisherNode::process(ProcessContext& ctx) {
-  const Command& c = ctx.in(kCommand);
-  const Twist2 tw = twist_of(c, v_, w_);
-  const double v = tw.v, w = tw.w;
-  {
-    std::lock_guard<std::mutex> lk(mu_);
-    const bool was_moving = cmd_v_ != 0 || cmd_w_ != 0;
-    if (was_moving && v == 0 && w == 0) stop_pending_ = true;
-    cmd_v_ = v;
-    cmd_w_ = w;
-    cmd_at_ = now_s();
-  }
-  cv_.notify_one();
+  const Twist2 tw = twist_of(ctx.in(kCommand), v_, w_);
+  pump_->command(tw.v, tw.w);
   return Status::ok();
 }
 
-void RosTwistPublisherNode::loop() {
-  const auto period = std::chrono::duration<double>(1.0 / rate_);
-  auto next = std::chrono::steady_clock::now();
-  bool master_ok = true, moving = false;
-  double last_check = now_s();
-  for (;;) {
-    double v, w;
-    bool stop_now;
-    {
-      std::unique_lock<std::mutex> lk(mu_);
-      cv_.wait_until(lk, next, [this] { return quit_ || stop_pending_; });
-      if (quit_) break;
-      const bool fresh = now_s() - cmd_at_ <= timeout_;
-      v = fresh ? cmd_v_ : 0;
-      w = fresh ? cmd_w_ : 0;
-      stop_now = stop_pending_ || (moving && !fresh);
-      stop_pending_ = false;
-    }
-    if (now_s() - last_check >= 1.0) {  // the master: lost, back
-      last_check = now_s();
-      const bool ok = ros::master::check();
-      if (!ok && master_ok) log().warn("ros: the master at {} is gone; retrying every second", ros::master::getURI());
-      if (ok && !master_ok) {
-        log().info("ros: the master is back; advertising {} again", topic_);
-        ros_->pub = ros_->nh->advertise<geometry_msgs::Twist>(topic_, 10);
-      }
-      master_ok = ok;
-    }
-    geometry_msgs::Twist t;
-    if (v != 0 || w != 0) {
-      t.linear.x = v;
-      t.angular.z = w;
-      ros_->pub.publish(t);
-      ++sent_;
-      moving = true;
-    } else if (stop_now || moving) {
-      ros_->pub.publish(t);  // zero: stop
-      ++sent_;
-      moving = false;
-    }
-    next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
-    if (next < std::chrono::steady_clock::now()) next = std::chrono::steady_clock::now();
+void RosTwistPublisherNode::check_master() {
+  if (now_s() - last_check_ < 1.0) return;
+  last_check_ = now_s();
+  const bool ok = ros::master::check();
+  if (!ok && master_ok_) log().warn("ros: the master at {} is gone; retrying every second", ros::master::getURI());
+  if (ok && !master_ok_) {
+    log().info("ros: the master is back; advertising {} again", topic_);
+    ros_->pub = ros_->nh->advertise<geometry_msgs::Twist>(topic_, 10);
   }
+  master_ok_ = ok;
 }
 
 Status RosTwistPublisherNode::close() {
-  if (thread_.joinable()) {
-    {
-      std::lock_guard<std::mutex> lk(mu_);
-      quit_ = true;
-    }
-    cv_.notify_one();
-    thread_.join();
-  }
-  if (ros_) {
-    ros_->pub.publish(geometry_msgs::Twist());  // zero on shutdown
-    ++sent_;
+  if (pump_) {
+    pump_->finish();  // the thread stops, then a zero on shutdown
     // Give the transport a moment to flush to the subscribers before the publisher goes away.
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
-    log().info("ros: {} Twist messages published on {}; zero sent at shutdown", sent_.load(), topic_);
+    log().info("ros: {} Twist messages published on {}; zero sent at shutdown", pump_->sent(), topic_);
+    pump_.reset();
+  }
+  if (ros_) {
     ros_->pub.shutdown();
     ros_.reset();
   }

@@ -16,14 +16,11 @@
 //     type: RosTwistPublisher
 //     params: {topic: /cmd_vel, rate: 10}
 //     inputs: {COMMAND: command}
-#include <atomic>
-#include <condition_variable>
 #include <memory>
-#include <mutex>
 #include <string>
-#include <thread>
 
 #include "gf/node.hpp"
+#include "twist_pump.hpp"
 
 namespace gf {
 
@@ -37,17 +34,14 @@ class RosTwistPublisherNode : public Node {
   ~RosTwistPublisherNode() override;
 
  private:
-  void loop();
+  void check_master();  // on the publishing thread, once a second: lost, back (re-advertise)
   struct Ros;
   std::unique_ptr<Ros> ros_;
+  std::unique_ptr<robots::TwistPump> pump_;
   std::string topic_;
   double rate_ = 10, v_ = 0.2, w_ = 1.0, timeout_ = 0.5;
-  std::mutex mu_;
-  std::condition_variable cv_;
-  double cmd_v_ = 0, cmd_w_ = 0, cmd_at_ = -1e300;
-  bool stop_pending_ = false, quit_ = false;
-  std::thread thread_;
-  std::atomic<long long> sent_{0};
+  double last_check_ = 0;
+  bool master_ok_ = true;
 };
 
 }  // namespace gf

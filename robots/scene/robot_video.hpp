@@ -23,7 +23,7 @@ template <class P, class D>
 void declare_robot_video_params(D& d) {
   static_assert(std::is_base_of_v<RobotVideoParams, P>);
   d.field(static_cast<std::string P::*>(&P::robot_video), "robot_video",
-          "video of the simulated robot (.avi, MJPG; empty = none); `run --robot-video` sets it");
+          "video of the simulated robot (.avi, MJPG; empty = none); `run --robot-video` sets it").output();
   d.field(static_cast<int P::*>(&P::video_fps), "video_fps", "robot video frames per simulated second").range(1, 120);
   d.field(static_cast<int P::*>(&P::video_width), "video_width", "robot video width (px)").range(64, 3840);
   d.field(static_cast<int P::*>(&P::video_height), "video_height", "robot video height (px)").range(48, 2160);

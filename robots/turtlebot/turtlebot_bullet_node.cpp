@@ -19,7 +19,7 @@ const ParamSchema<TurtlebotBulletParams>& TurtlebotBulletParams::schema() {
     d.field(&P::command_timeout, "command_timeout", "no fresh command for this long: decelerate to a stop (s)").above(0).at_most(60);
     d.field(&P::friction, "friction", "wheel-ground friction coefficient").above(0).at_most(5);
     d.field(&P::rate, "rate", "simulation steps per second").range(60, 10000);
-    d.field(&P::trajectory, "trajectory", "top-down plot of the run, written at the end (.png; empty = none)");
+    d.field(&P::trajectory, "trajectory", "top-down plot of the run, written at the end (.png; empty = none)").output();
     robots::declare_robot_video_params<P>(d);
   });
   return s;

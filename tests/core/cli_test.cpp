@@ -2,6 +2,8 @@
 // rejected plugins, the demo, and docs/nodes.md kept in step with the node specs.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -68,6 +70,72 @@ TEST(Cli, RunsTheDemoAndPrintsStats) {
   EXPECT_NE(out.find("frames -> mix"), std::string::npos);
 }
 
+TEST(Cli, GlobalOptionsWorkAfterTheSubcommandAndLogLevelsComeFromFlagsOrTheEnvironment) {
+  const std::string run = "run " + std::string(GF_SOURCE_DIR) + "/pipelines/demo_core.yaml --set camera.count=5";
+  std::string out;
+  // The default shows info lines; --log-level after the subcommand, -q, and SPDLOG_LEVEL all silence them.
+  ASSERT_EQ(shell(cli() + run + " 2>&1", out), 0) << out;
+  EXPECT_NE(out.find("[info] done in"), std::string::npos) << out;
+  for (const std::string& how : {cli() + run + " --log-level warn", cli() + run + " -q", cli() + "-q " + run,
+                                "SPDLOG_LEVEL=warn " + cli() + run, "SPDLOG_LEVEL=other=info,gestureflow=warn " + cli() + run}) {
+    ASSERT_EQ(shell(how + " 2>&1", out), 0) << how << "\n" << out;
+    EXPECT_EQ(out.find("[info]"), std::string::npos) << how << "\n" << out;
+  }
+  // -v shows debug lines; --log-level wins over SPDLOG_LEVEL; a bad level names where it came from.
+  ASSERT_EQ(shell("SPDLOG_LEVEL=warn " + cli() + run + " --log-level info 2>&1", out), 0) << out;
+  EXPECT_NE(out.find("[info] done in"), std::string::npos) << out;
+  EXPECT_EQ(shell("SPDLOG_LEVEL=loud " + cli() + run + " 2>&1", out), 2);
+  EXPECT_NE(out.find("error: SPDLOG_LEVEL: unknown level 'loud'"), std::string::npos) << out;
+  // --log-file gets the same lines.
+  const std::string log = std::filesystem::temp_directory_path().string() + "/gf_cli_log_" + std::to_string(::getpid()) + "/run.log";
+  ASSERT_EQ(shell(cli() + run + " --log-file " + log + " 2>&1", out), 0) << out;
+  std::ifstream in(log);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("[info] done in"), std::string::npos) << text;
+  std::filesystem::remove_all(std::filesystem::path(log).parent_path());
+}
+
+TEST(Cli, ShowWithoutADisplaySaysSoAndStillWrites) {
+  const std::string dir = std::filesystem::temp_directory_path().string() + "/gf_cli_show_" + std::to_string(::getpid());
+  std::string out;
+  ASSERT_EQ(shell("env -u DISPLAY -u WAYLAND_DISPLAY " + cli() + "run " + GF_SOURCE_DIR +
+                      "/pipelines/p2_rules.yaml --set camera.count=3 --set overlay.path=" + dir + "/o.avi --set results.path=" + dir +
+                      "/r.jsonl --show 2>&1",
+                  out),
+            0)
+      << out;
+  EXPECT_NE(out.find("--show: no display (DISPLAY and WAYLAND_DISPLAY are unset), so no window; " + dir + "/o.avi is still written"),
+            std::string::npos)
+      << out;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/o.avi"));
+  // The end of the run: the files, P2's accuracy on the labeled scenes, a summary beside them.
+  EXPECT_NE(out.find("outputs of "), std::string::npos) << out;
+  EXPECT_NE(out.find("accuracy on labeled frames"), std::string::npos) << out;
+  EXPECT_NE(out.find("summary: " + dir + "/summary.md"), std::string::npos) << out;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/summary.md"));
+  // A pipeline with nothing to show is refused before anything runs.
+  EXPECT_EQ(shell(cli() + "run " + GF_SOURCE_DIR + "/pipelines/demo_core.yaml --show 2>&1", out), 2);
+  EXPECT_NE(out.find("error: --show: no node in "), std::string::npos) << out;
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Cli, NewPluginWritesAScaffoldAndRefusesBadNames) {
+  const std::string dir = std::filesystem::temp_directory_path().string() + "/gf_cli_new_" + std::to_string(::getpid());
+  std::string out;
+  ASSERT_EQ(shell(cli() + "new-plugin hand_count --dir " + dir + " 2>&1", out), 0) << out;
+  for (const char* f : {"CMakeLists.txt", "hand_count.hpp", "hand_count.cpp", "hand_count_test.cpp", "README.md"})
+    EXPECT_TRUE(std::filesystem::exists(dir + "/hand_count/" + f)) << f;
+  std::ifstream src(dir + "/hand_count/hand_count.cpp");
+  const std::string text((std::istreambuf_iterator<char>(src)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("s.type = \"HandCount\";"), std::string::npos) << text;
+  EXPECT_NE(text.find("GF_PLUGIN(\"hand_count\""), std::string::npos) << text;
+  EXPECT_EQ(shell(cli() + "new-plugin hand_count --dir " + dir + " 2>&1", out), 2);
+  EXPECT_NE(out.find("exists and is not empty"), std::string::npos) << out;
+  EXPECT_EQ(shell(cli() + "new-plugin Hand-Count --dir " + dir + " 2>&1", out), 2);
+  EXPECT_NE(out.find("'Hand-Count' is not a plugin name"), std::string::npos) << out;
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Cli, RuntimeFailureExits1WithTheNodeAndFrame) {
   std::string out;
   int rc = shell(cli() + "run " + GF_SOURCE_DIR +
@@ -85,7 +153,7 @@ TEST(Cli, InvalidArgumentsExit2) {
   EXPECT_EQ(shell(cli() + "run 2>&1", out), 2);
   EXPECT_EQ(shell(cli() + "frobnicate 2>&1", out), 2);
   EXPECT_EQ(shell(cli() + "--log-level loud plugins 2>&1", out), 2);
-  EXPECT_EQ(trim(out), "error: --log-level: unknown level 'loud'");
+  EXPECT_EQ(trim(out), "error: --log-level: unknown level 'loud' (trace, debug, info, warn, error, critical, off)");
   EXPECT_EQ(shell(cli() + "validate /nonexistent.yaml 2>&1", out), 2);
   EXPECT_EQ(out, "/nonexistent.yaml: cannot open pipeline file\n/nonexistent.yaml: 1 error\n");
   EXPECT_EQ(shell(cli() + "run --help 2>&1", out), 0);
@@ -122,7 +190,7 @@ TEST(Cli, RejectedPluginStopsBeforeAnythingStarts) {
   int rc = shell(env + kCli + " run " + GF_SOURCE_DIR + "/pipelines/demo_core.yaml 2>&1", out);
   EXPECT_EQ(rc, 2);
   EXPECT_NE(out.find("error: plugin " + std::string(GF_BROKEN_DIR) +
-                     "/wrong_abi/gf_wrong_abi.so has ABI version 999 but this gestureflow expects ABI version 3"),
+                     "/wrong_abi/gf_wrong_abi.so has ABI version 999 but this gestureflow expects ABI version 4"),
             std::string::npos)
       << out;
   EXPECT_NE(out.find("/no_entry/gf_no_entry.so has no entry point 'gf_plugin_entry'"), std::string::npos) << out;

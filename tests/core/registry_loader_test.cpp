@@ -44,7 +44,7 @@ TEST(Loader, RejectsWrongAbiVersion) {
   PluginReport rep = load_plugins(r, {std::string(GF_BROKEN_DIR) + "/wrong_abi"});
   ASSERT_EQ(rep.errors.size(), 1u);
   EXPECT_EQ(rep.errors[0], "plugin " + broken("wrong_abi") +
-                               " has ABI version 999 but this gestureflow expects ABI version 3; rebuild the plugin "
+                               " has ABI version 999 but this gestureflow expects ABI version 4; rebuild the plugin "
                                "against this core");
   EXPECT_TRUE(r.types().empty());
 }
@@ -54,8 +54,24 @@ TEST(Loader, RejectsWrongBuildId) {
   PluginReport rep = load_plugins(r, {std::string(GF_BROKEN_DIR) + "/wrong_build"});
   ASSERT_EQ(rep.errors.size(), 1u);
   EXPECT_EQ(rep.errors[0], "plugin " + broken("wrong_build") +
-                               " was built as 'gcc-7 cxx11abi-0 opencv-3.2.0 core-0.0.1' but core is '" +
+                               " cannot share C++ objects with this core (C++ standard library: plugin libc++, core "
+                               "libstdc++; libstdc++ string ABI (_GLIBCXX_USE_CXX11_ABI): plugin 0, core 1; OpenCV "
+                               "major.minor: plugin 3.2, core " GF_STR(CV_VERSION_MAJOR) "." GF_STR(CV_VERSION_MINOR) "): it was built as "
+                               "'stdlib-libc++ cxx11abi-0 opencv-3.2.0 compiler-clang-7 core-0.0.1', core as '" +
                                core_build_id() + "'; rebuild the plugin against this core");
+}
+
+TEST(Loader, OnlyTheAbiDecidesNotTheCompiler) {
+  // Another compiler (clang against a g++ core) and another core version: the same ABI, so no mismatch.
+  const std::string core = core_build_id();
+  std::string other = core;
+  other.replace(other.find("compiler-"), std::string::npos, "compiler-clang-14 core-0.0.9");
+  EXPECT_EQ(build_id_mismatch(other, core), "");
+  EXPECT_EQ(build_id_mismatch(core, core), "");
+  // An older build id without the stdlib word is refused, and says so.
+  EXPECT_EQ(build_id_mismatch("gcc-12 cxx11abi-1 opencv-" GF_STR(CV_VERSION_MAJOR) "." GF_STR(CV_VERSION_MINOR) ".0 core-0.1.0", core),
+            "C++ standard library: plugin (not recorded), core libstdc++");
+  EXPECT_NE(std::string(core).find("stdlib-libstdc++ cxx11abi-1 opencv-"), std::string::npos) << core;
 }
 
 TEST(Loader, RejectsLibraryWithoutEntryPoint) {

@@ -161,6 +161,86 @@ TEST(OverlayWriter, WritesPngSequenceAndVideo) {
   EXPECT_EQ(n, 5u);
 }
 
+TEST(OverlayImage, DrawsWhatOverlayWriterDrawsWithATitleBarAbove) {
+  test::load_plugins();
+  cv::Mat img(120, 160, CV_8UC3, cv::Scalar(90, 90, 90));
+  cv::Mat mask = cv::Mat::zeros(120, 160, CV_8UC1);
+  cv::rectangle(mask, cv::Rect(40, 30, 50, 60), cv::Scalar(255), cv::FILLED);
+  gf::testing::NodeRunner plain("OverlayImage", "{}");
+  gf::testing::NodeRunner titled("OverlayImage", "{title: P2}");
+  ASSERT_TRUE(plain.ok() && titled.ok()) << plain.error() << titled.error();
+  for (auto* r : {&plain, &titled}) {
+    r->push("FRAME", Frame{img, "t", std::string("3"), {}});
+    r->push("MASK", Mask{mask});
+    ASSERT_TRUE(r->run().is_ok());
+  }
+  const Frame& a = plain.last<Frame>("FRAME");
+  const Frame& b = titled.last<Frame>("FRAME");
+  EXPECT_EQ(a.bgr.size(), img.size());
+  EXPECT_EQ(a.label, "3");
+  EXPECT_TRUE(a.truth_mask.empty());
+  // The mask outline in green, as OverlayWriter draws it.
+  cv::Mat green;
+  cv::inRange(a.bgr, cv::Scalar(0, 200, 0), cv::Scalar(40, 255, 40), green);
+  EXPECT_GT(cv::countNonZero(green), 100);
+  // The title bar sits above the same picture.
+  ASSERT_EQ(b.bgr.cols, img.cols);
+  const int bar = b.bgr.rows - img.rows;
+  EXPECT_GT(bar, 10);
+  EXPECT_EQ(cv::norm(b.bgr(cv::Rect(0, bar, img.cols, img.rows)), a.bgr, cv::NORM_INF), 0);
+}
+
+TEST(Mosaic, TilesToOneWidthAndStacksRows) {
+  test::load_plugins();
+  cv::Mat red(100, 200, CV_8UC3, cv::Scalar(0, 0, 255)), blue(50, 100, CV_8UC3, cv::Scalar(255, 0, 0));
+  gf::testing::NodeRunner stack("Mosaic", "{columns: 1}");
+  ASSERT_TRUE(stack.ok()) << stack.error();
+  stack.push("A", Frame{red, "a", std::string("1"), {}});
+  stack.push("B", Frame{blue, "b", std::nullopt, {}});
+  ASSERT_TRUE(stack.run().is_ok());
+  const Frame& s = stack.last<Frame>("FRAME");
+  // blue is scaled to red's width (200 x 100), then stacked below it.
+  ASSERT_EQ(s.bgr.size(), cv::Size(200, 200));
+  EXPECT_EQ(s.bgr.at<cv::Vec3b>(50, 100), cv::Vec3b(0, 0, 255));
+  EXPECT_EQ(s.bgr.at<cv::Vec3b>(150, 100), cv::Vec3b(255, 0, 0));
+  EXPECT_EQ(s.label, "1");
+  EXPECT_EQ(s.source, "a");
+  // Two per row, scaled to 200 px wide in all: the same as plain OpenCV resize + hconcat.
+  gf::testing::NodeRunner row("Mosaic", "{columns: 2, width: 200}");
+  ASSERT_TRUE(row.ok()) << row.error();
+  row.push("A", Frame{red, "a", std::nullopt, {}});
+  row.push("B", Frame{blue, "b", std::nullopt, {}});
+  ASSERT_TRUE(row.run().is_ok());
+  cv::Mat b2, both, expect;
+  cv::resize(blue, b2, {200, 100});
+  cv::hconcat(red, b2, both);
+  cv::resize(both, expect, {200, 50}, 0, 0, cv::INTER_AREA);
+  EXPECT_EQ(row.last<Frame>("FRAME").bgr.size(), expect.size());
+  EXPECT_LE(cv::norm(row.last<Frame>("FRAME").bgr, expect, cv::NORM_INF), 1);
+  // An unconnected optional input leaves no gap; bad params are refused.
+  gf::testing::NodeRunner one("Mosaic", "{columns: 3}");
+  one.push("A", Frame{red, "a", std::nullopt, {}});
+  ASSERT_TRUE(one.run().is_ok());
+  EXPECT_EQ(one.last<Frame>("FRAME").bgr.size(), red.size());
+  gf::testing::NodeRunner bad("Mosaic", "{columns: 5}");
+  EXPECT_FALSE(bad.ok());
+}
+
+TEST(OverlayWriter, AnnotateFalseWritesTheFramesAsTheyCome) {
+  TempDir d("overlay_plain");
+  RunResult r = test::run_yaml(
+      "threads: 0\nnodes:\n"
+      "  - {id: cam, type: SynthSource, params: {count: 2, width: 160, height: 120, difficulty: easy}, outputs: {FRAME: f}}\n"
+      "  - {id: png, type: OverlayWriter, params: {path: '" + d.str("frames") + "', annotate: false}, inputs: {FRAME: f}}\n");
+  ASSERT_TRUE(r.ok) << r.stop_reason;
+  // Nothing drawn: no truth outline (magenta), no label box.
+  cv::Mat img = cv::imread(d.str("frames/frame_000000.png"));
+  ASSERT_FALSE(img.empty());
+  cv::Mat magenta;
+  cv::inRange(img, cv::Scalar(250, 0, 250), cv::Scalar(255, 5, 255), magenta);
+  EXPECT_EQ(cv::countNonZero(magenta), 0);
+}
+
 TEST(OverlayWindow, WithoutADisplayTheFramesStillFlow) {
   std::string out;
   TempDir d("window");

@@ -1,6 +1,7 @@
 // The source nodes on fixtures the tests make themselves, and on the real dataset where ../shared has it.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -276,6 +277,22 @@ TEST(CameraSource, MissingDeviceIsAClearOpenError) {
   Diagnostics diag;
   EXPECT_EQ(Graph::create(cfg, Registry::global(), diag), nullptr);
   EXPECT_NE(diag.str().find("cannot open camera '/dev/video_nonexistent'"), std::string::npos) << diag.str();
+}
+
+TEST(CameraSource, AMissingIndexFailsAtOnceAndListsTheDevicesPresent) {
+  test::load_plugins();
+  // /dev/video97 is not on this machine (nor on CI): the error comes before OpenCV tries its backends.
+  ASSERT_FALSE(std::filesystem::exists("/dev/video97"));
+  GraphConfig cfg = test::config("nodes:\n  - {id: cam, type: CameraSource, params: {device: '97'}, outputs: {FRAME: f}}\n");
+  Diagnostics diag;
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_EQ(Graph::create(cfg, Registry::global(), diag), nullptr);
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_LT(took, 1.0);
+  EXPECT_NE(diag.str().find("cannot open camera '97': /dev/video97 does not exist; "), std::string::npos) << diag.str();
+  EXPECT_TRUE(diag.str().find("devices present: /dev/video") != std::string::npos ||
+              diag.str().find("no camera devices present") != std::string::npos)
+      << diag.str();
 }
 
 TEST(RealData, SignLanguageDigitsEndToEnd) {

@@ -18,7 +18,9 @@
 #include "gf/version.hpp"
 #include "compare_cmd.hpp"
 #include "inspect.hpp"
+#include "new_plugin_cmd.hpp"
 #include "prepare.hpp"
+#include "run_summary.hpp"
 #include "synth_cmd.hpp"
 #include "train_cmd.hpp"
 
@@ -88,7 +90,15 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   std::string log_level = "info";
   std::vector<std::string> extra_dirs;
-  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical, off")->default_val("info");
+  // Global options work before or after the subcommand (fallthrough): gestureflow run x.yaml --log-level debug.
+  app.fallthrough();
+  auto* log_level_opt =
+      app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical, off (default: info, or SPDLOG_LEVEL)");
+  int verbose = 0, quiet = 0;
+  std::string log_file;
+  app.add_flag("-v,--verbose", verbose, "more log: debug (-vv: trace)");
+  app.add_flag("-q,--quiet", quiet, "less log: warnings and errors only (-qq: errors only)");
+  app.add_option("--log-file", log_file, "also write the log to this file (appended)");
   // Declared for --help and parsing; plugin_dirs_in() reads it before parsing, since plugins add flags.
   app.add_option("--plugin-dir", extra_dirs, "extra plugin folder, searched first (repeatable)");
   app.set_version_flag("--version", std::string("gestureflow ") + GF_CORE_VERSION + " (" + gf::core_build_id() + ")");
@@ -116,6 +126,14 @@ int main(int argc, char** argv) {
   run->add_option("--robot-video", run_robot_video,
                   "write a video of the simulated robot (every node with a robot_video param: the robot backends; "
                   "with several, each file gets the node id before its extension)");
+  bool run_show = false;
+  run->add_flag("--show", run_show,
+                "show the overlays live in a window as they are written (q or Esc stops); where there is no display "
+                "it says so and runs on");
+  std::string run_summary;
+  run->add_option("--summary", run_summary,
+                  "where to write the run's summary (markdown: every file written, accuracy on labeled frames); "
+                  "default: summary.md in the folder that holds every output");
 
   // validate
   auto* validate = app.add_subcommand("validate", "Check pipelines without building any node; lists every error");
@@ -139,6 +157,8 @@ int main(int argc, char** argv) {
   // synth
   auto run_synth = gf::cli::add_synth_command(app);
   auto* synth = app.get_subcommand("synth");
+  auto run_new_plugin = gf::cli::add_new_plugin_command(app);
+  auto* new_plugin = app.get_subcommand("new-plugin");
   Env env;
   const std::string exe = exe_path(argv[0]);
   // Plugins first: trainers declare their options' flags and their command aliases (e.g. fit-skin).
@@ -170,11 +190,28 @@ int main(int argc, char** argv) {
     int rc = app.exit(e);
     return rc == 0 ? kExitOk : kExitInvalid;
   }
-  if (!gf::set_log_level(log_level)) {
-    std::cerr << "error: --log-level: unknown level '" << log_level << "'\n";
+  // --log-level, else -v/-q, else SPDLOG_LEVEL, else info.
+  std::string level = log_level, level_from = "--log-level";
+  if (log_level_opt->count() == 0) {
+    if (verbose || quiet) {
+      level = verbose >= 2 ? "trace" : verbose ? "debug" : quiet >= 2 ? "error" : "warn";
+    } else if (const std::string env = gf::env_log_level(); !env.empty()) {
+      level = env;
+      level_from = "SPDLOG_LEVEL";
+    }
+  }
+  if (!gf::set_log_level(level)) {
+    std::cerr << "error: " << level_from << ": unknown level '" << level
+              << "' (trace, debug, info, warn, error, critical, off)\n";
     return kExitInvalid;
   }
+  if (!log_file.empty())
+    if (const std::string e = gf::add_log_file(log_file); !e.empty()) {
+      std::cerr << "error: --log-file: " << e << "\n";
+      return kExitInvalid;
+    }
   if (*synth) return run_synth();  // needs no plugins
+  if (*new_plugin) return run_new_plugin();
   if (*compare) return run_compare();
   if (auto train_fn = run_train()) {
     if (!plugins_ok) {
@@ -252,6 +289,7 @@ int main(int argc, char** argv) {
     gf::GraphConfig cfg;
     if (!gf::cli::prepare(run_file, run_sets, cfg, run_source)) return kExitInvalid;
     if (!run_robot_video.empty() && !gf::cli::set_robot_video(cfg, run_file, run_robot_video)) return kExitInvalid;
+    if (run_show && !gf::cli::set_show(cfg, run_file)) return kExitInvalid;
     gf::Diagnostics diag;
     auto graph = gf::Graph::create(cfg, gf::Registry::global(), diag);
     if (!graph) {
@@ -283,6 +321,8 @@ int main(int argc, char** argv) {
     }
     if (!r.errors.empty()) gf::log().warn("{} frame(s) skipped after node errors (on_error: skip)", r.errors.size());
     gf::log().info("done in {:.2f} s", st.wall_s);
+    std::cout.flush();
+    gf::cli::print_run_summary(cfg, {run_file, st.wall_s, run_summary});
     return kExitOk;
   }
   return kExitInvalid;

@@ -156,6 +156,26 @@ bool set_robot_video(gf::GraphConfig& cfg, const std::string& pipeline, const st
   return true;
 }
 
+bool set_show(gf::GraphConfig& cfg, const std::string& pipeline) {
+  int n = 0;
+  for (auto& node : cfg.nodes) {
+    const gf::NodeTypeInfo* info = gf::Registry::global().find(node.type);
+    if (!info) continue;
+    for (const auto& p : info->spec.params)
+      if (p.name == "show" && p.type == gf::ParamType::Bool) {
+        gf::SourceLoc loc{"<command line>", 0, 0, "--show"};
+        node.params["show"] = gf::ParamValue{YAML::Node(true), loc, loc};
+        ++n;
+      }
+  }
+  if (n == 0) {
+    std::cerr << "error: --show: no node in " << pipeline
+              << " can show its frames (overlay writers declare a show param; gestureflow inspect TYPE shows it)\n";
+    return false;
+  }
+  return true;
+}
+
 int guarded(const std::function<int()>& fn) {
   try {
     return fn();

@@ -51,4 +51,7 @@ bool prepare(const std::string& file, const std::vector<std::string>& sets, gf::
 /// `run --robot-video FILE`: sets `robot_video` on every node whose type declares that param (the robot
 /// backends); with several, FILE gets "-<node id>" before its extension. False (with a message) when none does.
 bool set_robot_video(gf::GraphConfig& cfg, const std::string& pipeline, const std::string& file);
+/// `run --show`: sets show=true on every node declaring a `show` param (the overlay writers: they also open a
+/// live window). False, with an error on stderr, when no node has one.
+bool set_show(gf::GraphConfig& cfg, const std::string& pipeline);
 }  // namespace gf::cli

@@ -42,6 +42,7 @@ struct ParamSpec {
   std::vector<std::string> choices;  ///< for Enum
   std::optional<std::size_t> length;  ///< exact element count for lists
   std::string doc;
+  bool writes = false;  ///< the value is a file the node writes (listed by `gestureflow run` at the end)
 
   ParamSpec& range(double lo, double hi) { min = lo; max = hi; return *this; }
   ParamSpec& above(double lo) { min = lo; min_exclusive = true; return *this; }
@@ -52,6 +53,8 @@ struct ParamSpec {
   ParamSpec& describe(std::string d) { doc = std::move(d); return *this; }
   /// The YAML must set it (the default is dropped).
   ParamSpec& require() { required = true; default_value = YAML::Node(); return *this; }
+  /// The value names a file (or folder) the node writes: `gestureflow run` lists it, with its size, at the end.
+  ParamSpec& output() { writes = true; return *this; }
   /// The range as text, e.g. "(0, 50]"; empty when unbounded.
   GF_API std::string range_text() const;
 };

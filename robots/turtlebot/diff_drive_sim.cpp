@@ -202,45 +202,130 @@ double DiffDriveSim::speed() const {
 }
 double DiffDriveSim::turn_rate() const { return w_->chassis->getAngularVelocity().z(); }
 
+std::vector<Pose2> commanded_path(const std::vector<CommandMark>& commands, double t_end, double dt) {
+  std::vector<Pose2> out;
+  Pose2 p;
+  out.push_back(p);
+  for (std::size_t i = 0; i < commands.size(); ++i) {
+    const CommandMark& c = commands[i];
+    const double until = i + 1 < commands.size() ? commands[i + 1].t : t_end;
+    double turned = 0;
+    for (double t = std::max(c.t, p.t); t < until; t += dt) {
+      const double h = std::min(dt, until - t);
+      double w = c.w;
+      if (c.max_turn > 0 && std::abs(turned) >= c.max_turn) w = 0;
+      p.x += c.v * std::cos(p.theta) * h;
+      p.y += c.v * std::sin(p.theta) * h;
+      p.theta += w * h;
+      turned += w * h;
+      p.t = t + h;
+      out.push_back(p);
+    }
+  }
+  return out;
+}
+
 bool write_trajectory_plot(const std::string& path, const std::vector<Pose2>& truth, const std::vector<Pose2>& odom,
-                           const std::string& title) {
-  const int W = 800, H = 800, M = 60;
+                           const std::string& title, const std::vector<CommandMark>& commands) {
+  // A square plot area with the axes' ticks and labels in the margins, and a panel on the right for the legend
+  // and the command list.
+  const int P = 640, L = 70, T = 50, B = 60, R = 320;
+  const int W = L + P + R, H = T + P + B;
+  const double t_end = truth.empty() ? 0 : truth.back().t;
+  const std::vector<Pose2> planned = commanded_path(commands, t_end);
   double x0 = -0.5, x1 = 0.5, y0 = -0.5, y1 = 0.5;
-  for (const auto* tr : {&truth, &odom})
+  for (const auto* tr : {&truth, &odom, &planned})
     for (const auto& p : *tr) x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
-  const double span = std::max(x1 - x0, y1 - y0) * 1.1, cx = (x0 + x1) / 2, cy = (y0 + y1) / 2;
-  const double k = (W - 2 * M) / span;
+  const double span = std::max(x1 - x0, y1 - y0) * 1.12, cx = (x0 + x1) / 2, cy = (y0 + y1) / 2;
+  const double k = P / span, left = cx - span / 2, bottom = cy - span / 2;
   auto px = [&](double x, double y) {
-    return cv::Point(static_cast<int>(std::lround(W / 2 + (x - cx) * k)), static_cast<int>(std::lround(H / 2 - (y - cy) * k)));
+    return cv::Point(static_cast<int>(std::lround(L + (x - left) * k)), static_cast<int>(std::lround(T + P - (y - bottom) * k)));
   };
   cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
-  const double step = span > 8 ? 2.0 : span > 3 ? 1.0 : span > 1.2 ? 0.5 : 0.1;
-  for (double g = std::floor((cx - span / 2) / step) * step; g <= cx + span / 2; g += step) {
-    cv::line(img, px(g, cy - span), px(g, cy + span), cv::Scalar(228, 228, 228), 1);
-    cv::putText(img, cv::format("%.1f", g), px(g, cy - span / 2) + cv::Point(2, -4), cv::FONT_HERSHEY_SIMPLEX, 0.35,
-                cv::Scalar(150, 150, 150), 1, cv::LINE_AA);
+  const cv::Scalar grid(230, 230, 230), ink(60, 60, 60);
+  const double step = span > 8 ? 2.0 : span > 3 ? 1.0 : span > 1.2 ? 0.5 : span > 0.6 ? 0.2 : 0.1;
+  auto text = [&](const std::string& s, cv::Point at, double scale, const cv::Scalar& c, int thick = 1) {
+    cv::putText(img, s, at, cv::FONT_HERSHEY_SIMPLEX, scale, c, thick, cv::LINE_AA);
+  };
+  auto width_of = [](const std::string& s, double scale) {
+    int base = 0;
+    return cv::getTextSize(s, cv::FONT_HERSHEY_SIMPLEX, scale, 1, &base).width;
+  };
+  for (double g = std::ceil(left / step) * step; g <= left + span + 1e-9; g += step) {
+    const cv::Point a = px(g, bottom), b = px(g, bottom + span);
+    cv::line(img, a, b, grid, 1);
+    cv::line(img, a, a + cv::Point(0, 5), ink, 1);
+    const std::string s = cv::format("%.1f", std::abs(g) < 1e-9 ? 0.0 : g);
+    text(s, a + cv::Point(-width_of(s, 0.42) / 2, 20), 0.42, ink);
   }
-  for (double g = std::floor((cy - span / 2) / step) * step; g <= cy + span / 2; g += step) {
-    cv::line(img, px(cx - span, g), px(cx + span, g), cv::Scalar(228, 228, 228), 1);
-    cv::putText(img, cv::format("%.1f", g), px(cx - span / 2, g) + cv::Point(4, -2), cv::FONT_HERSHEY_SIMPLEX, 0.35,
-                cv::Scalar(150, 150, 150), 1, cv::LINE_AA);
+  for (double g = std::ceil(bottom / step) * step; g <= bottom + span + 1e-9; g += step) {
+    const cv::Point a = px(left, g), b = px(left + span, g);
+    cv::line(img, a, b, grid, 1);
+    cv::line(img, a, a - cv::Point(5, 0), ink, 1);
+    const std::string s = cv::format("%.1f", std::abs(g) < 1e-9 ? 0.0 : g);
+    text(s, a + cv::Point(-10 - width_of(s, 0.42), 5), 0.42, ink);
   }
+  cv::rectangle(img, {L, T}, {L + P, T + P}, ink, 1);
+  text("x (m)", {L + P / 2 - 20, T + P + 48}, 0.5, ink);
+  text("y", {12, T + P / 2 - 8}, 0.5, ink);
+  text("(m)", {8, T + P / 2 + 12}, 0.5, ink);
+  // The lines: the ground truth (wide, light), the commanded path over it (dashed grey), the odometry on top (thin).
+  const cv::Scalar c_plan(110, 110, 110), c_truth(235, 170, 110), c_odom(40, 40, 200);
   auto draw = [&](const std::vector<Pose2>& tr, const cv::Scalar& c, int thick) {
     for (std::size_t i = 1; i < tr.size(); ++i) cv::line(img, px(tr[i - 1].x, tr[i - 1].y), px(tr[i].x, tr[i].y), c, thick, cv::LINE_AA);
   };
-  draw(odom, cv::Scalar(40, 40, 220), 1);
-  draw(truth, cv::Scalar(200, 90, 20), 2);
-  if (!truth.empty()) {
-    cv::circle(img, px(truth.front().x, truth.front().y), 7, cv::Scalar(60, 170, 60), cv::FILLED, cv::LINE_AA);
-    const Pose2& e = truth.back();
-    const cv::Point a = px(e.x, e.y), b = px(e.x + 0.15 * span / 4 * std::cos(e.theta), e.y + 0.15 * span / 4 * std::sin(e.theta));
-    cv::arrowedLine(img, a, b, cv::Scalar(0, 0, 0), 2, cv::LINE_AA, 0, 0.4);
+  draw(truth, c_truth, 7);
+  // Dashes of about 8 px, whatever the path's sampling.
+  double run = 0;
+  for (std::size_t i = 1; i < planned.size(); ++i) {
+    const cv::Point a = px(planned[i - 1].x, planned[i - 1].y), b = px(planned[i].x, planned[i].y);
+    if (std::fmod(run, 16.0) < 8.0) cv::line(img, a, b, c_plan, 2, cv::LINE_AA);
+    run += std::hypot(b.x - a.x, b.y - a.y);
   }
-  cv::putText(img, title, {M, 30}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-  cv::putText(img, "ground truth", {M, H - 38}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(200, 90, 20), 1, cv::LINE_AA);
-  cv::putText(img, "odometry (wheel encoders)", {M, H - 18}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(40, 40, 220), 1, cv::LINE_AA);
-  cv::putText(img, cv::format("grid %.1f m; start = green dot, end = arrow", step), {W - 330, H - 18}, cv::FONT_HERSHEY_SIMPLEX,
-              0.45, cv::Scalar(90, 90, 90), 1, cv::LINE_AA);
+  draw(odom, c_odom, 1);
+  if (!truth.empty()) {
+    cv::circle(img, px(truth.front().x, truth.front().y), 13, cv::Scalar(60, 170, 60), 3, cv::LINE_AA);
+    const Pose2& e = truth.back();
+    const double len = 0.06 * span;
+    cv::arrowedLine(img, px(e.x, e.y), px(e.x + len * std::cos(e.theta), e.y + len * std::sin(e.theta)), cv::Scalar(0, 0, 0), 2,
+                    cv::LINE_AA, 0, 0.35);
+  }
+  // A numbered marker where each command began, on the true path.
+  auto pose_at = [&](double t) {
+    if (truth.empty()) return Pose2{};
+    auto it = std::lower_bound(truth.begin(), truth.end(), t, [](const Pose2& p, double v) { return p.t < v; });
+    return it == truth.end() ? truth.back() : *it;
+  };
+  for (std::size_t i = 0; i < commands.size(); ++i) {
+    const Pose2 p = pose_at(commands[i].t);
+    const cv::Point at = px(p.x, p.y);
+    cv::circle(img, at, 9, cv::Scalar(255, 255, 255), cv::FILLED, cv::LINE_AA);
+    cv::circle(img, at, 9, ink, 1, cv::LINE_AA);
+    const std::string n = std::to_string(i + 1);
+    text(n, at + cv::Point(-width_of(n, 0.38) / 2, 5), 0.38, ink);
+  }
+  // The panel: title, legend, commands.
+  const int X = L + P + 20;
+  text(title, {L, 30}, 0.6, cv::Scalar(0, 0, 0));
+  int y = T + 10;
+  auto legend = [&](const cv::Scalar& c, int thick, const std::string& what) {
+    cv::line(img, {X, y}, {X + 30, y}, c, thick, cv::LINE_AA);
+    text(what, {X + 40, y + 5}, 0.45, ink);
+    y += 24;
+  };
+  legend(c_truth, 7, "ground truth");
+  legend(c_odom, 1, "odometry (wheel encoders)");
+  legend(c_plan, 2, "commanded path (ideal robot)");
+  cv::circle(img, {X + 15, y}, 8, cv::Scalar(60, 170, 60), 3, cv::LINE_AA);
+  text("start; arrow: end, heading", {X + 40, y + 5}, 0.45, ink);
+  y += 34;
+  if (!commands.empty()) {
+    text("commands (t: action)", {X, y}, 0.5, cv::Scalar(0, 0, 0));
+    y += 22;
+    for (std::size_t i = 0; i < commands.size() && y < H - 10; ++i, y += 20)
+      text(cv::format("%zu  %.1f s: %s", i + 1, commands[i].t, commands[i].action.c_str()), {X, y}, 0.42, ink);
+  }
+  text(cv::format("grid %.1f m", step), {L + P - 80, T + P + 48}, 0.42, ink);
   try {
     return cv::imwrite(path, img);
   } catch (const cv::Exception&) {

@@ -80,9 +80,21 @@ class DiffDriveSim {
   std::vector<Pose2> track_truth_, track_odom_;
 };
 
-/// A top-down plot of a run: ground truth and odometry, start and end, a metre grid. Writes PNG (or any format
-/// cv::imwrite knows from the extension). Returns false when the file cannot be written.
+/// A command as the robot received it: from time t (s), the twist (v m/s, w rad/s) it asked for.
+struct CommandMark {
+  double t = 0;
+  std::string action;
+  double v = 0, w = 0;
+  double max_turn = 0;  ///< > 0: the command ends after turning this far (turn_back: pi)
+};
+
+/// The path a perfect robot would drive from the origin: the commanded twists integrated until `t_end`.
+std::vector<Pose2> commanded_path(const std::vector<CommandMark>& commands, double t_end, double dt = 0.01);
+
+/// A top-down plot of a run in metres: ground truth, odometry drawn over it, the commanded path, a numbered marker
+/// where each command began (listed beside the plot), start and end, axes with units and a legend. Writes PNG (or
+/// any format cv::imwrite knows from the extension). Returns false when the file cannot be written.
 bool write_trajectory_plot(const std::string& path, const std::vector<Pose2>& truth, const std::vector<Pose2>& odom,
-                           const std::string& title);
+                           const std::string& title, const std::vector<CommandMark>& commands = {});
 
 }  // namespace gf::robots

@@ -105,6 +105,9 @@ Status TurtlebotBulletNode::process(ProcessContext& ctx) {
     }
   }
   auto [v, w] = twist_of(c, v_, w_);
+  if ((marks_.empty() && c.action != "stop") || (!marks_.empty() && c.action != marks_.back().action))
+    marks_.push_back({t, c.action, v, c.action == "turn_back" ? (c.angular != 0 ? c.angular : w_) : w,
+                      c.action == "turn_back" ? M_PI : 0.0});
   if (c.action == "turn_back" && turn_back_from_) {
     turned_ += std::remainder(heading - last_heading_, 2 * M_PI);
     last_heading_ = heading;
@@ -150,7 +153,7 @@ Status TurtlebotBulletNode::close() {
   if (!trajectory_.empty()) {
     const std::string title = "TurtlebotBullet: " + std::to_string(static_cast<int>(std::lround(sim_->time()))) + " s, " +
                               cv::format("%.2f m", sim_->distance());
-    if (!robots::write_trajectory_plot(trajectory_, sim_->truth_track(), sim_->odom_track(), title))
+    if (!robots::write_trajectory_plot(trajectory_, sim_->truth_track(), sim_->odom_track(), title, marks_))
       return Status::error("trajectory: cannot write " + trajectory_);
     log().info("turtlebot: trajectory plot {}", trajectory_);
   }

@@ -53,6 +53,7 @@ class TurtlebotBulletNode : public Node {
   double v_ = 0.2, w_ = 1.0, t0_ = 0;
   bool started_ = false;
   std::string trajectory_, action_;
+  std::vector<robots::CommandMark> marks_;  // every command change, for the trajectory plot
   std::optional<double> turn_back_from_;  ///< heading when turn_back began
   double turned_ = 0, last_heading_ = 0;
   void capture_until(double t);

@@ -131,6 +131,36 @@ TEST(TurtlebotSim, OdometryAfterAFiveMetreSquare) {
               t.theta / kDeg, o.x, o.y, o.theta / kDeg, err, sim.distance());
 }
 
+TEST(TrajectoryPlot, TheCommandedPathIsTheTwistsIntegratedAndThePlotShowsIt) {
+  using namespace gf::robots;
+  // forward 2 s at 0.2 m/s, a left turn of pi/2 (1 rad/s for pi/2 s), forward 1 s, a turn back capped at pi.
+  const std::vector<CommandMark> cmds = {{0, "forward", 0.2, 0, 0},
+                                         {2, "turn_left", 0, 1.0, 0},
+                                         {2 + M_PI / 2, "forward", 0.2, 0, 0},
+                                         {3 + M_PI / 2, "turn_back", 0, 1.0, M_PI},
+                                         {10, "stop", 0, 0, 0}};
+  const auto path = commanded_path(cmds, 12, 0.001);
+  ASSERT_FALSE(path.empty());
+  const Pose2& e = path.back();
+  EXPECT_NEAR(e.x, 0.4, 2e-3);
+  EXPECT_NEAR(e.y, 0.2, 2e-3);
+  EXPECT_NEAR(std::remainder(e.theta - 1.5 * M_PI, 2 * M_PI), 0, 2e-3) << "pi/2 + pi, the turn back capped";
+  EXPECT_NEAR(e.t, 12, 1e-6);
+  // The plot: the commanded path is drawn (dashed grey) and each command gets a numbered marker and a list entry.
+  gf::test::TempDir dir("traj");
+  std::vector<Pose2> truth;
+  for (const auto& p : path) truth.push_back(p);
+  ASSERT_TRUE(write_trajectory_plot(dir.str("t.png"), truth, truth, "test", cmds));
+  cv::Mat img = cv::imread(dir.str("t.png"));
+  ASSERT_FALSE(img.empty());
+  cv::Mat grey_dashes;
+  cv::inRange(img, cv::Scalar(105, 105, 105), cv::Scalar(115, 115, 115), grey_dashes);
+  EXPECT_GT(cv::countNonZero(grey_dashes), 100);
+  // Without commands the plot still works (no commanded path, no list).
+  ASSERT_TRUE(write_trajectory_plot(dir.str("u.png"), truth, truth, "test"));
+  EXPECT_FALSE(write_trajectory_plot("/nonexistent/dir/t.png", truth, truth, "test", cmds));
+}
+
 TEST(TurtlebotBullet, FollowsGesturesThroughThePolicyAndPlotsTheRun) {
   test::load_plugins();
   test::TempDir d("turtlebot");
@@ -152,7 +182,7 @@ TEST(TurtlebotBullet, FollowsGesturesThroughThePolicyAndPlotsTheRun) {
   EXPECT_EQ(states[100].mode, "turn_left");
   const cv::Mat plot = cv::imread(d.str("traj.png"));
   ASSERT_FALSE(plot.empty());
-  EXPECT_EQ(plot.cols, 800);
+  EXPECT_EQ(plot.size(), cv::Size(1030, 750)) << "the plot area, its axes and the legend and command panel";
   // The robot video: 25 frames per simulated second (7.5 s of commands, then the brake to a stop), the dark
   // Kobuki shell in the middle of every frame (the camera follows it).
   cv::VideoCapture cap(d.str("robot.avi"));

@@ -1,7 +1,9 @@
 #include "overlay_draw.hpp"
 
 #include <cstdio>
+#include <cstdlib>
 
+#include <opencv2/highgui.hpp>
 #include <opencv2/imgproc.hpp>
 
 namespace gf {
@@ -22,6 +24,18 @@ OverlayInputs overlay_inputs(const ProcessContext& ctx) {
   if (ctx.has(P::kCommand)) in.command = &ctx.in(P::kCommand);
   if (ctx.has(P::kSide)) in.side = &ctx.in(P::kSide);
   return in;
+}
+
+bool display_available() {
+  const char* x = std::getenv("DISPLAY");
+  const char* w = std::getenv("WAYLAND_DISPLAY");
+  return (x && *x) || (w && *w);
+}
+
+bool show_in_window(const std::string& title, const cv::Mat& img) {
+  cv::imshow(title, img);
+  const int key = cv::waitKey(1);
+  return key == 'q' || key == 'Q' || key == 27;
 }
 
 double FpsMeter::tick(double ts) {

@@ -1,6 +1,8 @@
 #pragma once
 // The overlay drawn by OverlayWriter and OverlayWindow: mask outline, hand contour, convex hull, fingertips,
 // bounding box, recognized gesture and score (or the reason it was rejected), ground truth, robot command, fps.
+#include <string>
+
 #include <opencv2/core.hpp>
 
 #include "gf/node.hpp"
@@ -37,6 +39,12 @@ struct OverlayPorts {
 void add_overlay_ports(NodeSpec& s);
 /// Collects the connected overlay inputs of a process() call.
 OverlayInputs overlay_inputs(const ProcessContext& ctx);
+
+/// A display to open windows on: DISPLAY or WAYLAND_DISPLAY is set.
+bool display_available();
+/// cv::imshow of `img` in window `title`, then polls the keyboard: true when q, Q or Esc was pressed (the caller
+/// stops the graph). Throws cv::Exception when no window can be created.
+bool show_in_window(const std::string& title, const cv::Mat& img);
 
 /// Frames per second from frame timestamps (smoothed).
 class FpsMeter {

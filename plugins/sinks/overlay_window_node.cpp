@@ -1,9 +1,5 @@
 #include "overlay_window_node.hpp"
 
-#include <cstdlib>
-
-#include <opencv2/highgui.hpp>
-
 #include "gf/log.hpp"
 
 namespace gf {
@@ -32,9 +28,7 @@ Status OverlayWindowNode::open(const Params& p) {
   const OverlayWindowParams cfg = OverlayWindowParams::schema().read(p);
   title_ = cfg.title;
   show_truth_ = cfg.show_truth;
-  const char* x = std::getenv("DISPLAY");
-  const char* w = std::getenv("WAYLAND_DISPLAY");
-  enabled_ = (x && *x) || (w && *w);
+  enabled_ = display_available();
   if (!enabled_) log().warn("OverlayWindow: no display (DISPLAY and WAYLAND_DISPLAY are unset): the window is skipped");
   return Status::ok();
 }
@@ -45,9 +39,7 @@ Status OverlayWindowNode::process(ProcessContext& ctx) {
   in.fps = meter_.tick(ctx.timestamp());
   in.show_truth = show_truth_;
   try {
-    cv::imshow(title_, draw_overlay(in));
-    const int key = cv::waitKey(1);
-    if (key == 'q' || key == 'Q' || key == 27) ctx.request_stop();
+    if (show_in_window(title_, draw_overlay(in))) ctx.request_stop();
   } catch (const cv::Exception& e) {
     log().warn("OverlayWindow: cannot open a window ({}); the window is skipped", e.what());
     enabled_ = false;

@@ -3,7 +3,7 @@
 // there is no display (no DISPLAY or WAYLAND_DISPLAY, or the window cannot be created) it says so once and lets
 // the frames pass without showing them, so the same pipeline runs headless.
 //
-// Inputs:  FRAME (Frame); MASK, REGIONS, FEATURES, GESTURE, COMMAND (all optional)
+// Inputs:  FRAME (Frame); MASK, REGIONS, FEATURES, GESTURE, COMMAND, SIDE (all optional)
 // Params:  title string = "gestureflow", show_truth bool = true
 //
 //   - id: window

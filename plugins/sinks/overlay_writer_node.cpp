@@ -1,9 +1,7 @@
 #include "overlay_writer_node.hpp"
 
-#include <cstdlib>
 #include <filesystem>
 
-#include <opencv2/highgui.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -48,9 +46,7 @@ Status OverlayWriterNode::open(const Params& p) {
   show_ = cfg.show;
   title_ = "gestureflow: " + path_;
   if (show_) {
-    const char* x = std::getenv("DISPLAY");
-    const char* w = std::getenv("WAYLAND_DISPLAY");
-    if (!((x && *x) || (w && *w))) {
+    if (!display_available()) {
       log().warn("--show: no display (DISPLAY and WAYLAND_DISPLAY are unset), so no window; {} is still written", path_);
       show_ = false;
     }
@@ -71,9 +67,7 @@ Status OverlayWriterNode::process(ProcessContext& ctx) {
   cv::Mat img = annotate_ ? draw_overlay(in) : in.frame->bgr;
   if (show_) {
     try {
-      cv::imshow(title_, img);
-      const int key = cv::waitKey(1);
-      if (key == 'q' || key == 'Q' || key == 27) ctx.request_stop();
+      if (show_in_window(title_, img)) ctx.request_stop();
     } catch (const cv::Exception& e) {
       log().warn("--show: cannot open a window ({}); {} is still written", e.what(), path_);
       show_ = false;

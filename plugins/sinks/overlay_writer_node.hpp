@@ -3,7 +3,7 @@
 // gesture and score, truth, command, fps) to a video (.avi as MJPG, .mp4, .mkv) or, for any other path, to a
 // folder of PNGs named frame_<seq>.png.
 //
-// Inputs:  FRAME (Frame); MASK, REGIONS, FEATURES, GESTURE, COMMAND (all optional)
+// Inputs:  FRAME (Frame); MASK, REGIONS, FEATURES, GESTURE, COMMAND, SIDE (all optional)
 // Params:  path string (required), fps double [0, 1000] = 0 (0 = from the frame timestamps),
 //          show_truth bool = true, annotate bool = true (false: write FRAME as it comes, e.g. a Mosaic),
 //          show bool = false (also show the frames live in a window: `gestureflow run --show`)

@@ -43,9 +43,8 @@ bool CameraSourceNode::connect() {
   cap_.release();
   bool ok = false;
   try {
-    bool is_index = !device_.empty() && device_.find_first_not_of("0123456789") == std::string::npos;
     // A path: FFmpeg first (CAP_ANY would also try the image-sequence reader, which complains on stderr).
-    ok = is_index ? cap_.open(std::stoi(device_), cv::CAP_ANY)
+    ok = is_index_ ? cap_.open(std::stoi(device_), cv::CAP_ANY)
                   : (cap_.open(device_, cv::CAP_FFMPEG) || cap_.open(device_, cv::CAP_ANY));
   } catch (const cv::Exception&) {
     ok = false;
@@ -81,10 +80,10 @@ Status CameraSourceNode::open(const Params& p) {
   fps_ = cfg.fps;
   reconnect_timeout_ = cfg.reconnect_timeout;
   // An index or /dev path that names no device fails at once (OpenCV would try every backend for seconds).
-  const bool is_index = !device_.empty() && device_.find_first_not_of("0123456789") == std::string::npos;
-  const std::string dev_path = is_index ? "/dev/video" + device_ : device_;
+  is_index_ = !device_.empty() && device_.find_first_not_of("0123456789") == std::string::npos;
+  const std::string dev_path = is_index_ ? "/dev/video" + device_ : device_;
   std::error_code ec;
-  if ((is_index || device_.rfind("/dev/", 0) == 0) && !std::filesystem::exists(dev_path, ec))
+  if ((is_index_ || device_.rfind("/dev/", 0) == 0) && !std::filesystem::exists(dev_path, ec))
     return Status::error("cannot open camera '" + device_ + "': " + dev_path + " does not exist; " + video_devices());
   if (!connect())
     return Status::error("cannot open camera '" + device_ + "' (no such device, busy, or no permission); " + video_devices());

@@ -40,6 +40,7 @@ class CameraSourceNode : public Node {
   bool connect();
   cv::VideoCapture cap_;
   std::string device_;
+  bool is_index_ = false;  // device is a V4L2 index ("0"), not a path or URL
   int width_ = 0, height_ = 0;
   double fps_ = 0, reconnect_timeout_ = 10, backoff_ = 0.1;
   std::uint64_t n_ = 0;

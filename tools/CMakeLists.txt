@@ -7,7 +7,8 @@ add_executable(gestureflow
   gestureflow/compare_report.cpp
   gestureflow/prepare.cpp
   gestureflow/run_summary.cpp
-  gestureflow/new_plugin_cmd.cpp)
+  gestureflow/new_plugin_cmd.cpp
+  gestureflow/watch.cpp)
 target_link_libraries(gestureflow PRIVATE gestureflow_core gestureflow_draw gestureflow_render CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(gestureflow PROPERTIES BUILD_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 install(TARGETS gestureflow RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

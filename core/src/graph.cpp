@@ -108,6 +108,27 @@ struct Graph::Impl : std::enable_shared_from_this<Graph::Impl> {
   Clock::time_point last_progress;
   RunResult result;
   double wall_s = 0;
+  bool over = false;  // run() has returned
+
+  // Observers by stream name, kept so a reconfigured graph can attach them to its new producers.
+  struct Observer {
+    std::string stream;
+    std::function<void(const Packet&)> fn;
+  };
+  std::vector<Observer> observed;
+  std::optional<int> max_in_flight;  // RunOptions::max_in_flight of the run (its gates are rebuilt on a swap)
+  bool io_thread = false;            // run_threads started a thread for blocking-I/O nodes
+
+  // A pending reconfigure(): the sources pause until the graph is drained, then check_end() swaps.
+  struct Swap {
+    GraphConfig cfg;
+    const Registry* registry = nullptr;
+    bool done = false, ok = false;
+    std::string error;
+    SwapReport report;
+  };
+  std::shared_ptr<Swap> swap;
+  std::condition_variable swap_cv;
 
   // --- all below run with `mu` held ---
 
@@ -187,6 +208,7 @@ struct Graph::Impl : std::enable_shared_from_this<Graph::Impl> {
         finish(n);
         return false;
       }
+      if (swap) return false;  // a reconfigure() waits for the graph to drain
       if (n.source_gate >= 0 && gates[n.source_gate].full()) return false;
       return outputs_have_room(n);
     }
@@ -404,7 +426,10 @@ struct Graph::Impl : std::enable_shared_from_this<Graph::Impl> {
   // True when the run is over (or cannot go on).
   bool check_end() {
     if (running > 0) return false;
-    if (halted || all_finished()) return true;
+    if (halted || all_finished()) {
+      end_swap("the run ended before the graph could be swapped");
+      return true;
+    }
     // Nothing running and nothing ready: nothing will ever change. A scan may itself finish nodes whose inputs
     // closed (one per scan, since it runs downstream first), so scan until that settles.
     for (;;) {
@@ -413,8 +438,15 @@ struct Graph::Impl : std::enable_shared_from_this<Graph::Impl> {
       auto finished_after = std::count_if(nodes.begin(), nodes.end(), [](const RtNode& n) { return n.finished; });
       if (finished_after == finished_before) break;
     }
+    if (swap && !all_finished()) {  // drained: nothing runs, nothing can
+      do_swap();
+      return false;
+    }
     {
-      if (all_finished()) return true;
+      if (all_finished()) {
+        end_swap("the run ended before the graph could be swapped");
+        return true;
+      }
       std::string waiting;
       for (auto& n : nodes)
         if (!n.finished) waiting += (waiting.empty() ? "" : ", ") + ("'" + n.cfg->id + "'");
@@ -422,6 +454,199 @@ struct Graph::Impl : std::enable_shared_from_this<Graph::Impl> {
       return true;
     }
     return false;
+  }
+
+  // Answers a pending reconfigure() that cannot happen any more.
+  void end_swap(const std::string& why) {
+    if (!swap) return;
+    swap->done = true;
+    swap->ok = false;
+    swap->error = why;
+    swap.reset();
+    swap_cv.notify_all();
+  }
+
+  // Builds the queues between the nodes of `cfg` (every node's spec set, its in_q/out_q sized), the topological
+  // order and the gates of `latest` streams and of max_in_flight.
+  void wire() {
+    const auto& C = cfg;
+    const GraphModel model = GraphModel::build(C);
+    queues.clear();
+    gates.clear();
+    for (auto& n : nodes) {
+      n.in_q.assign(n.spec->inputs.size(), -1);
+      n.out_q.assign(n.spec->outputs.size(), {});
+      n.observers.assign(n.spec->outputs.size(), {});
+      n.source_gate = -1;
+    }
+    for (std::size_t i = 0; i < C.nodes.size(); ++i) {
+      RtNode& n = nodes[i];
+      for (auto& b : n.cfg->inputs) {
+        auto it = model.producer.find(b.stream);
+        if (it == model.producer.end()) continue;
+        const int pn = it->second.node;
+        const int pport = nodes[pn].spec->output_index(C.nodes[pn].outputs[it->second.binding].tag);
+        Queue Q;
+        Q.stream = b.stream;
+        Q.producer = pn;
+        Q.consumer = static_cast<int>(i);
+        Q.port = n.spec->input_index(b.tag);
+        const auto& pspec = nodes[pn].spec->outputs[pport];
+        const StreamConfig* sc = C.find_stream(b.stream);
+        Q.policy = sc && sc->policy ? *sc->policy : pspec.default_policy.value_or(QueuePolicy::Block);
+        Q.capacity = Q.policy == QueuePolicy::Latest ? 1 : (sc && sc->capacity ? *sc->capacity : kDefaultQueueCapacity);
+        int qi = static_cast<int>(queues.size());
+        n.in_q[Q.port] = qi;
+        nodes[pn].out_q[pport].push_back(qi);
+        queues.push_back(std::move(Q));
+      }
+    }
+    order = model.order;
+    for (std::size_t k = 0; k < order.size(); ++k) nodes[order[k]].topo = static_cast<int>(k);
+    // Gates: the region of a `latest` stream is its consumer and everything downstream of it.
+    for (std::size_t qi = 0; qi < queues.size(); ++qi) {
+      if (queues[qi].policy != QueuePolicy::Latest) continue;
+      Gate gt;
+      gt.queue = static_cast<int>(qi);
+      gt.region.assign(nodes.size(), false);
+      std::vector<int> stack{queues[qi].consumer};
+      while (!stack.empty()) {
+        int u = stack.back();
+        stack.pop_back();
+        if (gt.region[u]) continue;
+        gt.region[u] = true;
+        for (auto& ports : nodes[u].out_q)
+          for (int q : ports) stack.push_back(queues[q].consumer);
+      }
+      queues[qi].gate = static_cast<int>(gates.size());
+      gates.push_back(std::move(gt));
+    }
+    if (max_in_flight && *max_in_flight > 0) add_source_gates(static_cast<std::size_t>(*max_in_flight));
+    for (auto& o : observed) attach(o);
+  }
+
+  bool attach(const Observer& o) {
+    for (auto& n : nodes)
+      for (auto& b : n.cfg->outputs)
+        if (b.stream == o.stream) {
+          n.observers[n.spec->output_index(b.tag)].push_back(o.fn);
+          return true;
+        }
+    return false;
+  }
+
+  static bool same_node(const NodeConfig& a, const NodeConfig& b) {
+    if (a.id != b.id || a.type != b.type || a.on_error != b.on_error || a.params.size() != b.params.size() ||
+        a.inputs.size() != b.inputs.size() || a.outputs.size() != b.outputs.size())
+      return false;
+    for (auto ia = a.params.begin(), ib = b.params.begin(); ia != a.params.end(); ++ia, ++ib)
+      if (ia->first != ib->first || YAML::Dump(ia->second.value) != YAML::Dump(ib->second.value)) return false;
+    auto same_ports = [](const std::vector<PortBinding>& x, const std::vector<PortBinding>& y) {
+      for (std::size_t i = 0; i < x.size(); ++i)
+        if (x[i].tag != y[i].tag || x[i].stream != y[i].stream) return false;
+      return true;
+    };
+    return same_ports(a.inputs, b.inputs) && same_ports(a.outputs, b.outputs);
+  }
+
+  // The swap itself, with the graph drained (nothing running, nothing ready, the sources paused).
+  void do_swap() {
+    Swap& S = *swap;
+    const GraphConfig& next = S.cfg;
+    std::vector<int> from(next.nodes.size(), -1);
+    std::vector<bool> kept(nodes.size(), false);
+    for (std::size_t i = 0; i < next.nodes.size(); ++i)
+      for (std::size_t j = 0; j < nodes.size(); ++j)
+        if (nodes[j].cfg->id == next.nodes[i].id && same_node(*nodes[j].cfg, next.nodes[i])) {
+          from[i] = static_cast<int>(j);
+          kept[j] = true;
+        }
+    auto refuse = [&](const std::string& why) {
+      swap->done = true;
+      swap->error = why;
+      swap.reset();
+      swap_cv.notify_all();
+      cv.notify_all();
+    };
+    for (std::size_t j = 0; j < nodes.size(); ++j)
+      if (nodes[j].source && !kept[j])
+        return refuse(nodes[j].who() + " is a source and it changed or is gone: the source cannot be swapped while "
+                                        "it runs (restart the run to use the new one)");
+    for (std::size_t i = 0; i < next.nodes.size(); ++i) {
+      const NodeTypeInfo* info = S.registry->find(next.nodes[i].type);
+      if (!info) return refuse("node '" + next.nodes[i].id + "': unknown node type '" + next.nodes[i].type + "'");
+      if (from[i] < 0 && info->spec.is_source())
+        return refuse("node '" + next.nodes[i].id + "' is a new source: sources cannot be added while the graph runs");
+    }
+    // Build and open the new nodes first: when one fails, the old graph is still whole.
+    std::vector<RtNode> fresh(next.nodes.size());
+    std::vector<int> opened;
+    const GraphModel model = GraphModel::build(next);
+    for (int i : model.order) {
+      if (from[i] >= 0) continue;
+      RtNode& n = fresh[i];
+      n.cfg = &next.nodes[i];
+      n.spec = &S.registry->find(n.cfg->type)->spec;
+      n.io = n.spec->blocking_io && io_thread;  // without an I/O thread (none at the start) the pool runs it
+      n.ctx = std::make_unique<ProcessContext>(*n.spec, n.cfg->id);
+      std::string err;
+      try {
+        n.params = resolve_params(*n.cfg, *n.spec);
+        n.impl = S.registry->find(n.cfg->type)->factory();
+        Status st = n.impl->open(n.params);
+        if (st.is_error()) err = st.message();
+      } catch (const std::exception& e) {
+        err = std::string("exception: ") + e.what();
+      } catch (...) {
+        err = "unknown exception";
+      }
+      if (!err.empty()) {
+        for (int k : opened) try {
+            fresh[k].impl->close();
+          } catch (...) {
+          }
+        return refuse(n.who() + ": open failed: " + err);
+      }
+      n.opened = true;
+      opened.push_back(i);
+    }
+    SwapReport rep;
+    for (auto& n : nodes)
+      if (n.source && n.emitted_any) rep.from_frame = std::max(rep.from_frame, n.last_emitted + 1);
+    for (int j : order) {  // close what goes, in the old order
+      RtNode& n = nodes[j];
+      if (kept[j]) continue;
+      (std::any_of(next.nodes.begin(), next.nodes.end(), [&](const NodeConfig& c) { return c.id == n.cfg->id; })
+           ? rep.rebuilt
+           : rep.removed)
+          .push_back(n.cfg->id);
+      if (!n.opened) continue;
+      try {
+        Status st = n.impl->close();
+        if (st.is_error()) log().warn("{}: close failed: {}", n.who(), st.message());
+      } catch (const std::exception& e) {
+        log().warn("{}: close failed: {}", n.who(), e.what());
+      }
+    }
+    for (std::size_t i = 0; i < next.nodes.size(); ++i) {
+      if (from[i] >= 0) {
+        fresh[i] = std::move(nodes[from[i]]);
+        rep.kept.push_back(next.nodes[i].id);
+      } else if (std::find(rep.rebuilt.begin(), rep.rebuilt.end(), next.nodes[i].id) == rep.rebuilt.end()) {
+        rep.added.push_back(next.nodes[i].id);
+      }
+    }
+    cfg = std::move(S.cfg);
+    for (std::size_t i = 0; i < fresh.size(); ++i) fresh[i].cfg = &cfg.nodes[i];
+    nodes = std::move(fresh);
+    wire();
+    for (auto& Q : queues) Q.bound = rep.from_frame;  // nothing before this frame comes any more
+    S.report = std::move(rep);
+    S.ok = S.done = true;
+    swap.reset();
+    last_progress = Clock::now();
+    swap_cv.notify_all();
+    cv.notify_all();
   }
 
   // Runs one node's process() without the lock.
@@ -519,6 +744,10 @@ struct Graph::Impl : std::enable_shared_from_this<Graph::Impl> {
     for (int i = 0; i < nthreads; ++i) threads.emplace_back([self] { self->worker(0); });
     if (any_io) threads.emplace_back([self] { self->worker(1); });
     {
+      std::lock_guard lk(mu);
+      io_thread = any_io;
+    }
+    {
       std::unique_lock lk(mu);
       while (!done) {
         cv.wait_for(lk, std::chrono::milliseconds(20));
@@ -569,7 +798,6 @@ std::unique_ptr<Graph> Graph::create(const GraphConfig& cfg, const Registry& reg
   I.cfg = cfg;
   const auto& C = I.cfg;
   I.nodes.resize(C.nodes.size());
-  const GraphModel model = GraphModel::build(C);
   for (std::size_t i = 0; i < C.nodes.size(); ++i) {
     RtNode& n = I.nodes[i];
     n.cfg = &C.nodes[i];
@@ -581,54 +809,10 @@ std::unique_ptr<Graph> Graph::create(const GraphConfig& cfg, const Registry& reg
     n.spec = &info->spec;
     n.source = n.spec->is_source();
     n.io = n.spec->blocking_io;
-    n.in_q.assign(n.spec->inputs.size(), -1);
-    n.out_q.resize(n.spec->outputs.size());
-    n.observers.resize(n.spec->outputs.size());
     n.ctx = std::make_unique<ProcessContext>(*n.spec, n.cfg->id);
     n.params = resolve_params(*n.cfg, *n.spec);
   }
-  for (std::size_t i = 0; i < C.nodes.size(); ++i) {
-    RtNode& n = I.nodes[i];
-    for (auto& b : n.cfg->inputs) {
-      auto it = model.producer.find(b.stream);
-      if (it == model.producer.end()) continue;
-      const int pn = it->second.node;
-      const int pport = I.nodes[pn].spec->output_index(C.nodes[pn].outputs[it->second.binding].tag);
-      Queue Q;
-      Q.stream = b.stream;
-      Q.producer = pn;
-      Q.consumer = static_cast<int>(i);
-      Q.port = n.spec->input_index(b.tag);
-      const auto& pspec = I.nodes[pn].spec->outputs[pport];
-      const StreamConfig* sc = C.find_stream(b.stream);
-      Q.policy = sc && sc->policy ? *sc->policy : pspec.default_policy.value_or(QueuePolicy::Block);
-      Q.capacity = Q.policy == QueuePolicy::Latest ? 1 : (sc && sc->capacity ? *sc->capacity : kDefaultQueueCapacity);
-      int qi = static_cast<int>(I.queues.size());
-      n.in_q[Q.port] = qi;
-      I.nodes[pn].out_q[pport].push_back(qi);
-      I.queues.push_back(std::move(Q));
-    }
-  }
-  I.order = model.order;
-  for (std::size_t k = 0; k < I.order.size(); ++k) I.nodes[I.order[k]].topo = static_cast<int>(k);
-  // Gates: the region of a `latest` stream is its consumer and everything downstream of it.
-  for (std::size_t qi = 0; qi < I.queues.size(); ++qi) {
-    if (I.queues[qi].policy != QueuePolicy::Latest) continue;
-    Gate gt;
-    gt.queue = static_cast<int>(qi);
-    gt.region.assign(I.nodes.size(), false);
-    std::vector<int> stack{I.queues[qi].consumer};
-    while (!stack.empty()) {
-      int u = stack.back();
-      stack.pop_back();
-      if (gt.region[u]) continue;
-      gt.region[u] = true;
-      for (auto& ports : I.nodes[u].out_q)
-        for (int q : ports) stack.push_back(I.queues[q].consumer);
-    }
-    I.queues[qi].gate = static_cast<int>(I.gates.size());
-    I.gates.push_back(std::move(gt));
-  }
+  I.wire();
   // Open in topological order; on failure close what was opened.
   for (int i : I.order) {
     RtNode& n = I.nodes[i];
@@ -658,13 +842,38 @@ std::unique_ptr<Graph> Graph::create(const GraphConfig& cfg, const Registry& reg
 }
 
 bool Graph::observe(const std::string& stream, std::function<void(const Packet&)> fn) {
-  for (auto& n : impl_->nodes)
-    for (auto& b : n.cfg->outputs)
-      if (b.stream == stream) {
-        n.observers[n.spec->output_index(b.tag)].push_back(std::move(fn));
-        return true;
-      }
-  return false;
+  Impl& I = *impl_;
+  std::lock_guard lk(I.mu);
+  Impl::Observer o{stream, std::move(fn)};
+  if (!I.attach(o)) return false;
+  I.observed.push_back(std::move(o));
+  return true;
+}
+
+bool Graph::reconfigure(const GraphConfig& next, const Registry& registry, Diagnostics& diag, SwapReport* report) {
+  Impl& I = *impl_;
+  auto s = std::make_shared<Impl::Swap>();
+  s->cfg = next;
+  s->registry = &registry;
+  std::unique_lock lk(I.mu);
+  const SourceLoc where{next.file, 0, 0};
+  if (I.over) {
+    diag.error(where, "the run has ended: there is no graph to swap");
+    return false;
+  }
+  if (I.swap) {
+    diag.error(where, "another reconfigure() is under way");
+    return false;
+  }
+  I.swap = s;
+  I.cv.notify_all();
+  I.swap_cv.wait(lk, [&] { return s->done; });
+  if (!s->ok) {
+    diag.error(where, s->error);
+    return false;
+  }
+  if (report) *report = s->report;
+  return true;
 }
 
 void Graph::stop() { impl_->stop_requested.store(true); }
@@ -680,6 +889,7 @@ RunResult Graph::run(const RunOptions& opts) {
   I.ran = true;
   if (opts.max_in_flight && *opts.max_in_flight > 0) {
     std::lock_guard lk(I.mu);
+    I.max_in_flight = opts.max_in_flight;
     I.add_source_gates(static_cast<std::size_t>(*opts.max_in_flight));
   }
   int threads = opts.threads.value_or(I.cfg.threads);
@@ -693,6 +903,8 @@ RunResult Graph::run(const RunOptions& opts) {
     I.run_threads(threads, stall);
   I.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
   std::lock_guard lk(I.mu);
+  I.over = true;
+  I.end_swap("the run ended before the graph could be swapped");
   for (int i : I.order) {
     RtNode& n = I.nodes[i];
     if (!n.opened || n.running) continue;  // a node still in process() is not closed under its feet

@@ -9,6 +9,9 @@
 #include <fstream>
 #include <map>
 #include <set>
+#include <thread>
+
+#include <nlohmann/json.hpp>
 
 #include "test_env.hpp"
 
@@ -117,6 +120,95 @@ TEST(Cli, ShowWithoutADisplaySaysSoAndStillWrites) {
   EXPECT_EQ(shell(cli() + "run " + GF_SOURCE_DIR + "/pipelines/demo_core.yaml --show 2>&1", out), 2);
   EXPECT_NE(out.find("error: --show: no node in "), std::string::npos) << out;
   std::filesystem::remove_all(dir);
+}
+
+// run --watch, as a user editing the file in another window: a changed param is in the output from the frame the
+// swap names on, the results file is not started again, an invalid edit prints its error with the line and the
+// old graph runs on.
+TEST(Cli, WatchSwapsAValidEditInAndKeepsTheOldGraphOnAnInvalidOne) {
+  const fs::path dir = fs::temp_directory_path() / ("gf_cli_watch_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string yaml = (dir / "watch.yaml").string(), results = (dir / "r.jsonl").string();
+  auto write = [&](const std::string& labels, int max_count) {
+    const std::string tmp = yaml + ".new";
+    std::ofstream(tmp) << "name: watch_test\ninclude:\n  - file: " << GF_SOURCE_DIR
+                       << "/pipelines/include/p2_core.yaml\n    params: {p2_rule: {labels: " << labels
+                       << ", max_count: " << max_count << R"(}}
+nodes:
+  - id: camera
+    type: SynthSource
+    params: {sequence: "5:7", difficulty: easy, conditions: paper, seed: 5, live: true}
+    outputs: {FRAME: frames}
+  - id: results
+    type: ResultsWriter
+    params: {path: )" << results << R"(, pipeline: p2}
+    inputs: {FRAME: frames, GESTURE: p2.gesture}
+)";
+    fs::rename(tmp, yaml);  // as editors save: a new file in place of the old
+  };
+  auto records = [&] {
+    std::vector<std::pair<std::uint64_t, std::string>> v;  // frame, gesture ("" for a rejection)
+    std::ifstream in(results);
+    for (std::string line; std::getline(in, line);) {
+      if (line.empty() || line.back() != '}') continue;  // a line being written
+      const auto j = nlohmann::json::parse(line);
+      v.emplace_back(j["frame"].get<std::uint64_t>(), j["gesture"].is_string() ? j["gesture"].get<std::string>() : "");
+    }
+    return v;
+  };
+  write("{}", 5);
+  std::string out;
+  int rc = -1;
+  std::thread run([&] { rc = shell(cli() + "run --watch " + yaml + " --threads 2 2>&1", out); });
+  auto wait_for = [&](auto pred, double seconds) {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    while (std::chrono::steady_clock::now() < until) {
+      if (pred()) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return false;
+  };
+  ASSERT_TRUE(wait_for([&] { return records().size() >= 30; }, 20)) << "the run did not start";
+  write("{1: one, 2: two, 3: three, 4: four, 5: five}", 5);
+  auto has_words = [&] {
+    for (auto& [f, g] : records())
+      if (g == "five") return true;
+    return false;
+  };
+  EXPECT_TRUE(wait_for(has_words, 10)) << "the edit never reached the output";
+  const std::size_t before_bad = records().size();
+  write("{5: five}", 500);  // max_count out of range: invalid
+  ASSERT_TRUE(wait_for([&] { return records().size() >= before_bad + 30; }, 10));
+  run.join();
+  ASSERT_EQ(rc, 0) << out;
+  if (std::getenv("GF_SHOW_OUTPUT")) std::cout << out;
+  // The valid edit: a swap line naming the rebuilt node and the first frame of the new graph.
+  const std::string tag = "the graph is swapped from frame ";
+  const auto at = out.find(tag);
+  ASSERT_NE(at, std::string::npos) << out;
+  const std::uint64_t from = std::stoull(out.substr(at + tag.size()));
+  EXPECT_NE(out.find("(rebuilt p2_rule)"), std::string::npos) << out;
+  // The invalid edit: its error with file:line:col, and the old graph going on.
+  EXPECT_NE(out.find(yaml + ":4:"), std::string::npos) << out;
+  EXPECT_NE(out.find("max_count"), std::string::npos) << out;
+  EXPECT_NE(out.find("watch: " + yaml + ": 1 error; the running graph goes on unchanged"), std::string::npos) << out;
+  EXPECT_EQ(out.find(tag, at + 1), std::string::npos) << "the invalid edit was swapped in:\n" << out;
+  // The results: every frame of the 7 s once, in order (the file was not started again, the source not restarted);
+  // digits before the swap's frame, words from it on, the same words after the invalid edit.
+  const auto recs = records();
+  ASSERT_EQ(recs.size(), 210u);
+  std::size_t digits = 0, words = 0;
+  for (std::size_t i = 0; i < recs.size(); ++i) {
+    ASSERT_EQ(recs[i].first, i);
+    const std::string& g = recs[i].second;
+    if (g.empty()) continue;
+    const bool word = g.find_first_of("0123456789") == std::string::npos;
+    EXPECT_EQ(word, recs[i].first >= from) << "frame " << i << ": " << g;
+    (word ? words : digits)++;
+  }
+  EXPECT_GT(digits, 10u);
+  EXPECT_GT(words, 100u);
+  fs::remove_all(dir);
 }
 
 TEST(Cli, NewPluginWritesAScaffoldAndRefusesBadNames) {

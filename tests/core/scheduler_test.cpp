@@ -357,6 +357,128 @@ TEST(Scheduler, ObserveUnknownStreamIsRefused) {
   EXPECT_FALSE(g->observe("nope", [](const Packet&) {}));
 }
 
+// run --watch: a param edited mid-run applies from the swap's frame on; the source is not restarted, no frame is
+// lost or repeated, the observers follow the rebuilt node.
+class Reconfigure : public ::testing::TestWithParam<std::string> {};
+
+std::string swap_graph(const std::string& threads, int drop_every, int count = 400) {
+  return "threads: " + threads + R"(
+nodes:
+  - {id: src, type: SyntheticSource, params: {count: )" + std::to_string(count) + R"(, width: 32, height: 32}, outputs: {FRAME: a}}
+  - {id: x, type: Identity, params: {sleep_ms: 0.5}, inputs: {IN: a}, outputs: {OUT: b}}
+  - {id: y, type: Identity, params: {drop_every: )" + std::to_string(drop_every) + R"(}, inputs: {IN: b}, outputs: {OUT: out}}
+)";
+}
+
+TEST_P(Reconfigure, AnEditedParamAppliesFromTheNextFrame) {
+  auto g = test::graph(swap_graph(GetParam(), 0));
+  std::mutex mu;
+  std::vector<std::uint64_t> src, out;
+  g->observe("a", [&](const Packet& p) { std::lock_guard l(mu); src.push_back(p.seq()); });
+  g->observe("out", [&](const Packet& p) { std::lock_guard l(mu); out.push_back(p.seq()); });
+  const GraphConfig next = test::config(swap_graph(GetParam(), 2));
+  SwapReport rep;
+  bool swapped = false;
+  std::string why;
+  std::thread editor([&] {
+    for (;;) {
+      {
+        std::lock_guard l(mu);
+        if (out.size() >= 60) break;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    Diagnostics diag;
+    swapped = g->reconfigure(next, Registry::global(), diag, &rep);
+    why = diag.str();
+  });
+  RunResult r = g->run();
+  editor.join();
+  ASSERT_TRUE(r.ok) << r.stop_reason;
+  ASSERT_TRUE(swapped) << why;
+  EXPECT_EQ(rep.rebuilt, std::vector<std::string>{"y"});
+  EXPECT_EQ(rep.kept, (std::vector<std::string>{"src", "x"}));
+  EXPECT_TRUE(rep.added.empty() && rep.removed.empty());
+  ASSERT_GE(rep.from_frame, 60u);
+  ASSERT_LT(rep.from_frame, 400u);
+  // The source ran once: every frame 0..399, once.
+  ASSERT_EQ(src.size(), 400u);
+  for (std::size_t i = 0; i < src.size(); ++i) ASSERT_EQ(src[i], i);
+  // Before the swap every frame came through; from it on, y drops the even ones.
+  std::vector<std::uint64_t> want;
+  for (std::uint64_t s = 0; s < 400; ++s)
+    if (s < rep.from_frame || s % 2 != 0) want.push_back(s);
+  EXPECT_EQ(out, want);
+  const auto st = g->stats();
+  EXPECT_EQ(node_stats(st, "x").processed, 400u);  // kept: its counts go on
+  EXPECT_EQ(node_stats(st, "y").processed, 400u - rep.from_frame);  // rebuilt: counted from the swap
+}
+INSTANTIATE_TEST_SUITE_P(Threads, Reconfigure, ::testing::Values("0", "2"));
+
+TEST(Reconfigure, AChangedSourceIsRefusedAndTheOldGraphRunsOn) {
+  auto g = test::graph(swap_graph("2", 0, 1000));
+  std::atomic<int> out{0};
+  g->observe("out", [&](const Packet&) { ++out; });
+  bool swapped = true;
+  std::string why;
+  std::thread editor([&] {
+    while (out < 30) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    Diagnostics diag;
+    swapped = g->reconfigure(test::config(swap_graph("2", 2, 50)), Registry::global(), diag);
+    why = diag.str();
+  });
+  RunResult r = g->run();
+  editor.join();
+  ASSERT_TRUE(r.ok) << r.stop_reason;
+  EXPECT_FALSE(swapped);
+  EXPECT_NE(why.find("node 'src' (SyntheticSource) is a source and it changed"), std::string::npos) << why;
+  EXPECT_EQ(out.load(), 1000);  // y never dropped a frame: the old graph ran to the end
+}
+
+TEST(Reconfigure, NodesCanBeAddedAndRemoved) {
+  auto g = test::graph(swap_graph("0", 0));
+  std::mutex mu;
+  std::vector<std::uint64_t> out;
+  g->observe("out", [&](const Packet& p) { std::lock_guard l(mu); out.push_back(p.seq()); });
+  const GraphConfig next = test::config(R"(
+threads: 0
+nodes:
+  - {id: src, type: SyntheticSource, params: {count: 400, width: 32, height: 32}, outputs: {FRAME: a}}
+  - {id: x, type: Identity, params: {sleep_ms: 0.5}, inputs: {IN: a}, outputs: {OUT: out}}
+  - {id: z, type: Identity, params: {drop_every: 3}, inputs: {IN: a}, outputs: {OUT: extra}}
+)");
+  SwapReport rep;
+  bool swapped = false;
+  std::thread editor([&] {
+    for (;;) {
+      {
+        std::lock_guard l(mu);
+        if (out.size() >= 30) break;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    Diagnostics diag;
+    swapped = g->reconfigure(next, Registry::global(), diag, &rep);
+  });
+  ASSERT_TRUE(g->run().ok);
+  editor.join();
+  ASSERT_TRUE(swapped);
+  EXPECT_EQ(rep.rebuilt, std::vector<std::string>{"x"});  // its output stream changed
+  EXPECT_EQ(rep.removed, std::vector<std::string>{"y"});
+  EXPECT_EQ(rep.added, std::vector<std::string>{"z"});
+  // "out" came from y, then from x: the observer follows the stream.
+  ASSERT_EQ(out.size(), 400u);
+  for (std::size_t i = 0; i < out.size(); ++i) ASSERT_EQ(out[i], i);
+}
+
+TEST(Reconfigure, AfterTheRunThereIsNothingToSwap) {
+  auto g = test::graph(swap_graph("0", 0, 5));
+  ASSERT_TRUE(g->run().ok);
+  Diagnostics diag;
+  EXPECT_FALSE(g->reconfigure(test::config(swap_graph("0", 2, 5)), Registry::global(), diag));
+  EXPECT_NE(diag.str().find("the run has ended"), std::string::npos) << diag.str();
+}
+
 TEST(Latency, Summary) {
   std::vector<float> v;
   for (int i = 1; i <= 100; ++i) v.push_back(static_cast<float>(i));

@@ -23,6 +23,7 @@
 #include "run_summary.hpp"
 #include "synth_cmd.hpp"
 #include "train_cmd.hpp"
+#include "watch.hpp"
 
 namespace {
 
@@ -130,6 +131,11 @@ int main(int argc, char** argv) {
   run->add_flag("--show", run_show,
                 "show the overlays live in a window as they are written (q or Esc stops); where there is no display "
                 "it says so and runs on");
+  bool run_watch = false;
+  run->add_flag("--watch", run_watch,
+                "follow the pipeline's files while it runs: on each save they are read and validated again; a valid "
+                "edit swaps the graph between two frames (unchanged nodes, the source and its position are kept), "
+                "an invalid one prints its errors and the running graph goes on");
   std::string run_summary;
   run->add_option("--summary", run_summary,
                   "where to write the run's summary (markdown: every file written, accuracy on labeled frames); "
@@ -303,7 +309,16 @@ int main(int argc, char** argv) {
     {
       gf::cli::StopOnSignal on_signal(graph.get());
       gf::log().info("running {} ({} nodes)", run_file, cfg.nodes.size());
+      std::unique_ptr<gf::cli::Watcher> watcher;
+      if (run_watch)
+        watcher = std::make_unique<gf::cli::Watcher>(*graph, cfg, [&](gf::GraphConfig& next, gf::Diagnostics& diag) {
+          if (!gf::cli::read_pipeline(run_file, run_sets, next, run_source, diag)) return false;
+          if (!run_robot_video.empty() && !gf::cli::set_robot_video(next, run_file, run_robot_video)) return false;
+          if (run_show && !gf::cli::set_show(next, run_file)) return false;
+          return true;
+        });
       r = graph->run(opts);
+      watcher.reset();  // joined: cfg is the graph that ran last
     }
     gf::GraphStats st = graph->stats();
     if (run_stats) std::cout << st.table();

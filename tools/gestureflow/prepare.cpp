@@ -92,14 +92,21 @@ bool swap_source(gf::GraphConfig& cfg, const std::string& uri) {
   return true;
 }
 
-bool prepare(const std::string& file, const std::vector<std::string>& sets, gf::GraphConfig& cfg,
-             const std::string& source) {
-  gf::Diagnostics diag;
+bool read_pipeline(const std::string& file, const std::vector<std::string>& sets, gf::GraphConfig& cfg,
+                   const std::string& source, gf::Diagnostics& diag) {
   cfg = gf::parse_graph_file(file, diag);
   const bool readable = !cfg.nodes.empty() || diag.empty();  // a syntax error leaves nothing to check
   if (readable && diag.empty() && !source.empty() && !swap_source(cfg, source)) return false;
   gf::apply_overrides(cfg, sets, diag);
   if (readable) gf::validate_graph(cfg, gf::Registry::global(), diag);
+  diag.sort();
+  return diag.empty();
+}
+
+bool prepare(const std::string& file, const std::vector<std::string>& sets, gf::GraphConfig& cfg,
+             const std::string& source) {
+  gf::Diagnostics diag;
+  if (!read_pipeline(file, sets, cfg, source, diag) && diag.empty()) return false;  // --source said why
   if (!diag.empty()) {
     diag.sort();
     std::cerr << diag.str();

@@ -48,6 +48,9 @@ class StopOnSignal {
 /// registry. Prints every error with a count line; returns false on any.
 bool prepare(const std::string& file, const std::vector<std::string>& sets, gf::GraphConfig& cfg,
              const std::string& source = {});
+/// The same, quiet: the errors are left in `diag` (sorted); false on any (a --source failure prints its own).
+bool read_pipeline(const std::string& file, const std::vector<std::string>& sets, gf::GraphConfig& cfg,
+                   const std::string& source, gf::Diagnostics& diag);
 /// `run --robot-video FILE`: sets `robot_video` on every node whose type declares that param (the robot
 /// backends); with several, FILE gets "-<node id>" before its extension. False (with a message) when none does.
 bool set_robot_video(gf::GraphConfig& cfg, const std::string& pipeline, const std::string& file);

@@ -66,6 +66,13 @@ struct RunOptions {
   std::optional<int> max_in_flight;
 };
 
+/// What Graph::reconfigure() did: node ids by what happened to them, and the first frame the new graph sees.
+struct SwapReport {
+  std::vector<std::string> kept, rebuilt, added, removed;
+  std::uint64_t from_frame = 0;
+  bool changed() const { return !rebuilt.empty() || !added.empty() || !removed.empty(); }
+};
+
 class GF_API Graph {
  public:
   /// Builds (constructs and opens) every node. Errors go to `diag`; returns null on failure.
@@ -79,6 +86,15 @@ class GF_API Graph {
 
   /// Runs to the end of every source (or an error, or stop()). Closes every node. Call once.
   RunResult run(const RunOptions& opts = {});
+
+  /// Replaces the graph by `next` between two frames while it runs (`run --watch`). The sources pause, the frames
+  /// already read finish through the old graph, then: a node whose config is unchanged (id, type, params, ports,
+  /// on_error) is kept as it is (open, with its state and stats); a changed or new node is built and opened; a
+  /// node no longer there is closed; queues and observers are wired to the new graph and the sources resume. The
+  /// sources must be unchanged. `next` must be validated. Blocks until done; on refusal (a changed source, an
+  /// open() that fails, a run that ended first) the old graph runs on unchanged and `diag` says why. Call from
+  /// another thread than run()'s, before or during run().
+  bool reconfigure(const GraphConfig& next, const Registry& registry, Diagnostics& diag, SwapReport* report = nullptr);
 
   /// Asks the graph to stop: sources stop, queued frames drain. Safe from any thread or a signal handler.
   void stop();

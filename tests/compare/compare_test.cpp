@@ -6,12 +6,15 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <regex>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include "io_env.hpp"
@@ -234,8 +237,9 @@ TEST_F(CompareCli, HtmlReportRendersInHeadlessChromium) {
     for (auto p = dom.find(s); p != std::string::npos; p = dom.find(s, p + 1)) ++c;
     return c;
   };
-  EXPECT_EQ(count("<svg"), 7u);
+  EXPECT_EQ(count("<svg"), 8u);  // summary, per-class F1, and per pipeline: heat map, rejections, latency
   EXPECT_EQ(count("class=\"chart heatmap\""), 2u);
+  EXPECT_EQ(count("class=\"chart f1bars\""), 1u);
   EXPECT_GE(count("<rect"), 2u * 7 * 7);  // at least the confusion cells
   EXPECT_GE(count("<img"), 2u);            // the gallery's overlays
   std::string log;
@@ -261,6 +265,157 @@ TEST_F(CompareCli, HtmlReportRendersInHeadlessChromium) {
   EXPECT_GT(orange, 1000) << shot;
   EXPECT_GT(green, 1000) << shot;
   EXPECT_GT(white, img.rows * img.cols / 4) << shot;
+}
+
+// The page as the issue asks for it: 2,004 images, 4 pipelines (three rules and a trained template), every frame
+// scored; under 3 MB; per class its worst wrong answers pictured, the most frequent kind of mistake first; rejected
+// frames pictured; the rule pipelines' pictures spread over the data, not the first frames in file order; checked
+// in headless Chromium (the thumbnails decode, a click target opens the full-size overlay).
+TEST(CompareGallery, TwoThousandImagesFourPipelinesPageUnder3MB) {
+  gf::test::TempDir dir("compare_gallery");
+  const std::string cli = std::string(GF_CLI) + " ", pipes = std::string(GF_SOURCE_DIR) + "/pipelines/";
+  std::string out;
+  ASSERT_EQ(gf::test::shell(cli + "synth -q --out " + dir.str("data") + " --per-class 334 --seed 11 --format jpg 2>&1", out), 0) << out;
+  ASSERT_EQ(gf::test::shell(cli + "synth -q --out " + dir.str("train") + " --per-class 30 --seed 12 2>&1", out), 0) << out;
+  ASSERT_EQ(gf::test::shell(cli + "train -q " + pipes + "p1_template.yaml --dataset " + dir.str("train/manifest.csv") +
+                                " --split all --no-evaluate --out " + dir.str("tpl.model") + " 2>&1",
+                            out),
+            0)
+      << out;
+  const std::string page = dir.str("page/report.html");
+  ASSERT_EQ(gf::test::shell(cli + "compare -q --dataset " + dir.str("data/manifest.csv") + " --train-split all " + pipes +
+                                "p1_tips_rule_digits.yaml " + pipes + "p2_rules_digits.yaml " + pipes + "mix_ycbcr_transitions.yaml " +
+                                pipes + "p1_template.yaml --set p1_template:template.model=" + dir.str("tpl.model") +
+                                " --json " + dir.str("report.json") + " --results " + dir.str("r.jsonl") + " --html " + page + " 2>&1",
+                            out),
+            0)
+      << out;
+  const json r = read_json(dir.str("report.json"));
+  ASSERT_EQ(r["dataset"]["frames"], 2004);
+  ASSERT_EQ(r["pipelines"].size(), 4u);
+  EXPECT_EQ(r["pipelines"][3]["models"][0]["provenance"], "given");
+  const auto bytes = fs::file_size(page);
+  std::printf("compare page: %.2f MB for %zu frames x %zu pipelines\n", bytes / 1e6, static_cast<std::size_t>(2004),
+              r["pipelines"].size());
+  EXPECT_LT(bytes, 3'000'000u);
+  // Every record, to know each pipeline's mistakes in file order.
+  std::map<std::string, std::vector<json>> recs;
+  {
+    std::ifstream in(dir.str("r.jsonl"));
+    for (std::string line; std::getline(in, line);) {
+      json j = json::parse(line);
+      recs[j["pipeline"].get<std::string>()].push_back(j);
+    }
+  }
+  std::size_t pictured = 0, rows_in_file_order = 0, rule_rows = 0;
+  for (auto& p : r["pipelines"]) {
+    SCOPED_TRACE(p["name"].get<std::string>());
+    EXPECT_EQ(p["labeled"], 2004);
+    const auto rows = p["confusion"]["rows"].get<std::vector<std::string>>();
+    const auto cols = p["confusion"]["columns"].get<std::vector<std::string>>();
+    const auto counts = p["confusion"]["counts"].get<std::vector<std::vector<std::size_t>>>();
+    std::size_t rejected_pictured = 0;
+    for (auto& w : p["worst"]) {
+      ASSERT_TRUE(w.contains("row"));
+      if (w["row"] == "rejected") {
+        EXPECT_TRUE(w["rejected"].get<bool>());
+        ++rejected_pictured;
+      }
+    }
+    EXPECT_GE(rejected_pictured, std::min<std::size_t>(3, p["rejected_by_reason"].size()));
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      // The most frequent wrong answer of this class (not a rejection).
+      std::size_t best = 0, wrong = 0;
+      std::string most;
+      for (std::size_t c = 0; c < cols.size(); ++c)
+        if (cols[c] != rows[i] && cols[c] != "rejected") {
+          wrong += counts[i][c];
+          if (counts[i][c] > best) best = counts[i][c], most = cols[c];
+        }
+      std::vector<json> row;
+      for (auto& w : p["worst"])
+        if (w["row"] == rows[i]) row.push_back(w);
+      EXPECT_EQ(row.size(), std::min<std::size_t>(3, wrong)) << "class " << rows[i];
+      if (row.empty()) continue;
+      EXPECT_EQ(row[0]["gesture"], most) << "class " << rows[i] << ": the most frequent mistake is pictured first";
+      EXPECT_EQ(row[0]["of"], best);
+      // Rule pipelines answer with score 1: are the pictures just the first mistakes of that kind in file order?
+      if (p["name"] != "p1_template") {
+        std::vector<std::uint64_t> first;
+        for (auto& x : recs[p["name"].get<std::string>()])
+          if (x["truth"] == rows[i] && x["gesture"] == most && !x["rejected"].get<bool>() && first.size() < 1)
+            first.push_back(x["frame"]);
+        ++rule_rows;
+        if (!first.empty() && row[0]["frame"] == first[0]) ++rows_in_file_order;
+      }
+    }
+    pictured += p["worst"].size();
+  }
+  EXPECT_LT(rows_in_file_order, rule_rows / 2) << "the rule pipelines' galleries show the first frames in file order";
+  // The page: a thumbnail per pictured frame, each full-size overlay in report_files/ beside it.
+  const std::string html = gf::test::read_file(page);
+  std::size_t thumbs = 0;
+  for (auto at = html.find("src=\"data:image/jpeg;base64,"); at != std::string::npos; at = html.find("src=\"data:image/jpeg;base64,", at + 1))
+    ++thumbs;
+  EXPECT_EQ(thumbs, pictured);
+  std::size_t files = 0;
+  for (auto& e : fs::recursive_directory_iterator(dir.str("page/report_files")))
+    if (e.is_regular_file()) {
+      ++files;
+      EXPECT_EQ(cv::imread(e.path().string()).cols, 640) << e.path();
+    }
+  EXPECT_EQ(files, pictured);
+  std::string which;
+  if (gf::test::shell("command -v chromium", which) != 0) {
+    const char* ci = std::getenv("CI");
+    if (ci && std::string(ci) == "true") FAIL() << "chromium is not installed (tools/install_deps.sh --with-chromium)";
+    GTEST_SKIP() << "chromium is not installed: the browser part is skipped (tools/install_deps.sh --with-chromium)";
+  }
+  const std::string flags = " --headless --no-sandbox --disable-gpu --hide-scrollbars --user-data-dir=" + dir.str("chrome");
+  std::string dom;
+  ASSERT_EQ(gf::test::shell("chromium" + flags + " --dump-dom file://" + page + " 2>/dev/null", dom), 0);
+  // Four galleries, each with its rejected row pictured; the thumbnails as parsed by the browser decode to 320 px.
+  std::size_t galleries = 0, rejected_rows_with_pictures = 0;
+  for (auto at = dom.find("class=\"grow rejected\""); at != std::string::npos; at = dom.find("class=\"grow rejected\"", at + 1)) {
+    ++galleries;
+    const auto end = dom.find("class=\"grow", at + 1);
+    const std::string part = dom.substr(at, end == std::string::npos ? std::string::npos : end - at);
+    if (part.find("<img") != std::string::npos) ++rejected_rows_with_pictures;
+  }
+  EXPECT_EQ(galleries, 4u);
+  EXPECT_EQ(rejected_rows_with_pictures, 4u);
+  const std::string tag = "src=\"data:image/jpeg;base64,";
+  const auto at = dom.find(tag);
+  ASSERT_NE(at, std::string::npos);
+  const std::string b64 = dom.substr(at + tag.size(), dom.find('"', at + tag.size()) - at - tag.size());
+  std::vector<uchar> raw;
+  {
+    int val = 0, bits = -8;
+    for (char c : b64) {
+      const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+      const char* f = std::strchr(t, c);
+      if (!f || c == 0) break;
+      val = (val << 6) + static_cast<int>(f - t);
+      bits += 6;
+      if (bits >= 0) {
+        raw.push_back(static_cast<uchar>((val >> bits) & 0xff));
+        bits -= 8;
+      }
+    }
+  }
+  EXPECT_EQ(cv::imdecode(raw, cv::IMREAD_COLOR).cols, 320);
+  // A click on a thumbnail goes to its :target: the page dims and the full-size overlay fills the middle.
+  const std::string shot = dir.str("zoom.png");
+  std::string log;
+  ASSERT_EQ(gf::test::shell("chromium" + flags + " --window-size=1200,900 --screenshot=" + shot + " 'file://" + page + "#z0-0' 2>&1", log), 0)
+      << log;
+  const cv::Mat img = cv::imread(shot);
+  ASSERT_FALSE(img.empty()) << log;
+  auto mean = [&](cv::Rect r) { return cv::mean(img(r))[0] + cv::mean(img(r))[1] + cv::mean(img(r))[2]; };
+  const double corner = mean({0, 0, 80, 80}), middle = mean({400, 250, 400, 300});
+  std::printf("zoomed: corner %.0f, middle %.0f (sum of BGR means)\n", corner, middle);
+  EXPECT_LT(corner, 3 * 60.0);  // the backdrop (the page behind is white)
+  EXPECT_GT(middle, corner + 60);  // the overlay photo
 }
 
 TEST_F(CompareCli, ComparesOnAVideoWithItsLabelTrack) {

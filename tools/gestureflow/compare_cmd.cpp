@@ -16,6 +16,7 @@
 #include <set>
 
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
 #include "gf/dataset.hpp"
@@ -44,7 +45,7 @@ struct CompareArgs {
   std::vector<std::string> inputs, sets;
   std::string dataset, classes, labels_map, train_split, json_out, html_out, overlays, results_out;
   std::string models = "out/compare/models", grid = "full";
-  int bootstrap = 1000, gallery = 6, threads = -1, in_flight = 1;
+  int bootstrap = 1000, gallery = 3, threads = -1, in_flight = 1;
   unsigned seed = 1;
   bool retrain = false;
 };
@@ -54,11 +55,24 @@ struct FailedFrame {
   std::string source, node, message;
 };
 
+constexpr int kThumbWidth = 320;  // the gallery's thumbnails, inline in the page
+
 struct Worst {
   ResultRecord rec;
   double rank = 0;
-  std::string png, file;
+  std::string jpeg, file;  // the overlay (full size, JPEG), the --overlays file
+  std::uint64_t tie = 0;    // spreads equal ranks over the data (rule pipelines all answer with score 1)
+  std::string row;          // in the gallery: the truth class, or "rejected"
+  std::size_t of = 0;       // frames like it: the same truth and answer (or reason)
 };
+
+// The gallery's candidates: per kind of mistake (truth and answer, or reason and truth for a rejection) how many
+// there were and the worst few, drawn as they come (bounded: at most --gallery per kind).
+struct Bucket {
+  std::size_t count = 0;
+  std::vector<Worst> best;
+};
+using Buckets = std::map<std::pair<std::string, std::string>, Bucket>;
 
 struct Model {
   std::string node, type, path, provenance, trained_on;
@@ -76,7 +90,7 @@ struct Entry {
   std::vector<Model> models;
   std::vector<ResultRecord> records;
   std::vector<FailedFrame> failed;
-  std::vector<Worst> worst;
+  Buckets buckets;
 };
 
 
@@ -359,10 +373,84 @@ GraphConfig merge(const SourcePlan& sp, const std::vector<Entry*>& live, int thr
 }
 
 double rank_of(const ResultRecord& r) { return r.rejected ? 0.5 * r.score : 1.0 + r.score; }
-bool worse(const Worst& x, const Worst& y) { return x.rank != y.rank ? x.rank > y.rank : x.rec.frame < y.rec.frame; }
+bool worse(const Worst& x, const Worst& y) {
+  if (x.rank != y.rank) return x.rank > y.rank;
+  if (x.tie != y.tie) return x.tie > y.tie;
+  return x.rec.frame < y.rec.frame;
+}
+// A fixed scramble of the frame number (splitmix64): among equal ranks, the frames shown are spread over the data
+// rather than the first ones in file order, and the same for the same data.
+std::uint64_t tie_of(std::uint64_t frame) {
+  std::uint64_t z = frame + 0x9e3779b97f4a7c15ull;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  return z ^ (z >> 31);
+}
 
 std::string truth_of(const ResultRecord& r) { return r.truth.value_or(""); }
 bool correct(const ResultRecord& r) { return r.truth && !r.rejected && r.gesture && *r.gesture == *r.truth; }
+bool rejection(const ResultRecord& r) { return r.rejected || !r.gesture; }
+std::string reason_of(const ResultRecord& r) { return r.rejected ? (r.reason.empty() ? "rejected" : r.reason) : "no_gesture"; }
+// The kind of mistake a wrong record is: (truth, answer) or, for a rejection, ("rejected:" reason, truth).
+std::pair<std::string, std::string> bucket_of(const ResultRecord& r) {
+  if (rejection(r)) return {"rejected:" + reason_of(r), truth_of(r)};
+  return {truth_of(r), *r.gesture};
+}
+// Counts a wrong record; true when it is among the worst `keep` of its kind so far (then it should be drawn).
+bool admits(Buckets& b, const Worst& w, int keep) {
+  Bucket& k = b[bucket_of(w.rec)];
+  ++k.count;
+  return keep > 0 && (static_cast<int>(k.best.size()) < keep || worse(w, k.best.back()));
+}
+void insert(Buckets& b, Worst w, int keep) {
+  auto& v = b[bucket_of(w.rec)].best;
+  v.insert(std::upper_bound(v.begin(), v.end(), w, worse), std::move(w));
+  if (static_cast<int>(v.size()) > keep) v.pop_back();
+}
+
+// What the gallery shows: per truth class (in `classes` order) up to n of its wrong answers, the most frequent
+// kinds of mistake first (one of each kind in turn, the worst of each first); then per rejection reason up to n
+// rejected frames, one truth class after the other.
+std::vector<Worst> pick_gallery(const Buckets& b, const std::vector<std::string>& classes, int n) {
+  std::vector<Worst> out;
+  auto round_robin = [&](std::vector<const Bucket*> ks, const std::string& row) {
+    std::stable_sort(ks.begin(), ks.end(), [](auto* x, auto* y) { return x->count > y->count; });
+    int taken = 0;
+    for (std::size_t i = 0; taken < n; ++i) {
+      bool any = false;
+      for (auto* k : ks)
+        if (i < k->best.size() && taken < n) {
+          Worst w = k->best[i];
+          w.row = row;
+          w.of = k->count;
+          out.push_back(std::move(w));
+          ++taken;
+          any = true;
+        }
+      if (!any) break;
+    }
+  };
+  std::vector<std::string> rows = classes;
+  for (auto& [key, k] : b)
+    if (key.first.rfind("rejected:", 0) != 0 && std::find(rows.begin(), rows.end(), key.first) == rows.end()) rows.push_back(key.first);
+  for (auto& row : rows) {
+    std::vector<const Bucket*> ks;
+    for (auto& [key, k] : b)
+      if (key.first == row) ks.push_back(&k);
+    round_robin(ks, row);
+  }
+  std::vector<std::string> reasons;
+  for (auto& [key, k] : b)
+    if (key.first.rfind("rejected:", 0) == 0 && std::find(reasons.begin(), reasons.end(), key.first) == reasons.end())
+      reasons.push_back(key.first);
+  for (auto& reason : reasons) {
+    std::vector<const Bucket*> ks;
+    for (auto& [key, k] : b)
+      if (key.first == reason) ks.push_back(&k);
+    round_robin(ks, "rejected");
+  }
+  return out;
+}
 
 struct RunOutcome {
   std::size_t frames = 0;
@@ -405,17 +493,18 @@ void draw_worst(Worst& w, const Frame& frame, const Gesture& gs, const Partial& 
   if (!part.regions.empty()) oi.regions = &part.regions.get<HandRegions>();
   if (!part.features.empty()) oi.features = &part.features.get<Features>();
   cv::Mat img = draw_overlay(oi);
-  std::vector<uchar> png;
-  cv::imencode(".png", img, png);
-  w.png.assign(png.begin(), png.end());
+  std::vector<uchar> buf;
+  cv::imencode(".jpg", img, buf, {cv::IMWRITE_JPEG_QUALITY, 90});
+  w.jpeg.assign(buf.begin(), buf.end());
   if (overlays.empty()) return;
+  cv::imencode(".png", img, buf);
   const ResultRecord& r = w.rec;
   char name[96];
   std::snprintf(name, sizeof name, "%06llu_%s_as_%s.png", static_cast<unsigned long long>(r.frame), truth_of(r).c_str(),
                 r.rejected ? ("rejected-" + r.reason).c_str() : r.gesture.value_or("none").c_str());
   const fs::path file = fs::path(overlays) / pipeline / name;
   std::ofstream o(file, std::ios::binary);
-  o.write(w.png.data(), static_cast<std::streamsize>(w.png.size()));
+  o.write(reinterpret_cast<const char*>(buf.data()), static_cast<std::streamsize>(buf.size()));
   if (o.flush()) w.file = file.string();
   else log().warn("{}: cannot write the overlay", file.string());
 }
@@ -538,20 +627,19 @@ RunOutcome run_live(const SourcePlan& sp, std::vector<Entry*>& live, const Compa
         }
       }
       const bool wrong = r.truth && !correct(r);
-      Worst w{r, rank_of(r), "", ""};
-      bool draw = false;
-      if (wrong && !frame.bgr.empty()) {
+      Worst w;
+      w.rec = r;
+      w.rank = rank_of(r);
+      w.tie = tie_of(r.frame);
+      bool draw = false, keep = false;
+      if (wrong) {
         std::lock_guard<std::mutex> lk(mu);
-        draw = !a.overlays.empty() || static_cast<int>(en.worst.size()) < a.gallery ||
-               (a.gallery > 0 && worse(w, en.worst.back()));
+        keep = admits(en.buckets, w, a.gallery);
+        draw = !frame.bgr.empty() && (keep || !a.overlays.empty());
       }
       if (draw) draw_worst(w, frame, gs, part, a.overlays, en.name);
       std::lock_guard<std::mutex> lk(mu);
-      if (draw && a.gallery > 0) {
-        auto& v = en.worst;
-        v.insert(std::upper_bound(v.begin(), v.end(), w, worse), std::move(w));
-        if (static_cast<int>(v.size()) > a.gallery) v.pop_back();
-      }
+      if (keep) insert(en.buckets, std::move(w), a.gallery);
       en.records.push_back(std::move(r));
       bar.update(static_cast<long long>(++records / live.size()));
     });
@@ -574,6 +662,21 @@ RunOutcome run_live(const SourcePlan& sp, std::vector<Entry*>& live, const Compa
     if (n.id == kSourceId) out.source_ms = n.latency;
   collect_failures(rr, sp, live, sources, out);
   return out;
+}
+
+// A pipeline's gallery: from the buckets filled during the run, or (a results file) from its records, unpictured.
+std::vector<Worst> gallery_of(const Entry& e, const std::vector<std::string>& classes, int n) {
+  if (e.live) return pick_gallery(e.buckets, classes, n);
+  Buckets b;
+  for (auto& r : e.records) {
+    if (!r.truth || correct(r)) continue;
+    Worst w;
+    w.rec = r;
+    w.rank = rank_of(r);
+    w.tie = tie_of(r.frame);
+    if (admits(b, w, n)) insert(b, std::move(w), n);
+  }
+  return pick_gallery(b, classes, n);
 }
 
 json latency_json(const LatencySummary& s) {
@@ -677,17 +780,10 @@ json figures(const Entry& e, const std::vector<std::string>& classes, const Comp
   for (auto& f : e.failed) failed.push_back({{"frame", f.frame}, {"source", f.source}, {"node", f.node}, {"message", f.message}});
   j["failed_frames"] = failed;
   json worst = json::array();
-  std::vector<Worst> w = e.worst;
-  if (!e.live) {  // from a results file: the most confident mistakes, without overlays
-    for (auto& r : e.records)
-      if (r.truth && !correct(r)) w.push_back({r, rank_of(r), "", ""});
-    std::sort(w.begin(), w.end(), worse);
-    if (static_cast<int>(w.size()) > a.gallery) w.resize(static_cast<std::size_t>(std::max(0, a.gallery)));
-  }
-  for (auto& x : w)
+  for (auto& x : gallery_of(e, classes, a.gallery))
     worst.push_back({{"frame", x.rec.frame}, {"source", x.rec.source}, {"truth", truth_of(x.rec)},
                      {"gesture", x.rec.gesture ? json(*x.rec.gesture) : json(nullptr)}, {"score", x.rec.score},
-                     {"rejected", x.rec.rejected}, {"reason", x.rec.reason},
+                     {"rejected", x.rec.rejected}, {"reason", x.rec.reason}, {"row", x.row}, {"of", x.of},
                      {"overlay", x.file.empty() ? json(nullptr) : json(x.file)}});
   j["worst"] = worst;
   // For the histogram (bins added once every pipeline is known).
@@ -913,11 +1009,41 @@ void write_outputs(const CompareArgs& a, const json& rep, const std::vector<Entr
     std::cout << "json: " << a.json_out << "\n";
   }
   if (!a.html_out.empty()) {
-    std::map<std::string, std::vector<std::string>> images;
-    for (auto& e : entries)
-      for (auto& w : e.worst) images[e.name].push_back(w.png);
+    // The gallery's pictures: a small JPEG inline in the page, the full-size overlay in a folder beside it.
+    const fs::path page(a.html_out);
+    const std::string folder = page.stem().string() + "_files";
+    const auto classes = rep["dataset"]["classes"].get<std::vector<std::string>>();
+    std::map<std::string, std::vector<GalleryImage>> images;
+    std::size_t written = 0;
+    for (auto& e : entries) {
+      std::string safe = e.name;
+      for (char& c : safe)
+        if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_' && c != '.') c = '_';
+      for (const Worst& w : gallery_of(e, classes, a.gallery)) {
+        GalleryImage gi;
+        if (!w.jpeg.empty()) {
+          const cv::Mat full = cv::imdecode(std::vector<uchar>(w.jpeg.begin(), w.jpeg.end()), cv::IMREAD_COLOR);
+          cv::Mat small;
+          const int tw = std::min(full.cols, kThumbWidth);
+          cv::resize(full, small, {tw, std::max(1, full.rows * tw / std::max(1, full.cols))}, 0, 0, cv::INTER_AREA);
+          std::vector<uchar> buf;
+          cv::imencode(".jpg", small, buf, {cv::IMWRITE_JPEG_QUALITY, 72});
+          gi.thumb.assign(buf.begin(), buf.end());
+          const ResultRecord& r = w.rec;
+          char name[160];
+          std::snprintf(name, sizeof name, "%06llu_%s_as_%s.jpg", static_cast<unsigned long long>(r.frame), truth_of(r).c_str(),
+                        rejection(r) ? ("rejected-" + reason_of(r)).c_str() : r.gesture->c_str());
+          gi.href = folder + "/" + safe + "/" + name;
+          write_file((page.parent_path() / gi.href).string(), w.jpeg, "gallery image");
+          ++written;
+        }
+        images[e.name].push_back(std::move(gi));
+      }
+    }
     write_file(a.html_out, render_compare_html(rep, images), "HTML report");
-    std::cout << "html: " << a.html_out << "\n";
+    std::cout << "html: " << a.html_out;
+    if (written) std::cout << " (its " << written << " full-size gallery images in " << (page.parent_path() / folder).string() << "/)";
+    std::cout << "\n";
   }
   if (!a.overlays.empty() && any_live) std::cout << "overlays: " << a.overlays << "/<pipeline>/\n";
 }
@@ -1012,7 +1138,8 @@ std::function<int()> add_compare_command(CLI::App& app, std::function<bool()> lo
                 "train part; all: every frame; default: the source's split")
       ->check(CLI::IsMember({"person", "seed", "all"}));
   c->add_option("--json", a->json_out, "write every figure here (schema: docs/compare.md)");
-  c->add_option("--html", a->html_out, "write a self-contained HTML report here");
+  c->add_option("--html", a->html_out,
+                 "write the HTML report here (one page; the gallery's full-size overlays go to <name>_files/ beside it)");
   c->add_option("--overlays", a->overlays, "write the overlay of every misclassified or rejected frame to DIR/<pipeline>/");
   c->add_option("--results", a->results_out, "write every pipeline's per-frame records (results-file format) here");
   c->add_option("--models", a->models, "where models trained by compare go")->default_val("out/compare/models");
@@ -1023,7 +1150,11 @@ std::function<int()> add_compare_command(CLI::App& app, std::function<bool()> lo
       ->allow_extra_args(false);
   c->add_option("--bootstrap", a->bootstrap, "bootstrap resamples for the macro-F1 interval")->default_val(1000)->check(CLI::Range(1, 1000000));
   c->add_option("--seed", a->seed, "bootstrap seed")->default_val(1);
-  c->add_option("--gallery", a->gallery, "worst misclassified frames shown per pipeline")->default_val(6)->check(CLI::Range(0, 1000));
+  c->add_option("--gallery", a->gallery,
+                 "frames the HTML gallery pictures per pipeline: N per class (its worst wrong answers, the most frequent "
+                 "kinds of mistake first) and N per rejection reason")
+      ->default_val(3)
+      ->check(CLI::Range(0, 1000));
   c->add_option("--in-flight", a->in_flight,
                 "frames in the pipelines at once: 1 times each frame alone (end-to-end = response time); 0 = free-running")
       ->default_val(1)

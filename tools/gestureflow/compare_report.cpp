@@ -1,5 +1,5 @@
-// The two faces of a compare report: the terminal table and the self-contained HTML page (inline CSS and SVG,
-// overlays as data: URIs, no script, nothing fetched). Both read only the JSON report, so they show the same
+// The two faces of a compare report: the terminal table and the HTML page (inline CSS and SVG, thumbnails as
+// data: URIs, the full-size overlays in a folder beside it, no script, nothing fetched). Both read only the JSON report, so they show the same
 // figures as --json.
 #include <algorithm>
 #include <cmath>
@@ -229,8 +229,8 @@ std::string histogram_svg(const json& h) {
   s << "<line x1=\"" << l << "\" y1=\"" << t << "\" x2=\"" << l << "\" y2=\"" << t + ph << "\" stroke=\"#444\"/>";
   for (int k = 0; k <= 4; ++k) {
     const double x = l + (w - l - 10) * k / 4.0;
-    s << "<text x=\"" << fmt("%.1f", x) << "\" y=\"" << ht - 14 << "\" text-anchor=\"middle\" class=\"tick\">"
-      << fmt("%.2f", lo + (hi - lo) * k / 4.0) << "</text>";
+    s << "<text x=\"" << fmt("%.1f", x) << "\" y=\"" << ht - 14 << "\" text-anchor=\"" << (k == 4 ? "end" : "middle")
+      << "\" class=\"tick\">" << fmt("%.2f", lo + (hi - lo) * k / 4.0) << "</text>";
   }
   s << "<text x=\"" << (w + l) / 2 << "\" y=\"" << ht - 1 << "\" text-anchor=\"middle\" class=\"axis\">end-to-end ms</text>";
   s << "<text x=\"" << l - 4 << "\" y=\"" << t + 10 << "\" text-anchor=\"end\" class=\"tick\">" << mx << "</text>";
@@ -302,19 +302,150 @@ std::string reasons_svg(const json& p) {
   return s.str();
 }
 
+
+const char* kPipeColors[] = {"#3182bd", "#e6550d", "#31a354", "#756bb1", "#636363", "#e7ba52", "#d6616b", "#17becf"};
+
+// Per-class F1 of every pipeline as grouped bars: one group per truth class, one bar per pipeline.
+std::string f1_bars_svg(const json& ps) {
+  std::vector<std::string> labels;
+  for (auto& p : ps)
+    for (auto& c : p["per_class"])
+      if (c["support"].get<std::size_t>() > 0 &&
+          std::find(labels.begin(), labels.end(), c["label"].get<std::string>()) == labels.end())
+        labels.push_back(c["label"]);
+  const int np = static_cast<int>(ps.size()), nl = static_cast<int>(labels.size());
+  const int bw = np <= 2 ? 22 : np <= 4 ? 16 : 10, gap = 18, l = 44, t = 14, ph = 200, b = 40;
+  const int gw = bw * np + gap;
+  std::size_t longest = 4;
+  for (auto& p : ps) longest = std::max(longest, p["name"].get<std::string>().size());
+  const int plot_right = l + gw * nl + 10, legend_w = 30 + 7 * static_cast<int>(longest);
+  const int w = plot_right + legend_w, h = std::max(t + ph + b, 20 * np + 20);
+  std::ostringstream s;
+  s << "<svg class=\"chart f1bars\" width=\"" << w << "\" height=\"" << h << "\" viewBox=\"0 0 " << w << " " << h
+    << "\" xmlns=\"http://www.w3.org/2000/svg\" role=\"img\" aria-label=\"per-class F1 of every pipeline\">";
+  for (int k = 0; k < np; ++k)  // the legend, right of the plot
+    s << "<rect x=\"" << plot_right + 10 << "\" y=\"" << t + 20 * k << "\" width=\"12\" height=\"10\" fill=\"" << kPipeColors[k % 8]
+      << "\"/><text x=\"" << plot_right + 26 << "\" y=\"" << t + 9 + 20 * k << "\" class=\"tick\">"
+      << esc(ps[static_cast<std::size_t>(k)]["name"].get<std::string>()) << "</text>";
+  for (int g = 0; g <= 4; ++g) {
+    const double y = t + ph - ph * g / 4.0;
+    s << "<line x1=\"" << l << "\" y1=\"" << fmt("%.1f", y) << "\" x2=\"" << plot_right << "\" y2=\"" << fmt("%.1f", y)
+      << "\" stroke=\"" << (g == 0 ? "#444" : "#e3e3e3") << "\"/><text x=\"" << l - 6 << "\" y=\"" << fmt("%.1f", y + 4)
+      << "\" text-anchor=\"end\" class=\"tick\">" << fmt("%.2f", g / 4.0) << "</text>";
+  }
+  for (int c = 0; c < nl; ++c) {
+    const int gx = l + gap / 2 + gw * c;
+    for (int k = 0; k < np; ++k) {
+      double f1 = 0;
+      bool has = false;
+      for (auto& pc : ps[static_cast<std::size_t>(k)]["per_class"])
+        if (pc["label"] == labels[static_cast<std::size_t>(c)] && pc["support"].get<std::size_t>() > 0) f1 = pc["f1"], has = true;
+      const double hgt = ph * f1;
+      s << "<rect x=\"" << gx + bw * k << "\" y=\"" << fmt("%.1f", t + ph - hgt) << "\" width=\"" << bw - 2 << "\" height=\""
+        << fmt("%.1f", std::max(hgt, has ? 1.0 : 0.0)) << "\" fill=\"" << kPipeColors[k % 8] << "\"><title>"
+        << esc(ps[static_cast<std::size_t>(k)]["name"].get<std::string>()) << ", class " << esc(labels[static_cast<std::size_t>(c)])
+        << ": F1 " << (has ? fmt("%.3f", f1) : std::string("-")) << "</title></rect>";
+    }
+    s << "<text x=\"" << gx + bw * np / 2 << "\" y=\"" << t + ph + 16 << "\" text-anchor=\"middle\" class=\"tick\">"
+      << esc(labels[static_cast<std::size_t>(c)]) << "</text>";
+  }
+  s << "<text x=\"" << (l + plot_right) / 2 << "\" y=\"" << t + ph + 34 << "\" text-anchor=\"middle\" class=\"axis\">truth class</text>";
+  s << "</svg>";
+  return s.str();
+}
+
+// The gallery of one pipeline: per truth class its mistakes (what it was taken for, how often) and the pictured
+// worst ones; then the rejected frames by reason. A thumbnail opens its full-size overlay (CSS :target, no script).
+std::string gallery_html(const json& p, std::size_t pi, const std::vector<GalleryImage>* imgs) {
+  std::ostringstream h;
+  const std::string gid = "g" + std::to_string(pi);
+  h << "<h3 id=\"" << gid << "\">Gallery</h3><p class=\"meta\">Per class, its worst wrong answers (the most frequent kinds "
+       "of mistake first, the most confident of each first); then rejected frames, per reason. Click a picture to "
+       "enlarge it.</p>";
+  const json& conf = p["confusion"];
+  const auto rows = conf["rows"].get<std::vector<std::string>>();
+  const auto cols = conf["columns"].get<std::vector<std::string>>();
+  const auto counts = conf["counts"].get<std::vector<std::vector<std::size_t>>>();
+  std::size_t k = 0;
+  auto figure = [&](const json& w, std::size_t idx) {
+    const GalleryImage* gi = imgs && idx < imgs->size() ? &(*imgs)[idx] : nullptr;
+    std::ostringstream cap;
+    cap << "frame " << w["frame"].get<std::uint64_t>() << ": truth <b>" << esc(w["truth"].get<std::string>()) << "</b>, ";
+    if (w["rejected"].get<bool>() || w["gesture"].is_null())
+      cap << "rejected (" << esc(w["reason"].get<std::string>().empty() ? "no gesture" : w["reason"].get<std::string>()) << ")";
+    else
+      cap << "said <b>" << esc(w["gesture"].get<std::string>()) << "</b> (score " << fmt("%.2f", w["score"]) << ")";
+    if (w.contains("of")) cap << ", 1 of " << w["of"].get<std::size_t>() << " such";
+    const std::string zid = "z" + std::to_string(pi) + "-" + std::to_string(idx);
+    h << "<figure>";
+    if (gi && !gi->thumb.empty()) {
+      h << "<a href=\"#" << zid << "\"><img alt=\"overlay of frame " << w["frame"].get<std::uint64_t>()
+        << "\" src=\"data:image/jpeg;base64," << base64(gi->thumb) << "\"></a>";
+    }
+    h << "<figcaption>" << cap.str() << "<br><small>" << esc(w["source"].get<std::string>()) << "</small></figcaption></figure>";
+    if (gi && !gi->href.empty())
+      h << "<div class=\"zoom\" id=\"" << zid << "\"><a href=\"#" << gid << "\" title=\"close\"><img loading=\"lazy\" alt=\"overlay of frame "
+        << w["frame"].get<std::uint64_t>() << ", full size\" src=\"" << esc(gi->href) << "\"></a><p>" << cap.str()
+        << " &middot; <a href=\"" << esc(gi->href) << "\">the file</a> &middot; <a href=\"#" << gid << "\">close</a></p></div>";
+  };
+  const json& worst = p["worst"];
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    std::size_t total = 0;
+    for (auto v : counts[r]) total += v;
+    if (total == 0) continue;
+    std::string said;
+    std::vector<std::pair<std::size_t, std::string>> off;
+    for (std::size_t c = 0; c < cols.size(); ++c)
+      if (cols[c] != rows[r] && counts[r][c] > 0) off.emplace_back(counts[r][c], cols[c]);
+    std::stable_sort(off.begin(), off.end(), [](auto& x, auto& y) { return x.first > y.first; });
+    for (auto& [n, col] : off)
+      said += (said.empty() ? "" : " &middot; ") + std::string(col == "rejected" ? "rejected" : "said " + esc(col)) + ": " +
+              std::to_string(n);
+    h << "<div class=\"grow\"><div class=\"ghead\"><b>truth " << esc(rows[r]) << "</b><br><small>" << total << " frames";
+    if (off.empty()) h << ", all right";
+    h << "</small><br><small>" << said << "</small></div><div class=\"thumbs\">";
+    bool any = false;
+    for (std::size_t i = 0; i < worst.size(); ++i)
+      if (worst[i].value("row", std::string()) == rows[r]) figure(worst[i], i), any = true;
+    if (!any) h << "<p class=\"meta\">" << (off.empty() ? "no mistake" : "only rejections (below)") << "</p>";
+    h << "</div></div>";
+  }
+  // Rejections, by reason.
+  std::size_t rejected = 0;
+  std::string reasons;
+  for (auto& [reason, v] : p["rejected_by_reason"].items()) {
+    rejected += v["count"].get<std::size_t>();
+    reasons += (reasons.empty() ? "" : " &middot; ") + esc(reason) + ": " + std::to_string(v["count"].get<std::size_t>());
+  }
+  h << "<div class=\"grow rejected\"><div class=\"ghead\"><b>rejected</b><br><small>" << rejected << " frames</small><br><small>"
+    << reasons << "</small></div><div class=\"thumbs\">";
+  bool any = false;
+  for (std::size_t i = 0; i < worst.size(); ++i)
+    if (worst[i].value("row", std::string()) == "rejected") figure(worst[i], i), any = true;
+  if (!any) h << "<p class=\"meta\">no frame rejected</p>";
+  h << "</div></div>";
+  (void)k;
+  return h.str();
+}
+
 const char* kCss = R"(body{font:14px/1.4 system-ui,-apple-system,"Segoe UI",sans-serif;margin:24px;color:#222;background:#fff}
 h1{font-size:22px;margin:0 0 4px}h2{font-size:18px;margin:28px 0 8px;border-bottom:1px solid #ddd;padding-bottom:4px}
 h3{font-size:15px;margin:14px 0 6px}.meta{color:#555}table{border-collapse:collapse;margin:6px 0}
 td,th{border:1px solid #ddd;padding:3px 8px;text-align:right}th{background:#f4f4f4}td:first-child,th:first-child{text-align:left}
 .grid{display:flex;flex-wrap:wrap;gap:24px;align-items:flex-start}.card{border:1px solid #ddd;border-radius:6px;padding:12px;margin:12px 0}
 svg text.tick{font-size:11px;fill:#333}svg text.axis{font-size:11px;fill:#666;font-style:italic}svg text.cell{font-size:11px}
-svg text.label{font-size:13px;fill:#222}figure{margin:0;width:180px}figure img{width:180px;height:auto;image-rendering:pixelated;border:1px solid #ccc}
-figcaption{font-size:12px;color:#333}.warn{color:#a33}td.sub{padding-left:22px;color:#444})";
+svg text.label{font-size:13px;fill:#222}figure{margin:0;width:320px}figure img{width:320px;height:auto;border:1px solid #ccc;cursor:zoom-in}
+figcaption{font-size:12px;color:#333}.warn{color:#a33}td.sub{padding-left:22px;color:#444}
+.grow{display:flex;gap:16px;border-top:1px solid #eee;padding:10px 0}.ghead{width:170px;flex:none;font-size:13px}
+.thumbs{display:flex;flex-wrap:wrap;gap:14px}.grow.rejected .ghead b{color:#a33}
+.zoom{display:none;position:fixed;inset:0;z-index:9;background:rgba(0,0,0,.88);flex-direction:column;align-items:center;justify-content:center}
+.zoom:target{display:flex}.zoom img{max-width:96vw;max-height:88vh;cursor:zoom-out}.zoom p{color:#eee;font-size:14px}.zoom p a{color:#9cf}
+.cm h3{margin:0 0 4px})";
 
 }  // namespace
 
 std::string render_compare_html(const nlohmann::ordered_json& rep,
-                                const std::map<std::string, std::vector<std::string>>& images) {
+                                const std::map<std::string, std::vector<GalleryImage>>& images) {
   std::ostringstream h;
   const json& ds = rep["dataset"];
   const json& ps = rep["pipelines"];
@@ -355,7 +486,15 @@ std::string render_compare_html(const nlohmann::ordered_json& rep,
         << pval(m["p_value"]) << "</td><td>" << esc(m["method"].get<std::string>()) << "</td></tr>";
     h << "</table>";
   }
+  h << "<h2>Confusion matrices</h2><p class=\"meta\">Rows: truth; columns: the answer, then rejected. A cell's shade is its "
+       "share of the row.</p><div class=\"grid\">";
+  for (auto& p : ps)
+    h << "<div class=\"cm\"><h3>" << esc(p["name"].get<std::string>()) << " &middot; " << pct(p["accuracy"]) << "</h3>"
+      << heatmap(p["confusion"]) << "</div>";
+  h << "</div>";
+  h << "<h2>Per-class F1</h2>" << f1_bars_svg(ps);
 
+  std::size_t pi = 0;
   for (auto& p : ps) {
     const std::string name = p["name"];
     h << "<h2>" << esc(name) << "</h2><div class=\"card\"><p class=\"meta\">";
@@ -368,7 +507,7 @@ std::string render_compare_html(const nlohmann::ordered_json& rep,
         << (trained ? "trained by this compare on " + esc(on)
                     : "given" + (on.empty() ? std::string() : " (its file says: trained on " + esc(on) + ")"));
     }
-    h << "</p><div class=\"grid\"><div><h3>Confusion (rows: truth)</h3>" << heatmap(p["confusion"]) << "</div>";
+    h << "</p><div class=\"grid\">";
     h << "<div><h3>Per class</h3><table><tr><th>class</th><th>n</th><th>precision</th><th>recall</th><th>F1</th></tr>";
     for (auto& c : p["per_class"])
       h << "<tr><td>" << esc(c["label"].get<std::string>()) << "</td><td>" << c["support"].get<std::size_t>() << "</td><td>"
@@ -385,25 +524,8 @@ std::string render_compare_html(const nlohmann::ordered_json& rep,
     for (auto& [n, l] : p["latency_ms"]["nodes"].items()) lrow(n, l);
     lrow("end to end", p["latency_ms"]["e2e"]);
     h << "</table></div></div>";
-    h << "<h3>Worst misclassified frames</h3>";
-    if (p["worst"].empty()) h << "<p>none</p>";
-    h << "<div class=\"grid\">";
     const auto it = images.find(name);
-    std::size_t k = 0;
-    for (auto& w : p["worst"]) {
-      const std::string png = it != images.end() && k < it->second.size() ? it->second[k] : std::string();
-      ++k;
-      h << "<figure>";
-      if (!png.empty()) h << "<img alt=\"overlay of frame " << w["frame"].get<std::uint64_t>() << "\" src=\"data:image/png;base64," << base64(png) << "\">";
-      h << "<figcaption>frame " << w["frame"].get<std::uint64_t>() << ": truth <b>" << esc(w["truth"].get<std::string>()) << "</b>, ";
-      if (w["rejected"].get<bool>())
-        h << "rejected (" << esc(w["reason"].get<std::string>()) << ")";
-      else
-        h << "said <b>" << esc(w["gesture"].is_null() ? "?" : w["gesture"].get<std::string>()) << "</b> (score "
-          << fmt("%.2f", w["score"]) << ")";
-      h << "<br><small>" << esc(w["source"].get<std::string>()) << "</small></figcaption></figure>";
-    }
-    h << "</div>";
+    h << gallery_html(p, pi++, it == images.end() ? nullptr : &it->second);
     if (!p["failed_frames"].empty()) {
       h << "<h3 class=\"warn\">Failed frames (" << p["failed_frames"].size() << ")</h3><table><tr><th>frame</th><th>source</th><th>node</th><th>error</th></tr>";
       for (auto& f : p["failed_frames"])

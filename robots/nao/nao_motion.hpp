@@ -87,6 +87,7 @@ class NaoRobot {
   const std::vector<PathPoint>& path() const { return path_; }
   NaoSim& sim() { return *sim_; }
   const NaoSim& sim() const { return *sim_; }
+  const MotionParams& params() const { return mp_; }
   /// Back on its feet at the origin (after a fall).
   void reset();
   /// Called after every control tick (for video capture).

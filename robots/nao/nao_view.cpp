@@ -58,13 +58,46 @@ cv::Mat render_frame(const NaoRobot& robot, const cv::Size& size, const Camera& 
   return img;
 }
 
+std::vector<CommandedPose> commanded_poses(const NaoRobot& robot) {
+  std::vector<CommandedPose> out;
+  const auto& recs = robot.records();
+  if (recs.empty()) return out;
+  const MotionParams& mp = robot.params();
+  CommandedPose p{recs.front().x0, recs.front().y0, recs.front().heading0, -1};
+  out.push_back(p);
+  int k = 0;
+  for (const auto& r : recs) {
+    if (r.motion == "stand" && r.t_end <= r.t_start) continue;
+    ++k;
+    const int n = std::min(r.steps_requested > 0 ? r.steps_requested : mp.max_steps, mp.max_steps);
+    if (r.motion == "walk_forward" || r.motion == "walk_backward") {
+      // As the engine plans it (plan_walk): steps 1..n-1 advance, step n closes the stance; backward at 0.6 x.
+      const double d = (r.motion == "walk_forward" ? 1.0 : -0.6) * std::max(0, n - 1) * mp.gait.step_length;
+      p.x += d * std::cos(p.heading), p.y += d * std::sin(p.heading);
+    } else if (r.motion == "turn_left") {
+      p.heading += M_PI / 2;
+    } else if (r.motion == "turn_right") {
+      p.heading -= M_PI / 2;
+    } else if (r.motion == "turn_back") {
+      p.heading += M_PI;
+    } else {
+      continue;  // stand, sit_down, stand_up: the robot stays where it is
+    }
+    p.command = k;
+    out.push_back(p);
+  }
+  return out;
+}
+
 bool write_footprint_plot(const std::string& path, const NaoRobot& robot, const std::string& title) {
   const int W = 900, H = 900, M = 70;
   const auto& path_pts = robot.path();
   const auto& tds = robot.touchdowns();
+  const auto ideal = commanded_poses(robot);
   double x0 = -0.3, x1 = 0.3, y0 = -0.3, y1 = 0.3;
   for (const auto& p : path_pts) x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
   for (const auto& t : tds) x0 = std::min(x0, t.x), x1 = std::max(x1, t.x), y0 = std::min(y0, t.y), y1 = std::max(y1, t.y);
+  for (const auto& p : ideal) x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
   const double span = std::max(x1 - x0, y1 - y0) + 0.3, cx = (x0 + x1) / 2, cy = (y0 + y1) / 2;
   const double k = (W - 2 * M) / span;
   auto px = [&](double x, double y) {
@@ -104,6 +137,22 @@ bool write_footprint_plot(const std::string& path, const NaoRobot& robot, const 
     cv::polylines(img, std::vector<std::vector<cv::Point>>{{pts, pts + 4}}, true, col, 1, cv::LINE_AA);
     cv::putText(img, std::to_string(n), px(fx, fy) + cv::Point(-4, 4), cv::FONT_HERSHEY_SIMPLEX, 0.32, col, 1, cv::LINE_AA);
   }
+  // The commanded path, dashed: where an ideal robot would be after each command (n x step_length, 90/180 degree
+  // turns), a small arrow for its heading after each.
+  const cv::Scalar cmd_col(150, 150, 150);
+  auto dashed = [&](cv::Point a, cv::Point b, const cv::Scalar& col, int thick) {
+    const double len = std::hypot(b.x - a.x, b.y - a.y);
+    for (double s0 = 0; s0 < len; s0 += 12) {
+      const double s1 = std::min(len, s0 + 7);
+      cv::line(img, a + (b - a) * (s0 / len), a + (b - a) * (s1 / len), col, thick, cv::LINE_AA);
+    }
+  };
+  for (std::size_t i = 1; i < ideal.size(); ++i) dashed(px(ideal[i - 1].x, ideal[i - 1].y), px(ideal[i].x, ideal[i].y), cmd_col, 2);
+  for (std::size_t i = 1; i < ideal.size(); ++i) {
+    const auto& q = ideal[i];
+    cv::arrowedLine(img, px(q.x, q.y), px(q.x + 0.05 * std::cos(q.heading), q.y + 0.05 * std::sin(q.heading)), cmd_col, 2,
+                    cv::LINE_AA, 0, 0.4);
+  }
   for (std::size_t i = 1; i < path_pts.size(); ++i)
     cv::line(img, px(path_pts[i - 1].x, path_pts[i - 1].y), px(path_pts[i].x, path_pts[i].y), cv::Scalar(40, 40, 40), 2, cv::LINE_AA);
   // Each motion: a numbered dot where it began, and a line in the list at the bottom left.
@@ -131,8 +180,31 @@ bool write_footprint_plot(const std::string& path, const NaoRobot& robot, const 
                     cv::LINE_AA, 0, 0.35);
   }
   cv::putText(img, title, {M, 30}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-  cv::putText(img, cv::format("grid %.1f m; left foot blue, right foot red (numbered per motion); torso path black; end = arrow", step),
-              {M, 52}, cv::FONT_HERSHEY_SIMPLEX, 0.42, cv::Scalar(90, 90, 90), 1, cv::LINE_AA);
+  cv::putText(img, cv::format("top view, grid %.1f m", step), {M, 52}, cv::FONT_HERSHEY_SIMPLEX, 0.42, cv::Scalar(90, 90, 90), 1,
+              cv::LINE_AA);
+  // The legend, in a box at the top right of the plot.
+  {
+    const int lw = 300, lh = 118, lx = plot.br().x - lw - 8, ly = plot.y + 8;
+    cv::rectangle(img, {lx, ly, lw, lh}, cv::Scalar(255, 255, 255), cv::FILLED);
+    cv::rectangle(img, {lx, ly, lw, lh}, cv::Scalar(180, 180, 180), 1);
+    auto text = [&](int row, const std::string& s) {
+      cv::putText(img, s, {lx + 44, ly + 20 + 18 * row}, cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(50, 50, 50), 1, cv::LINE_AA);
+    };
+    const int sx = lx + 10;
+    auto yrow = [&](int row) { return ly + 16 + 18 * row; };
+    cv::rectangle(img, {sx, yrow(0) - 4, 26, 9}, cv::Scalar(200, 120, 40), 1, cv::LINE_AA);
+    text(0, "left foot (numbered per motion)");
+    cv::rectangle(img, {sx, yrow(1) - 4, 26, 9}, cv::Scalar(50, 60, 210), 1, cv::LINE_AA);
+    text(1, "right foot");
+    cv::line(img, {sx, yrow(2)}, {sx + 26, yrow(2)}, cv::Scalar(40, 40, 40), 2, cv::LINE_AA);
+    text(2, "torso path (simulated)");
+    dashed({sx, yrow(3)}, {sx + 26, yrow(3)}, cmd_col, 2);
+    text(3, "commanded path and headings");
+    cv::circle(img, {sx + 13, yrow(4)}, 4, cv::Scalar(0, 140, 0), cv::FILLED, cv::LINE_AA);
+    text(4, "where command k began (list below)");
+    cv::arrowedLine(img, {sx, yrow(5)}, {sx + 26, yrow(5)}, cv::Scalar(0, 0, 0), 2, cv::LINE_AA, 0, 0.35);
+    text(5, "the robot at the end");
+  }
   try {
     return cv::imwrite(path, img);
   } catch (const cv::Exception&) {

@@ -16,7 +16,19 @@ std::vector<Primitive> primitives_of(const NaoSim& sim);
 Camera follow_camera(const NaoStatus& s);
 /// One frame: the robot, the grid, and a caption (motion, phase, steps, time).
 cv::Mat render_frame(const NaoRobot& robot, const cv::Size& size, const Camera& cam);
-/// Top-down plot: the torso's path, every footprint (left blue, right red, numbered per walk), start and end.
+/// Where an ideal robot would be after each command of `robot.records()` (walks as the engine plans them: n steps
+/// (capped at max_steps) advance (n - 1) x step_length, backward 0.6 x that; turns: 90 or 180 degrees; sit/stand:
+/// in place), starting where the first began. `command` is the
+/// 1-based number of the command in the plot's list (-1 for the start).
+struct CommandedPose {
+  double x = 0, y = 0, heading = 0;
+  int command = -1;
+};
+std::vector<CommandedPose> commanded_poses(const NaoRobot& robot);
+
+/// Top-down plot with axes in metres and a legend: the torso's path, every footprint (left blue, right red,
+/// numbered per motion), the commanded path, a numbered marker where each command began with the list of
+/// commands, the end pose.
 bool write_footprint_plot(const std::string& path, const NaoRobot& robot, const std::string& title);
 
 }  // namespace gf::robots::nao

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <regex>
 
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
@@ -295,6 +296,41 @@ TEST(NaoView, RendersTheRobotAndAFootprintPlot) {
   EXPECT_GT(std::filesystem::file_size(dir.str("f.png")), 5000u);
   EXPECT_EQ(robot.touchdowns().size(), 4u);
   EXPECT_FALSE(write_footprint_plot("/nonexistent/dir/f.png", robot, "test"));
+}
+
+TEST(NaoView, TheFootprintPlotShowsTheCommandedPathAndALegend) {
+  NaoRobot robot(builtin_model());
+  robot.advance_to(0.5);
+  robot.request("walk_forward", 4);
+  robot.settle(20);
+  robot.request("turn_left");
+  robot.settle(20);
+  robot.request("walk_forward", 2);
+  robot.settle(20);
+  // The ideal robot: 4 steps = 3 x 0.05 m ahead (the 4th closes the stance), a quarter turn left, 2 steps = 0.05 m
+  // along +y.
+  const auto ideal = commanded_poses(robot);
+  ASSERT_EQ(ideal.size(), 4u);
+  EXPECT_EQ(ideal[0].command, -1);
+  EXPECT_NEAR(ideal[1].x - ideal[0].x, 0.15, 1e-6);
+  EXPECT_NEAR(ideal[2].heading - ideal[0].heading, M_PI / 2, 1e-9);
+  EXPECT_NEAR(ideal[3].x - ideal[0].x, 0.15, 1e-3);
+  EXPECT_NEAR(ideal[3].y - ideal[0].y, 0.05, 1e-3);
+  EXPECT_EQ(ideal[3].command, 3);
+  // The real one got near it.
+  const auto s = robot.status();
+  std::printf("commanded end (%.3f, %.3f), simulated (%.3f, %.3f) m\n", ideal[3].x, ideal[3].y, s.x, s.y);
+  EXPECT_NEAR(s.x, ideal[3].x, 0.03);
+  EXPECT_NEAR(s.y, ideal[3].y, 0.03);
+  gf::test::TempDir dir("nao_plot");
+  ASSERT_TRUE(write_footprint_plot(dir.str("f.png"), robot, "test"));
+  const cv::Mat img = cv::imread(dir.str("f.png"));
+  ASSERT_EQ(img.size(), cv::Size(900, 900));
+  // The commanded path's grey dashes and the legend's white box with its border at the top right.
+  cv::Mat grey;
+  cv::inRange(img, cv::Scalar(145, 145, 145), cv::Scalar(155, 155, 155), grey);
+  EXPECT_GT(cv::countNonZero(grey), 100);
+  EXPECT_EQ(img.at<cv::Vec3b>(78, 522), cv::Vec3b(180, 180, 180));  // the legend box's top-left corner
 }
 
 TEST(NaoPipeline, P1NaoRunsItsScriptExactlyAndNeverFalls) {

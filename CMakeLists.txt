@@ -36,15 +36,22 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 
-# gf_add_plugin(NAME SOURCES...): one shared library per plugin folder, loaded at run time.
+# gf_add_plugin(NAME [COMPONENT C] SOURCES...): one shared library per plugin folder, loaded at run time. COMPONENT
+# is the install component, hence the .deb it ships in: `main` (gestureflow) unless given (`ros`: gestureflow-ros).
 function(gf_add_plugin name)
-  add_library(${name} MODULE ${ARGN})
+  cmake_parse_arguments(GFP "" "COMPONENT" "" ${ARGN})
+  if(NOT GFP_COMPONENT)
+    set(GFP_COMPONENT main)
+  endif()
+  add_library(${name} MODULE ${GFP_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE gestureflow_core)
   set_target_properties(${name} PROPERTIES PREFIX "" OUTPUT_NAME ${name}
                         LIBRARY_OUTPUT_DIRECTORY ${GF_PLUGIN_OUTPUT_DIR})
-  install(TARGETS ${name} LIBRARY DESTINATION ${GF_PLUGIN_SUBDIR})
+  install(TARGETS ${name} LIBRARY DESTINATION ${GF_PLUGIN_SUBDIR} COMPONENT ${GFP_COMPONENT})
   set_property(GLOBAL APPEND PROPERTY GF_PLUGINS ${name})
+  set_property(GLOBAL APPEND PROPERTY GF_COMPONENTS ${GFP_COMPONENT})
 endfunction()
+set(CMAKE_INSTALL_DEFAULT_COMPONENT_NAME main)
 
 add_subdirectory(core)
 add_subdirectory(plugins)
@@ -61,18 +68,33 @@ install(DIRECTORY pipelines/ DESTINATION ${CMAKE_INSTALL_DATADIR}/gestureflow/pi
 install(FILES LICENSE README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(DIRECTORY docs/examples DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
-# Packaging: `cpack -G DEB` (in the build folder) makes gestureflow_<version>_<arch>.deb. Its dependencies are the
-# Debian library packages the binaries link, found by dpkg-shlibdeps; the SDK's -dev packages are recommended.
+# Packaging: `cpack -G DEB` (in the build folder) makes gestureflow_<version>_<arch>.deb (the command, core, the
+# SDK, every plugin that needs no ROS, the pipelines) and, where the ROS bridges were built, gestureflow-ros_...deb
+# (RosTwistPublisher, RosbagSource, Ros2TwistPublisher), so the main package does not pull in ROS 1's libraries.
+# Their dependencies are the Debian library packages the binaries link, found by dpkg-shlibdeps; the SDK's -dev
+# packages are recommended.
 set(CPACK_PACKAGE_NAME gestureflow)
 set(CPACK_PACKAGE_VENDOR "the gestureflow authors")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "camera hand gestures to robot motion: YAML pipelines of plugins, two papers reproduced")
 set(CPACK_PACKAGE_CONTACT "gestureflow developers <gestureflow@localhost>")
 set(CPACK_RESOURCE_FILE_LICENSE ${PROJECT_SOURCE_DIR}/LICENSE)
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEB_COMPONENT_INSTALL ON)
+get_property(GF_ALL_COMPONENTS GLOBAL PROPERTY GF_COMPONENTS)
+list(APPEND GF_ALL_COMPONENTS main)
+list(REMOVE_DUPLICATES GF_ALL_COMPONENTS)
+set(CPACK_COMPONENTS_ALL ${GF_ALL_COMPONENTS})
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_STRIP_FILES ON)
-set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "libopencv-dev, libyaml-cpp-dev, libspdlog-dev, cmake, opencv-data")
-set(CPACK_DEBIAN_PACKAGE_DESCRIPTION "gestureflow turns a camera's view of a hand into robot motion.\n Pipelines are YAML graphs of shared-library plugins; ships P1 (skin + SVM, NAO) and P2\n (rules, TurtleBot), simulated robots, compare reports, and the SDK to build plugins\n (find_package(gestureflow), pkg-config gestureflow).")
+set(CPACK_DEBIAN_MAIN_PACKAGE_NAME gestureflow)
+set(CPACK_DEBIAN_MAIN_PACKAGE_RECOMMENDS "libopencv-dev, libyaml-cpp-dev, libspdlog-dev, cmake, opencv-data")
+set(CPACK_DEBIAN_MAIN_DESCRIPTION "gestureflow turns a camera's view of a hand into robot motion.\n Pipelines are YAML graphs of shared-library plugins; ships P1 (skin + SVM, NAO) and P2\n (rules, TurtleBot), simulated robots, compare reports, and the SDK to build plugins\n (find_package(gestureflow), pkg-config gestureflow).")
+set(CPACK_COMPONENT_MAIN_DESCRIPTION "${CPACK_DEBIAN_MAIN_DESCRIPTION}")
+set(CPACK_DEBIAN_ROS_PACKAGE_NAME gestureflow-ros)
+set(CPACK_DEBIAN_ROS_PACKAGE_DEPENDS "gestureflow (= ${PROJECT_VERSION})")
+set(CPACK_COMPONENT_ROS_DESCRIPTION "gestureflow's ROS bridges.\n RosTwistPublisher and RosbagSource (ROS 1) and Ros2TwistPublisher (ROS 2 over Cyclone DDS) plugins\n for gestureflow.")
+# The ROS plugins link libgestureflow_core from the main package: dpkg-shlibdeps finds it in the staging tree.
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS_PRIVATE_DIRS ${CMAKE_BINARY_DIR}/lib)
 include(CPack)

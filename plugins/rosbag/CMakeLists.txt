@@ -9,7 +9,7 @@ message(STATUS "ROS 1 found: building the ROS bag source")
 add_library(gf_ros_deps INTERFACE)  # the name the tests link
 target_link_libraries(gf_ros_deps INTERFACE ROS1::rosbag)
 
-gf_add_plugin(gf_rosbag plugin.cpp rosbag_source_node.cpp)
+gf_add_plugin(gf_rosbag COMPONENT ros plugin.cpp rosbag_source_node.cpp)
 target_link_libraries(gf_rosbag PRIVATE gf_ros_deps)
 # ROS 1 message headers use std::allocator<void>::rebind, which C++20 removed: this plugin is C++17
 # (same compiler and standard library, so its build id matches core's).

@@ -9,7 +9,7 @@ message(STATUS "ROS 1 roscpp found: building RosTwistPublisher")
 add_library(gf_roscpp_deps INTERFACE)  # the name the tests link
 target_link_libraries(gf_roscpp_deps INTERFACE ROS1::roscpp)
 
-gf_add_plugin(gf_ros plugin.cpp ros_twist_publisher_node.cpp)
+gf_add_plugin(gf_ros COMPONENT ros plugin.cpp ros_twist_publisher_node.cpp)
 target_link_libraries(gf_ros PRIVATE gf_roscpp_deps)
 target_include_directories(gf_ros PRIVATE ${PROJECT_SOURCE_DIR}/robots/common)
 set_target_properties(gf_ros PROPERTIES CXX_STANDARD 17)

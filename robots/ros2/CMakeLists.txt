@@ -11,6 +11,6 @@ message(STATUS "Cyclone DDS ${CycloneDDS_VERSION} found: building Ros2TwistPubli
 idlc_generate(TARGET gf_ros2_twist_idl FILES Twist.idl DEFAULT_EXTENSIBILITY final)
 set_target_properties(gf_ros2_twist_idl PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-gf_add_plugin(gf_ros2 plugin.cpp ros2_twist_publisher_node.cpp)
+gf_add_plugin(gf_ros2 COMPONENT ros plugin.cpp ros2_twist_publisher_node.cpp)
 target_link_libraries(gf_ros2 PRIVATE gf_ros2_twist_idl CycloneDDS::ddsc)
 target_include_directories(gf_ros2 PRIVATE ${PROJECT_SOURCE_DIR}/robots/common)

@@ -5,7 +5,8 @@
 #   - scaffold a plugin with `gestureflow new-plugin`, build and test it with both compilers;
 #   - compile a program with `pkg-config gestureflow` alone;
 #   - run the main job (pipelines/side_by_side.yaml) from the installed tree;
-#   - build the .deb with cpack and list its contents and dependencies.
+#   - build the .debs with cpack (gestureflow, and gestureflow-ros where the ROS bridges were built) and list their
+#     contents and dependencies.
 # Usage: installed_sdk_test.sh BUILD_DIR SOURCE_DIR
 set -euo pipefail
 BUILD=$(cd "$1" && pwd)
@@ -82,4 +83,23 @@ echo "depends: $DEPENDS"
 for d in libopencv-core libyaml-cpp libspdlog libbullet; do
   echo "$DEPENDS" | grep -q "$d" || { echo "the .deb does not depend on $d"; exit 1; }
 done
+if echo "$DEPENDS" | grep -Eq 'libros|librosbag|libddsc'; then echo "the main .deb depends on ROS or DDS libraries"; exit 1; fi
+if grep -Eq 'plugins/gf_ros(2|bag)?\.so$' "$WORK/contents.txt"; then echo "the main .deb holds a ROS plugin"; exit 1; fi
+
+# The ROS bridges, where they were built, are their own package that depends on this version of the main one.
+ROS_PLUGINS=$(cd "$BUILD/lib/gestureflow/plugins" && ls gf_ros.so gf_rosbag.so gf_ros2.so 2>/dev/null || true)
+if [ -n "$ROS_PLUGINS" ]; then
+  ROSDEB=$(ls "$WORK"/deb/gestureflow-ros_*.deb)
+  echo "$ROSDEB"
+  dpkg-deb -c "$ROSDEB" >"$WORK/ros-contents.txt"
+  for p in $ROS_PLUGINS; do
+    grep -q " ./usr/lib/gestureflow/plugins/$p\$" "$WORK/ros-contents.txt" || { echo "gestureflow-ros lacks $p"; exit 1; }
+  done
+  ROSDEPS=$(dpkg-deb -f "$ROSDEB" Depends)
+  echo "gestureflow-ros depends: $ROSDEPS"
+  echo "$ROSDEPS" | grep -q "gestureflow (= " || { echo "gestureflow-ros does not depend on gestureflow"; exit 1; }
+else
+  echo "no ROS plugin was built: no gestureflow-ros package"
+  if ls "$WORK"/deb/gestureflow-ros_*.deb >/dev/null 2>&1; then echo "a gestureflow-ros package with nothing in it"; exit 1; fi
+fi
 echo; echo "installed SDK: all checks passed"

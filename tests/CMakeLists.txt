@@ -48,6 +48,17 @@ gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 
 add_subdirectory(bench)
 
+# Every gestureflow command of the README, run as written (minutes: its own ctest entry, a long timeout).
+add_executable(readme_tests core/test_env.cpp readme/readme_test.cpp)
+target_include_directories(readme_tests PRIVATE core)
+target_link_libraries(readme_tests PRIVATE gestureflow_testing GTest::gtest GTest::gtest_main)
+gf_test_definitions(readme_tests)
+target_compile_definitions(readme_tests PRIVATE GF_BIN_DIR="$<TARGET_FILE_DIR:gestureflow>")
+add_dependencies(readme_tests gestureflow gestureflow-nao-sweep)
+get_property(GF_ALL_PLUGINS GLOBAL PROPERTY GF_PLUGINS)
+add_dependencies(readme_tests ${GF_ALL_PLUGINS})
+gtest_discover_tests(readme_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1800)
+
 # Sources, datasets, synth and sinks.
 add_executable(io_tests
   core/test_env.cpp

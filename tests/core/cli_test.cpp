@@ -228,45 +228,6 @@ TEST(Cli, NewPluginWritesAScaffoldAndRefusesBadNames) {
   std::filesystem::remove_all(dir);
 }
 
-TEST(Readme, TheSynthCompareAndReReportExamplesRunAsWritten) {
-  // The README's dataset -> compare -> re-report lines, taken from the README itself (so the test follows the
-  // file), joined where a line ends in a backslash, the comment cut, run in order in a fresh folder that has the
-  // project's pipelines: each must exit 0 and the next must find what the one before wrote.
-  std::ifstream in(std::string(GF_SOURCE_DIR) + "/README.md");
-  std::vector<std::string> cmds;
-  std::string line, cur;
-  bool on = false;
-  while (std::getline(in, line)) {
-    if (line.rfind("gestureflow synth --out data/synth ", 0) == 0) on = true;
-    if (!on) continue;
-    cur += line;
-    if (!cur.empty() && cur.back() == '\\') {
-      cur.pop_back();
-      continue;
-    }
-    if (auto hash = cur.find("  #"); hash != std::string::npos) cur.resize(hash);
-    cmds.push_back(cur);
-    const bool last = cur.rfind("gestureflow compare out/compare/", 0) == 0;
-    cur.clear();
-    if (last) break;
-  }
-  ASSERT_EQ(cmds.size(), 3u) << "the README's synth, compare and re-report lines";
-  const std::string dir = std::filesystem::temp_directory_path().string() + "/gf_readme_" + std::to_string(::getpid());
-  std::filesystem::create_directories(dir);
-  std::filesystem::create_directory_symlink(std::string(GF_SOURCE_DIR) + "/pipelines", dir + "/pipelines");
-  for (const auto& c : cmds) {
-    ASSERT_EQ(c.rfind("gestureflow ", 0), 0u) << c;
-    std::string out;
-    const int rc = shell("cd " + dir + " && " + kCli + c.substr(std::string("gestureflow").size()) + " 2>&1", out);
-    ASSERT_EQ(rc, 0) << c << "\n" << out;
-  }
-  EXPECT_TRUE(std::filesystem::exists(dir + "/data/synth/manifest.csv"));
-  EXPECT_TRUE(std::filesystem::exists(dir + "/out/compare.html"));
-  EXPECT_TRUE(std::filesystem::exists(dir + "/out/compare/synth.jsonl"));
-  EXPECT_TRUE(std::filesystem::exists(dir + "/out/compare/again.json"));
-  std::filesystem::remove_all(dir);
-}
-
 TEST(Cli, RuntimeFailureExits1WithTheNodeAndFrame) {
   std::string out;
   int rc = shell(cli() + "run " + GF_SOURCE_DIR +

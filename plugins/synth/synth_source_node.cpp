@@ -27,11 +27,12 @@ const ParamSchema<SynthSourceParams>& SynthSourceParams::schema() {
 NodeSpec SynthSourceNode::spec() {
   NodeSpec s;
   s.type = "SynthSource";
-  // `--source synth-sequence` renders the default timed sequence; `--source synth:5:2,0:1` a given one.
+  // `--source synth-sequence` renders the default timed sequence; `--source synth:5:2,0:1` a given one. Both show
+  // a person making the papers' gestures under the papers' conditions (the pipelines they stand in for read them).
   SourceUriSpec uri;
   uri.schemes = {"synth", "synth-sequence"};
   uri.arg_param = "sequence";
-  uri.bare_defaults = {{"sequence", "5:2,1:2,2:2,3:2,4:2,0:2"}};
+  uri.bare_defaults = {{"sequence", "5:2,1:2,2:2,3:2,4:2,0:2"}, {"difficulty", "easy"}, {"conditions", "paper"}, {"seed", "5"}};
   s.opens(uri);
   s.summary = "Rendered hand-gesture scenes (finger counts 0-5) with pixel-exact masks, on the fly";
   s.doc = "Random mode: `count` scenes of `persons` simulated persons, cycling through `classes`. Sequence mode "

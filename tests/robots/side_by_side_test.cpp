@@ -1,5 +1,6 @@
 // pipelines/side_by_side.yaml, the README's main job, end to end: both robots execute the commands its script
 // says, one video shows both overlays and both robots, and the run ends by listing its files, accuracies and summary.
+// Also pipelines/p2_turtlebot.yaml: the TurtleBot executes exactly the script of its synthetic person.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -73,4 +74,20 @@ TEST(SideBySide, BothRobotsDoWhatTheScriptedGesturesSay) {
   const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("| p1 | "), std::string::npos) << text;
   EXPECT_NE(text.find("video.mp4"), std::string::npos) << text;
+}
+
+// pipelines/p2_turtlebot.yaml as written: its synthetic person's script (1 forward, 3 turn left, 1 forward, 4 turn
+// right, 2 backward, 5 stop) is what the TurtleBot executes, in that order and nothing else.
+TEST(P2Turtlebot, TheRobotDrivesItsScript) {
+  gf::test::TempDir dir("p2_turtlebot");
+  std::string out;
+  const int rc = gf::test::shell("cd " + kSrc + " && " + kCli + " run pipelines/p2_turtlebot.yaml --set robot.trajectory=" +
+                                     dir.str("t.png") + " --set overlay.path=" + dir.str("o.avi") + " --set results.path=" +
+                                     dir.str("r.jsonl") + " 2>&1",
+                                 out);
+  ASSERT_EQ(rc, 0) << out;
+  EXPECT_EQ(matches(out, R"(turtlebot: t [0-9.]+ s: (\w+) \()"),
+            (std::vector<std::string>{"forward", "turn_left", "forward", "turn_right", "backward", "stop"}))
+      << out;
+  EXPECT_NE(out.find("p2_turtlebot: 100.0% (450 of 450 labeled frames"), std::string::npos) << out;
 }

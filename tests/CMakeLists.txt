@@ -48,6 +48,16 @@ gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 
 add_subdirectory(bench)
 
+# The bad-input catalogue (docs/reliability.md's table, run as written).
+add_executable(bad_input_tests core/test_env.cpp bad_inputs/bad_inputs_test.cpp)
+target_include_directories(bad_input_tests PRIVATE core)
+target_link_libraries(bad_input_tests PRIVATE gestureflow_testing nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
+gf_test_definitions(bad_input_tests)
+add_dependencies(bad_input_tests gestureflow ${GF_BROKEN_TARGETS})
+get_property(GF_ALL_PLUGINS_BI GLOBAL PROPERTY GF_PLUGINS)
+add_dependencies(bad_input_tests ${GF_ALL_PLUGINS_BI})
+gtest_discover_tests(bad_input_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
 # Every gestureflow command of the README, run as written (minutes: its own ctest entry, a long timeout).
 add_executable(readme_tests core/test_env.cpp readme/readme_test.cpp)
 target_include_directories(readme_tests PRIVATE core)

@@ -1,4 +1,5 @@
 #include "gf/dataset.hpp"
+#include "gf/log.hpp"
 
 #include <algorithm>
 #include <filesystem>
@@ -12,6 +13,21 @@
 namespace fs = std::filesystem;
 
 namespace gf {
+
+namespace {
+// A relative manifest path that climbs out of the manifest's folder ("../../etc/passwd"). Absolute paths are the
+// manifest author's explicit choice and are kept.
+bool leaves(const std::filesystem::path& p) {
+  if (!p.is_relative()) return false;
+  int depth = 0;
+  for (const auto& part : p.lexically_normal()) {
+    if (part == "..") --depth;
+    else if (part != "." && !part.empty()) ++depth;
+    if (depth < 0) return true;
+  }
+  return false;
+}
+}  // namespace
 
 namespace {
 
@@ -86,9 +102,16 @@ void read_folder(const fs::path& root, const DatasetOptions& opt, std::vector<Da
       throw DatasetError("group regex '" + opt.group_regex + "' is not a valid regular expression: " + e.what());
     }
   }
+  // A broken link or a link loop (ELOOP) in the folder is skipped with a warning, never fatal.
+  auto kind = [](const fs::directory_entry& e, bool dir) {
+    std::error_code ec;
+    const bool r = dir ? e.is_directory(ec) : e.is_regular_file(ec);
+    if (ec) log().warn("dataset: skipping {}: {}", e.path().string(), ec.message());
+    return !ec && r;
+  };
   std::vector<fs::path> dirs;
   for (auto& e : fs::directory_iterator(root))
-    if (e.is_directory()) dirs.push_back(e.path());
+    if (kind(e, true)) dirs.push_back(e.path());
   std::sort(dirs.begin(), dirs.end());
   for (auto& d : dirs) {
     std::string label = d.filename().string();
@@ -96,14 +119,14 @@ void read_folder(const fs::path& root, const DatasetOptions& opt, std::vector<Da
     class_order.push_back(label);
     std::vector<fs::path> files;
     for (auto& e : fs::directory_iterator(d))
-      if (e.is_regular_file() && is_image(e.path()) && !is_mask(e.path())) files.push_back(e.path());
+      if (is_image(e.path()) && !is_mask(e.path()) && kind(e, false)) files.push_back(e.path());
     std::sort(files.begin(), files.end());
     for (auto& f : files) {
       DatasetItem it;
       it.path = f.string();
       it.raw_label = label;
       fs::path mask = f.parent_path() / (f.stem().string() + ".mask.png");
-      if (fs::exists(mask)) it.mask_path = mask.string();
+      if (std::error_code mec; fs::exists(mask, mec)) it.mask_path = mask.string();
       it.group = group_of(f.filename().string(), opt, re.get());
       items.push_back(std::move(it));
     }
@@ -142,6 +165,7 @@ void read_csv_manifest(const fs::path& file, std::vector<DatasetItem>& items, st
     DatasetItem it;
     fs::path p = f[col["path"]];
     if (p.empty()) throw DatasetError(file.string() + ":" + std::to_string(lineno) + ": empty path");
+    if (leaves(p)) throw DatasetError(file.string() + ":" + std::to_string(lineno) + ": path '" + p.string() + "' leaves the manifest's folder");
     it.path = (p.is_relative() ? file.parent_path() / p : p).lexically_normal().string();
     it.raw_label = f[col["label"]];
     if (it.raw_label.empty()) throw DatasetError(file.string() + ":" + std::to_string(lineno) + ": empty label");
@@ -172,6 +196,7 @@ void read_yaml_manifest(const fs::path& file, std::vector<DatasetItem>& items, s
     if (!e.IsMap() || !e["path"] || !e["label"]) throw DatasetError(where + ": an item needs 'path' and 'label'");
     DatasetItem it;
     fs::path p = e["path"].as<std::string>();
+    if (leaves(p)) throw DatasetError(where + ": path '" + p.string() + "' leaves the manifest's folder");
     it.path = (p.is_relative() ? file.parent_path() / p : p).lexically_normal().string();
     it.raw_label = e["label"].as<std::string>();
     if (e["mask"]) {

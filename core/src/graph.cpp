@@ -719,10 +719,55 @@ struct Graph::Impl : std::enable_shared_from_this<Graph::Impl> {
     }
   }
 
+  // threads: 0 — one thread runs every node in topological order (deterministic); the calling thread supervises it
+  // like run_threads does, so a node stuck in process() is reported after stall_timeout and run() returns (the
+  // stuck thread is detached) instead of the whole command hanging until a second signal kills it.
+  void run_inline_supervised(double stall_timeout) {
+    auto self = shared_from_this();
+    auto finished = std::make_shared<bool>(false);  // shared: a detached thread may set it after run() returned
+    std::thread t([self, finished] {
+      self->run_inline();
+      std::lock_guard lk(self->mu);
+      *finished = true;
+      self->cv.notify_all();
+    });
+    std::unique_lock lk(mu);
+    while (!*finished) {
+      cv.wait_for(lk, std::chrono::milliseconds(20));
+      if (*finished) break;
+      if (stop_requested.load()) draining = true;
+      if (check_stalled(stall_timeout)) break;
+    }
+    const bool stuck = !*finished;
+    lk.unlock();
+    if (stuck) {
+      t.detach();  // it holds the Impl (and `finished`) alive while it is inside process()
+    } else {
+      t.join();
+    }
+  }
+
+  // A node in process() for longer than the stall timeout: report it and stop. True when it did.
+  bool check_stalled(double stall_timeout) {
+    const double idle = std::chrono::duration<double>(Clock::now() - last_progress).count();
+    if (running == 0 || idle <= stall_timeout) return false;
+    std::string who;
+    for (auto& n : nodes)
+      if (n.running) {
+        double t = std::chrono::duration<double>(Clock::now() - n.started).count();
+        who += fmt::format("{}{} has been in process() for {:.1f} s on frame {}", who.empty() ? "" : ", ", n.who(), t,
+                           n.running_seq);
+      }
+    report_stall(fmt::format("graph made no progress for {:.1f} s (stall_timeout {} s): {}", idle, stall_timeout, who));
+    done = true;
+    return true;
+  }
+
   void run_inline() {
     std::unique_lock lk(mu);
     for (;;) {
       if (stop_requested.load()) draining = true;
+      if (halted) break;
       RtNode* n = pick(2);
       if (!n) {
         if (check_end()) break;
@@ -756,20 +801,7 @@ struct Graph::Impl : std::enable_shared_from_this<Graph::Impl> {
           done = true;
           break;
         }
-        double idle = std::chrono::duration<double>(Clock::now() - last_progress).count();
-        if (running > 0 && idle > stall_timeout) {
-          std::string who;
-          for (auto& n : nodes)
-            if (n.running) {
-              double t = std::chrono::duration<double>(Clock::now() - n.started).count();
-              who += fmt::format("{}{} has been in process() for {:.1f} s on frame {}", who.empty() ? "" : ", ",
-                                 n.who(), t, n.running_seq);
-            }
-          report_stall(fmt::format("graph made no progress for {:.1f} s (stall_timeout {} s): {}", idle,
-                                   stall_timeout, who));
-          done = true;
-          break;
-        }
+        if (check_stalled(stall_timeout)) break;
       }
       cv.notify_all();
     }
@@ -898,7 +930,7 @@ RunResult Graph::run(const RunOptions& opts) {
   auto t0 = Clock::now();
   I.last_progress = t0;
   if (threads == 0)
-    I.run_inline();
+    I.run_inline_supervised(stall);
   else
     I.run_threads(threads, stall);
   I.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();

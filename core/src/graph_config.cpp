@@ -3,9 +3,12 @@
 #include "gf/graph_model.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -24,6 +27,35 @@ SourceLoc loc_of(const std::string& file, const YAML::Node& n) {
 SourceLoc loc_of(const std::string& file, const YAML::Mark& m) {
   if (m.line < 0) return {file, 0, 0};
   return {file, m.line + 1, m.column + 1};
+}
+
+// Limits on what a pipeline file may be: far above any real pipeline, far below what would exhaust the machine.
+constexpr std::uintmax_t kMaxPipelineBytes = 4u << 20;  // 4 MiB
+constexpr std::size_t kMaxYamlNodes = 200000;             // after aliases are expanded (an alias bomb stops here)
+constexpr int kMaxYamlDepth = 64;
+
+// Where the text stops being UTF-8 (1-based line and column, and the byte); line 0 when it is valid.
+struct BadByte {
+  int line = 0, col = 0;
+  unsigned byte = 0;
+};
+BadByte first_non_utf8(const std::string& text) {
+  int line = 1, col = 1;
+  for (std::size_t i = 0; i < text.size();) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    const std::size_t len = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xe ? 3 : (c >> 3) == 0x1e ? 4 : 0;
+    bool ok = c != 0 && len > 0 && i + len <= text.size() && !(len == 2 && c < 0xc2);  // no NUL, no overlong forms
+    for (std::size_t k = 1; ok && k < len; ++k) ok = (static_cast<unsigned char>(text[i + k]) >> 6) == 0x2;
+    if (!ok) return {line, col, c};
+    if (c == '\n') {
+      ++line;
+      col = 1;
+    } else {
+      ++col;
+    }
+    i += len;
+  }
+  return {};
 }
 
 const std::vector<std::string> kTopKeys = {"name", "description", "threads", "stall_timeout", "include", "streams", "nodes"};
@@ -56,6 +88,18 @@ class Parser {
       diag_.error(from, "include cycle: '" + path + "' is already being included");
       return;
     }
+    const SourceLoc where = top ? SourceLoc{path, 0, 0} : from;
+    const std::string what = top ? std::string("pipeline file") : "included file '" + path + "'";
+    // Only a regular file of a sane size is read: /dev/zero, a FIFO or a 50 MB file would hang or exhaust memory.
+    if (fs::exists(path, ec) && !fs::is_regular_file(path, ec)) {
+      diag_.error(where, what + " is not a regular file");
+      return;
+    }
+    if (const auto size = fs::file_size(path, ec); !ec && size > kMaxPipelineBytes) {
+      diag_.error(where, what + " is " + std::to_string(size) + " bytes; a pipeline file may be at most " +
+                             std::to_string(kMaxPipelineBytes >> 20) + " MiB");
+      return;
+    }
     std::ifstream in(path);
     if (!in) {
       if (top)
@@ -71,14 +115,61 @@ class Parser {
     stack_.pop_back();
   }
 
+  // Duplicate keys (yaml-cpp keeps both, and which one a reader sees is an accident), nesting deeper than any
+  // pipeline needs, and aliases that expand to more nodes than any pipeline has (an alias bomb). False on any.
+  bool check_structure(const YAML::Node& root, const std::string& file) {
+    std::size_t count = 0;
+    bool ok = true;
+    std::function<bool(const YAML::Node&, int)> walk = [&](const YAML::Node& n, int depth) {
+      if (++count > kMaxYamlNodes) {
+        diag_.error({file, 1, 1}, "the YAML expands to more than " + std::to_string(kMaxYamlNodes) +
+                                      " values (aliases repeated?); a pipeline has far fewer");
+        return false;
+      }
+      if (depth > kMaxYamlDepth) {
+        diag_.error(loc_of(file, n), "the YAML is nested more than " + std::to_string(kMaxYamlDepth) + " levels deep");
+        return false;
+      }
+      if (n.IsMap()) {
+        std::map<std::string, YAML::Mark> seen;
+        for (auto it = n.begin(); it != n.end(); ++it) {
+          if (it->first.IsScalar()) {
+            const auto [pos, fresh] = seen.emplace(it->first.Scalar(), it->first.Mark());
+            if (!fresh) {
+              diag_.error(loc_of(file, it->first), "duplicate key '" + it->first.Scalar() + "' (first at line " +
+                                                       std::to_string(pos->second.line + 1) + ")");
+              ok = false;
+            }
+          }
+          if (!walk(it->second, depth + 1)) return false;
+        }
+      } else if (n.IsSequence()) {
+        for (auto it = n.begin(); it != n.end(); ++it)
+          if (!walk(*it, depth + 1)) return false;
+      }
+      return true;
+    };
+    return walk(root, 0) && ok;
+  }
+
   void parse_text(const std::string& text, const std::string& file, bool top) {
+    if (const BadByte b = first_non_utf8(text); b.line > 0) {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "0x%02X", b.byte);
+      diag_.error({file, b.line, b.col}, std::string("the file is not UTF-8 text (byte ") + hex + ")");
+      return;
+    }
     YAML::Node root;
     try {
       root = YAML::Load(text);
     } catch (const YAML::ParserException& e) {
       diag_.error(loc_of(file, e.mark), "YAML syntax error: " + e.msg);
       return;
+    } catch (const std::exception& e) {  // yaml-cpp's own limits (e.g. nesting)
+      diag_.error({file, 1, 1}, std::string("YAML error: ") + e.what());
+      return;
     }
+    if (!check_structure(root, file)) return;
     if (!root.IsMap()) {
       diag_.error(root.IsNull() ? SourceLoc{file, 1, 1} : loc_of(file, root),
                   "a pipeline must be a YAML map with a 'nodes:' list");
@@ -89,7 +180,17 @@ class Parser {
       const YAML::Node v = it->second;  // a copy: the iterator yields a temporary proxy
       SourceLoc kl = loc_of(file, it->first);
       if (key == "name") {
-        if (top) cfg_.name = v.IsScalar() ? v.Scalar() : "";
+        // The name becomes a folder and file name (compare's models, overlays): a plain word, never a path.
+        const std::string nm = v.IsScalar() ? v.Scalar() : "";
+        const bool plain = !nm.empty() && nm != "." && nm != ".." &&
+                           std::all_of(nm.begin(), nm.end(), [](unsigned char c) {
+                             return std::isalnum(c) || c == '_' || c == '-' || c == '.';
+                           });
+        if (!plain)
+          diag_.error(loc_of(file, v), "'name' must be a plain word (letters, digits, '_', '-', '.'), not a path; got " +
+                                           kind_of(v));
+        else if (top)
+          cfg_.name = nm;
       } else if (key == "description") {
       } else if (key == "threads") {
         std::string s;
@@ -753,6 +854,31 @@ void check_cycles(const GraphConfig& cfg, Diagnostics& diag) {
 
 }  // namespace
 
+namespace {
+// Two nodes writing one file (two ResultsWriters on one path, a video over a results file) would corrupt it
+// silently: every param declared as an output file (ParamSpec::output()) must name a different file.
+void check_output_files(const GraphConfig& cfg, const std::vector<const NodeSpec*>& specs, Diagnostics& diag) {
+  std::map<std::string, std::pair<std::string, std::string>> seen;  // normalised path -> (node, param)
+  for (std::size_t i = 0; i < cfg.nodes.size(); ++i) {
+    if (!specs[i]) continue;
+    const NodeConfig& n = cfg.nodes[i];
+    for (const auto& ps : specs[i]->params) {
+      if (!ps.writes) continue;
+      auto it = n.params.find(ps.name);
+      if (it == n.params.end() || !it->second.value.IsScalar()) continue;
+      const std::string v = it->second.value.Scalar();
+      if (v.empty()) continue;
+      const std::string key = fs::path(v).lexically_normal().string();
+      const auto [pos, fresh] = seen.emplace(key, std::make_pair(n.id, ps.name));
+      if (!fresh)
+        diag.error(it->second.value_loc, "node '" + n.id + "': " + ps.name + " '" + v + "' is also written by node '" +
+                                             pos->second.first + "' (" + pos->second.second +
+                                             "): two nodes writing one file would corrupt it");
+    }
+  }
+}
+}  // namespace
+
 void validate_graph(const GraphConfig& cfg, const Registry& registry, Diagnostics& diag) {
   if (cfg.nodes.empty()) {
     diag.error({cfg.file, 1, 1}, "pipeline has no nodes");
@@ -764,6 +890,7 @@ void validate_graph(const GraphConfig& cfg, const Registry& registry, Diagnostic
   const std::set<std::string> consumed = check_inputs(cfg, specs, producers, diag);
   check_stream_settings(cfg, producers, consumed, diag);
   check_cycles(cfg, diag);
+  check_output_files(cfg, specs, diag);
 
   bool all_known = std::all_of(specs.begin(), specs.end(), [](auto* s) { return s != nullptr; });
   bool any_source = std::any_of(specs.begin(), specs.end(), [](auto* s) { return s && s->is_source(); });

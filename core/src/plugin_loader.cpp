@@ -99,10 +99,20 @@ PluginReport load_plugins(Registry& registry, const std::vector<std::string>& di
   for (const auto& dir : dirs) {
     report.searched.push_back(dir);
     std::error_code ec;
-    if (!fs::is_directory(dir, ec)) continue;
+    if (!fs::is_directory(dir, ec)) {
+      log().warn("plugin folder {} {}: skipped", dir, fs::exists(dir, ec) ? "is not a folder" : "does not exist");
+      continue;
+    }
     std::vector<std::string> files;
-    for (auto& e : fs::directory_iterator(dir, ec))
-      if (e.path().extension() == ".so") files.push_back(e.path().string());
+    for (auto& e : fs::directory_iterator(dir, ec)) {
+      if (e.path().extension() != ".so") continue;
+      std::error_code fe;
+      if (!e.is_regular_file(fe)) {  // a FIFO or device would block or fail inside dlopen
+        log().warn("{}: not a regular file: skipped", e.path().string());
+        continue;
+      }
+      files.push_back(e.path().string());
+    }
     std::sort(files.begin(), files.end());
     for (auto& f : files) {
       std::string err = load_plugin_file(registry, f, report);

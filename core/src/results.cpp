@@ -29,7 +29,7 @@ std::string to_json_line(const ResultRecord& r) {
     j["pixel_precision"] = *r.pixel_precision;
     j["pixel_recall"] = *r.pixel_recall;
   }
-  return j.dump();
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);  // a file name that is not UTF-8: U+FFFD, not an exception
 }
 
 static std::optional<std::string> opt_string(const json& j, const char* key) {

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <mutex>
 #include <sstream>
 #include <thread>
@@ -60,6 +61,95 @@ std::vector<std::vector<svm_node>> to_nodes(const std::vector<std::vector<double
     rows[i].push_back({-1, 0});
   }
   return rows;
+}
+
+// Checks a libsvm model text before libsvm reads it: libsvm trusts its input (a huge total_sv allocates without
+// bound, a missing header field leaves arrays unset and crashes, NaN parameters answer every frame). Only what this
+// project writes is accepted: c_svc, rbf, probability estimates; every count consistent with the lines that follow;
+// every number finite. Throws ModelError naming the line (1-based within the libsvm text) and the field.
+void check_libsvm_text(const std::string& text) {
+  std::istringstream in(text);
+  std::string line;
+  int ln = 0;
+  auto fail = [&](const std::string& what) { throw ModelError("libsvm line " + std::to_string(ln) + ": " + what); };
+  auto finite = [&](const std::string& tok, const std::string& field) {
+    char* end = nullptr;
+    const double v = std::strtod(tok.c_str(), &end);
+    if (tok.empty() || end == tok.c_str() || *end != '\0') fail(field + ": '" + tok + "' is not a number");
+    if (!std::isfinite(v)) fail(field + ": " + tok + " is not finite");
+    if (std::abs(v) > 1e100) fail(field + ": " + tok + " is out of range");
+    return v;
+  };
+  auto integer = [&](const std::string& tok, const std::string& field, long long lo, long long hi) {
+    char* end = nullptr;
+    const long long v = std::strtoll(tok.c_str(), &end, 10);
+    if (tok.empty() || *end != '\0') fail(field + ": '" + tok + "' is not an integer");
+    if (v < lo || v > hi) fail(field + ": " + tok + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    return v;
+  };
+  std::map<std::string, std::vector<std::string>> h;
+  bool sv = false;
+  while (std::getline(in, line)) {
+    ++ln;
+    std::istringstream ls(line);
+    std::string key, tok;
+    ls >> key;
+    if (key.empty()) continue;
+    if (key == "SV") {
+      sv = true;
+      break;
+    }
+    if (h.count(key)) fail("'" + key + "' given twice");
+    std::vector<std::string> v;
+    while (ls >> tok) v.push_back(tok);
+    h[key] = v;
+  }
+  if (!sv) fail("no 'SV' line (the header is not followed by support vectors)");
+  for (const char* k : {"svm_type", "kernel_type", "gamma", "nr_class", "total_sv", "rho", "label", "probA", "probB", "nr_sv"})
+    if (!h.count(k)) fail(std::string("header field '") + k + "' is missing");
+  auto one = [&](const char* k) {
+    if (h[k].size() != 1) fail(std::string("'") + k + "' takes one value, has " + std::to_string(h[k].size()));
+    return h[k][0];
+  };
+  if (one("svm_type") != "c_svc") fail("svm_type: '" + h["svm_type"][0] + "' (this model format is c_svc)");
+  if (one("kernel_type") != "rbf") fail("kernel_type: '" + h["kernel_type"][0] + "' (this model format is rbf)");
+  const double gamma = finite(one("gamma"), "gamma");
+  if (gamma <= 0) fail("gamma: must be > 0");
+  const long long k = integer(one("nr_class"), "nr_class", 2, 1000);
+  const long long total = integer(one("total_sv"), "total_sv", 1, 10'000'000);
+  const std::size_t pairs = static_cast<std::size_t>(k * (k - 1) / 2);
+  for (const char* f : {"rho", "probA", "probB"}) {
+    if (h[f].size() != pairs) fail(std::string(f) + ": " + std::to_string(h[f].size()) + " values for " + std::to_string(k) + " classes (needs " + std::to_string(pairs) + ")");
+    for (auto& t : h[f]) finite(t, f);
+  }
+  for (const char* f : {"label", "nr_sv"})
+    if (h[f].size() != static_cast<std::size_t>(k)) fail(std::string(f) + ": " + std::to_string(h[f].size()) + " values for " + std::to_string(k) + " classes");
+  for (auto& t : h["label"]) integer(t, "label", -1'000'000, 1'000'000);
+  long long sum = 0;
+  for (auto& t : h["nr_sv"]) sum += integer(t, "nr_sv", 0, total);
+  if (sum != total) fail("nr_sv adds up to " + std::to_string(sum) + ", total_sv is " + std::to_string(total));
+  long long rows = 0;
+  while (std::getline(in, line)) {
+    ++ln;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    if (++rows > total) fail("more support vectors than total_sv (" + std::to_string(total) + ")");
+    std::istringstream ls(line);
+    std::string tok;
+    for (long long c = 0; c + 1 < k; ++c) {
+      if (!(ls >> tok)) fail("a support vector needs " + std::to_string(k - 1) + " coefficients");
+      finite(tok, "coefficient");
+    }
+    long long last = 0;
+    while (ls >> tok) {
+      const auto colon = tok.find(':');
+      if (colon == std::string::npos) fail("'" + tok + "' is not index:value");
+      const long long idx = integer(tok.substr(0, colon), "index", 1, 1'000'000);
+      if (idx <= last) fail("indices must increase (" + tok + ")");
+      last = idx;
+      finite(tok.substr(colon + 1), "value");
+    }
+  }
+  if (rows != total) fail("total_sv is " + std::to_string(total) + " but " + std::to_string(rows) + " support vectors follow");
 }
 
 std::string temp_path() {
@@ -276,6 +366,7 @@ SvmModel SvmModel::train(const TrainSet& set, const SvmTrainOptions& opt, SvmTra
 }
 
 void SvmModel::set_text(const std::string& text) {
+  check_libsvm_text(text);
   const std::string tmp = temp_path();
   {
     std::ofstream out(tmp, std::ios::binary);
@@ -347,6 +438,17 @@ SvmModel SvmModel::load(const std::string& path) {
     m.scale_.upper = sc["upper"].as<double>();
     m.scale_.min = sc["min"].as<std::vector<double>>();
     m.scale_.max = sc["max"].as<std::vector<double>>();
+    auto finite = [&](double v, const std::string& field) {
+      if (!std::isfinite(v) || std::abs(v) > 1e100) throw ModelError(path + ": svm: " + field + " is not a finite number");
+    };
+    finite(m.c_, "C");
+    finite(m.gamma_, "gamma");
+    if (m.c_ <= 0 || m.gamma_ <= 0) throw ModelError(path + ": svm: C and gamma must be > 0");
+    finite(m.scale_.lower, "scale.lower");
+    finite(m.scale_.upper, "scale.upper");
+    if (!(m.scale_.lower < m.scale_.upper)) throw ModelError(path + ": svm: scale.lower must be below scale.upper");
+    for (std::size_t j = 0; j < m.scale_.min.size(); ++j) finite(m.scale_.min[j], "scale.min[" + std::to_string(j) + "]");
+    for (std::size_t j = 0; j < m.scale_.max.size(); ++j) finite(m.scale_.max[j], "scale.max[" + std::to_string(j) + "]");
     if (m.scale_.min.size() != m.header_.features.size() || m.scale_.max.size() != m.header_.features.size())
       throw ModelError(path + ": svm: scale ranges for " + std::to_string(m.scale_.min.size()) + " features, layout has " +
                        std::to_string(m.header_.features.size()));

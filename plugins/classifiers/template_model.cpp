@@ -1,5 +1,7 @@
 #include "template_model.hpp"
 
+#include <set>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -119,6 +121,12 @@ std::vector<double> TemplateModel::pick(const std::vector<double>& x) const {
 TemplateModel TemplateModel::train(const TrainSet& set, const TemplateTrainOptions& opt, TemplateTrainReport* report) {
   const auto t0 = std::chrono::steady_clock::now();
   if (set.size() == 0) throw ModelError("no training samples (every image was rejected before the classifier?)");
+  {
+    std::set<int> present(set.y.begin(), set.y.end());
+    if (set.classes.size() < 2 || present.size() < 2)
+      throw ModelError("the training samples hold " + std::to_string(present.size()) +
+                       " class(es); a classifier needs at least two (a model of one class could not be loaded)");
+  }
   TemplateModel m;
   m.header_.kind = "template";
   m.header_.features = set.layout;

@@ -1,5 +1,10 @@
 #include "image_folder_source_node.hpp"
 
+#include <cstdint>
+#include <cstdlib>
+#include <fstream>
+#include <optional>
+
 #include "gf/param_schema.hpp"
 
 #include <opencv2/imgcodecs.hpp>
@@ -22,6 +27,7 @@ struct ImageFolderSourceParams {
   int max_side = 0;
   long long limit = 0;
   double fps = 30;
+  double max_megapixels = 100;
   static const ParamSchema<ImageFolderSourceParams>& schema() {
     static const auto s = ParamSchema<ImageFolderSourceParams>::build([](auto& d) {
       using P = ImageFolderSourceParams;
@@ -38,6 +44,10 @@ struct ImageFolderSourceParams {
       d.field(&P::max_side, "max_side", "shrink images whose longer side exceeds this (0 = keep size)").range(0, 100000);
       d.field(&P::limit, "limit", "read at most this many items (0 = all)").range(0, 1e9);
       d.field(&P::fps, "fps", "frame rate for timestamps").above(0).at_most(10000);
+      d.field(&P::max_megapixels, "max_megapixels",
+              "skip an image whose header declares more pixels than this, before decoding it (a decompression bomb)")
+          .above(0)
+          .at_most(10000);
     });
     return s;
   }
@@ -73,6 +83,7 @@ Status ImageFolderSourceNode::open(const Params& p) {
     return Status::error(e.what());
   }
   max_side_ = cfg.max_side;
+  max_pixels_ = cfg.max_megapixels * 1e6;
   limit_ = static_cast<std::size_t>(cfg.limit);
   fps_ = cfg.fps;
   std::string counts;
@@ -82,12 +93,63 @@ Status ImageFolderSourceNode::open(const Params& p) {
   return Status::ok();
 }
 
+namespace {
+
+// The width and height an image file's header declares (PNG, JPEG, BMP, GIF), read without decoding it; nothing
+// for another format or a header that cannot be read (the decoder then says what is wrong).
+std::optional<std::pair<std::uint64_t, std::uint64_t>> declared_size(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  unsigned char h[32] = {};
+  if (!in.read(reinterpret_cast<char*>(h), sizeof h)) return std::nullopt;
+  auto be32 = [](const unsigned char* p) { return (std::uint64_t{p[0]} << 24) | (p[1] << 16) | (p[2] << 8) | p[3]; };
+  auto le32 = [](const unsigned char* p) { return std::uint64_t{p[0]} | (p[1] << 8) | (p[2] << 16) | (std::uint64_t{p[3]} << 24); };
+  if (h[0] == 0x89 && h[1] == 'P' && h[2] == 'N' && h[3] == 'G' && h[12] == 'I' && h[13] == 'H' && h[14] == 'D' && h[15] == 'R')
+    return std::make_pair(be32(h + 16), be32(h + 20));
+  if (h[0] == 'B' && h[1] == 'M') {
+    const auto w = static_cast<std::int32_t>(le32(h + 18)), ht = static_cast<std::int32_t>(le32(h + 22));
+    return std::make_pair(static_cast<std::uint64_t>(std::abs(static_cast<long long>(w))),
+                          static_cast<std::uint64_t>(std::abs(static_cast<long long>(ht))));
+  }
+  if (h[0] == 'G' && h[1] == 'I' && h[2] == 'F')
+    return std::make_pair(static_cast<std::uint64_t>(h[6] | (h[7] << 8)), static_cast<std::uint64_t>(h[8] | (h[9] << 8)));
+  if (h[0] == 0xFF && h[1] == 0xD8) {  // JPEG: walk the markers to the frame header (SOF0..SOF15 but DHT, JPG, DAC)
+    in.clear();
+    in.seekg(2);
+    for (int guard = 0; guard < 1000; ++guard) {
+      unsigned char m[4];
+      if (!in.read(reinterpret_cast<char*>(m), 2)) return std::nullopt;
+      if (m[0] != 0xFF) return std::nullopt;
+      while (m[1] == 0xFF)
+        if (!in.read(reinterpret_cast<char*>(m + 1), 1)) return std::nullopt;
+      if (m[1] == 0xD8 || (m[1] >= 0xD0 && m[1] <= 0xD7) || m[1] == 0x01) continue;  // no length
+      if (!in.read(reinterpret_cast<char*>(m + 2), 2)) return std::nullopt;
+      const int len = (m[2] << 8) | m[3];
+      if (len < 2) return std::nullopt;
+      if (m[1] >= 0xC0 && m[1] <= 0xCF && m[1] != 0xC4 && m[1] != 0xC8 && m[1] != 0xCC) {
+        unsigned char f[5];
+        if (!in.read(reinterpret_cast<char*>(f), 5)) return std::nullopt;
+        return std::make_pair(static_cast<std::uint64_t>((f[3] << 8) | f[4]), static_cast<std::uint64_t>((f[1] << 8) | f[2]));
+      }
+      in.seekg(len - 2, std::ios::cur);
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
 Status ImageFolderSourceNode::process(ProcessContext& ctx) {
   id_ = ctx.node_id();
   while (next_ < ds_.items.size() && (limit_ == 0 || next_ < limit_)) {
     const std::size_t i = next_++;
     const DatasetItem& it = ds_.items[i];
     Frame f;
+    if (const auto dims = declared_size(it.path); dims && static_cast<double>(dims->first) * dims->second > max_pixels_) {
+      log().warn("{}: skipping {}: its header declares {} x {} pixels, over max_megapixels ({:g}); not decoded", id_, it.path,
+                 dims->first, dims->second, max_pixels_ / 1e6);
+      ++skipped_;
+      continue;
+    }
     try {
       f.bgr = cv::imread(it.path, cv::IMREAD_COLOR);
     } catch (const cv::Exception& e) {

@@ -9,7 +9,8 @@
 // Params:  path string (required), classes list of string = [] (all), aliases list of string = [] ("0=fist"),
 //          split all|train|test = all, split_by seed|group = seed, test_fraction double [0, 1] = 0.3,
 //          seed int = 1, group_regex string = "", group_size int = 0, group_origin int = 0,
-//          max_side int [0, 100000] = 0 (0 = keep), limit int = 0 (0 = all), fps double = 30
+//          max_side int [0, 100000] = 0 (0 = keep), limit int = 0 (0 = all), fps double = 30,
+//          max_megapixels double (0, 10000] = 100 (an image whose header declares more is skipped, not decoded)
 //
 //   - id: data
 //     type: ImageFolderSource
@@ -31,7 +32,7 @@ class ImageFolderSourceNode : public Node {
   Dataset ds_;
   std::size_t next_ = 0, limit_ = 0, skipped_ = 0, emitted_ = 0;
   int max_side_ = 0;
-  double fps_ = 30;
+  double fps_ = 30, max_pixels_ = 100e6;
   std::string id_;
 };
 

@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "gf/files.hpp"
 #include "test_env.hpp"
 
 namespace fs = std::filesystem;
@@ -226,6 +227,53 @@ TEST(Cli, NewPluginWritesAScaffoldAndRefusesBadNames) {
   EXPECT_EQ(shell(cli() + "new-plugin Hand-Count --dir " + dir + " 2>&1", out), 2);
   EXPECT_NE(out.find("'Hand-Count' is not a plugin name"), std::string::npos) << out;
   std::filesystem::remove_all(dir);
+}
+
+// Work cut short by a signal must not look complete: run says so, exits 128 + N, and what it wrote is valid.
+TEST(Cli, SigintDuringRunSaysInterruptedExits130AndKeepsValidResults) {
+  const fs::path dir = fs::temp_directory_path() / ("gf_cli_sigint_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string res = (dir / "r.jsonl").string();
+  std::string out;
+  // An endless paced source; SIGINT after 1.5 s.
+  const int rc = shell("cd " + dir.string() + " && (" + kCli + " run " + GF_SOURCE_DIR +
+                           "/pipelines/p2_rules.yaml --set camera.count=0 --set camera.live=true --set results.path=" + res +
+                           " --set overlay.path=" + (dir / "o.avi").string() + " 2>&1 & pid=$!; sleep 1.5; kill -INT $pid; wait $pid)",
+                       out);
+  EXPECT_EQ(rc, 130) << out;
+  EXPECT_NE(out.find("interrupted by SIGINT after "), std::string::npos) << out;
+  EXPECT_EQ(out.find("done in"), std::string::npos) << out;
+  std::ifstream in(res);
+  std::size_t lines = 0;
+  for (std::string line; std::getline(in, line); ++lines) EXPECT_TRUE(nlohmann::json::accept(line)) << line;
+  EXPECT_GT(lines, 10u);
+  fs::remove_all(dir);
+}
+
+// Model files are written through a fresh file beside the target: a planted OUT.tmp link is never followed, a
+// target that is not a regular file is refused, and a failed write leaves nothing behind.
+TEST(Files, AtomicWriteNeitherFollowsAPlantedLinkNorReplacesADevice) {
+  const fs::path dir = fs::temp_directory_path() / ("gf_files_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path victim = dir / "victim.txt", out = dir / "model.txt";
+  std::ofstream(victim) << "keep me";
+  fs::create_symlink(victim, dir / "model.txt.tmp");
+  gf::write_file_atomic(out.string(), "model");
+  EXPECT_EQ(read_file(victim.string()), "keep me");
+  EXPECT_EQ(read_file(out.string()), "model");
+  try {
+    gf::write_file_atomic("/dev/null", "x");
+    ADD_FAILURE() << "wrote over /dev/null";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("/dev/null: cannot write (it exists and is not a regular file)"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(gf::write_file_atomic((dir / "victim.txt/x").string(), "x"), std::runtime_error);  // a file as folder
+  std::size_t left = 0;
+  for (auto& e : fs::directory_iterator(dir)) left += e.path().filename().string().find("XXXXXX") == std::string::npos &&
+                                                       e.path().filename().string().rfind(".model.txt.", 0) == 0;
+  EXPECT_EQ(left, 0u) << "a temporary file was left behind";
+  fs::remove_all(dir);
 }
 
 TEST(Cli, RuntimeFailureExits1WithTheNodeAndFrame) {

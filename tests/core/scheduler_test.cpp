@@ -259,6 +259,44 @@ nodes:
       << r.stop_reason;
 }
 
+// threads: 0 used to run nodes on the calling thread with no supervisor: a hung node hung the command, and the
+// stall timeout never fired. The nodes now run on one worker thread (the same order) and the caller supervises.
+TEST(Scheduler, HungNodeIsReportedWithinTheStallTimeoutWithThreads0) {
+  auto g = test::graph(R"(
+threads: 0
+stall_timeout: 0.3
+nodes:
+  - {id: src, type: SyntheticSource, params: {count: 50, width: 32, height: 32}, outputs: {FRAME: a}}
+  - {id: stuck, type: Identity, params: {sleep_ms: 4000}, inputs: {IN: a}, outputs: {OUT: b}}
+  - {id: sink, type: FrameCounter, inputs: {FRAME: b}}
+)");
+  auto t0 = Clock::now();
+  RunResult r = g->run();
+  double took = std::chrono::duration<double>(Clock::now() - t0).count();
+  EXPECT_LT(took, 2.0);
+  EXPECT_FALSE(r.ok);
+  EXPECT_TRUE(r.stalled);
+  EXPECT_NE(r.stop_reason.find("node 'stuck' (Identity) has been in process() for 0."), std::string::npos) << r.stop_reason;
+}
+
+TEST(Scheduler, StopWithThreads0StopsWhileANodeIsSlow) {
+  auto g = test::graph(R"(
+threads: 0
+nodes:
+  - {id: src, type: SyntheticSource, params: {count: 0, width: 32, height: 32}, outputs: {FRAME: a}}
+  - {id: slow, type: Identity, params: {sleep_ms: 20}, inputs: {IN: a}, outputs: {OUT: b}}
+)");
+  std::thread stopper([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    g->stop();  // as a signal handler does
+  });
+  auto t0 = Clock::now();
+  RunResult r = g->run();
+  stopper.join();
+  EXPECT_TRUE(r.ok) << r.stop_reason;
+  EXPECT_LT(std::chrono::duration<double>(Clock::now() - t0).count(), 1.0);  // an endless source, stopped
+}
+
 TEST(Scheduler, NodeIsNeverRunConcurrentlyWithItself) {
   auto g = test::graph(R"(
 threads: 4

@@ -173,7 +173,9 @@ TEST_F(RosTwist, CtrlCSendsAZeroTwist) {
   const int rc = shell("timeout --foreground --preserve-status -s INT 2 " + std::string(GF_CLI) + " --plugin-dir " + GF_TEST_PLUGIN_DIR +
                            " run " + pipeline(std::string(GF_BUILD_DIR), std::string(300, 'F'), "/gf_test/cmd_vel_int"),
                        out);
-  EXPECT_EQ(rc, 0) << "a Ctrl-C stops the graph cleanly\n" << out;
+  // A Ctrl-C stops the graph cleanly, and says so: 128 + SIGINT, not a success that read all its input.
+  EXPECT_EQ(rc, 130) << out;
+  EXPECT_NE(out.find("interrupted by SIGINT after "), std::string::npos) << out;
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   spinner.stop();
   std::lock_guard<std::mutex> lk(mu);

@@ -155,7 +155,9 @@ TEST(Ros2Twist, CtrlCWhileMovingSendsAZeroLast) {
   ASSERT_TRUE(sub.ok());
   std::string out;
   const int rc = shell("timeout --foreground --preserve-status -s INT 2.5 " + cli() + pipeline(std::string(300, 'F'), "gf_cmd_vel_int"), out);
-  EXPECT_EQ(rc, 0) << "a Ctrl-C stops the graph cleanly\n" << out;
+  // A Ctrl-C stops the graph cleanly, and says so: 128 + SIGINT, not a success that read all its input.
+  EXPECT_EQ(rc, 130) << out;
+  EXPECT_NE(out.find("interrupted by SIGINT after "), std::string::npos) << out;
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   const std::vector<Msg> got = sub.messages();
   ASSERT_GE(got.size(), 5u) << out;

@@ -458,6 +458,7 @@ struct RunOutcome {
   LatencySummary source_ms;
   std::vector<std::string> unreadable, errors;
   bool stopped = false;
+  int signal = 0;  // SIGINT/SIGTERM cut the run short
 };
 
 // A pipeline's gesture packet as a results record (the frame's own fields come later).
@@ -525,7 +526,11 @@ void collect_failures(const RunResult& rr, const SourcePlan& sp, std::vector<Ent
       }
   }
   if (rr.stalled || (!rr.ok && out.errors.empty())) out.errors.push_back(rr.stop_reason);
-  out.stopped = !rr.ok;
+  out.signal = StopOnSignal::received();
+  out.stopped = !rr.ok || out.signal != 0;
+  if (out.signal)
+    out.errors.push_back("interrupted by " + StopOnSignal::name(out.signal) + " after " + std::to_string(out.frames) +
+                         " frames: the figures are of those frames only, the rest of the input was not read");
   if (sp.folder)
     for (std::size_t i = 0; i < sp.ds.items.size(); ++i)
       if (!sources.count(i) && !out.stopped) out.unreadable.push_back(sp.ds.items[i].path);
@@ -964,6 +969,7 @@ json build_report(const CompareArgs& a, const std::optional<SourcePlan>& sp, con
                 {"threads", a.threads},
                 {"bootstrap_resamples", a.bootstrap},
                 {"seed", a.seed},
+                {"interrupted", ro.signal != 0},
                 {"errors", ro.errors}};
   json pj = json::array();
   for (auto& e : entries) pj.push_back(figures(e, classes, a, sp ? &*sp : nullptr, ro.frames));
@@ -1005,7 +1011,7 @@ void write_outputs(const CompareArgs& a, const json& rep, const std::vector<Entr
     std::cout << "results: " << a.results_out << "\n";
   }
   if (!a.json_out.empty()) {
-    write_file(a.json_out, rep.dump(2) + "\n", "JSON report");
+    write_file(a.json_out, rep.dump(2, ' ', false, json::error_handler_t::replace) + "\n", "JSON report");
     std::cout << "json: " << a.json_out << "\n";
   }
   if (!a.html_out.empty()) {
@@ -1070,6 +1076,7 @@ int report_failures(const std::vector<Entry>& entries, const RunOutcome& ro) {
     rc = kRuntime;
   }
   if (ro.stopped) std::cerr << "compare: the run stopped early; the reports hold the frames done so far\n";
+  if (ro.signal) return exit_for_signal(ro.signal);
   return rc;
 }
 

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <iomanip>
 #include <iostream>
 #include <memory>
 
@@ -87,7 +88,8 @@ int main(int argc, char** argv) {
   CLI::App app{"gestureflow " GF_CORE_VERSION
                " - turn a camera's view of a hand into robot motion.\n"
                "Pipelines are YAML graphs of plugin nodes; see docs/yaml.md.\n"
-               "Exit codes: 0 success, 1 runtime failure, 2 invalid pipeline or arguments."};
+               "Exit codes: 0 success, 1 runtime failure, 2 invalid pipeline or arguments, 128+N stopped by signal N "
+               "(130: Ctrl-C), its outputs closed and valid."};
   app.require_subcommand(1);
   std::string log_level = "info";
   std::vector<std::string> extra_dirs;
@@ -114,7 +116,7 @@ int main(int argc, char** argv) {
   run->add_option("pipeline", run_file, "pipeline YAML file")->required();
   run->add_option("--set", run_sets, "override a param: node.param=value (repeatable)")
       ->allow_extra_args(false);
-  run->add_option("--threads", run_threads, "worker threads: 0 = calling thread in topological order (deterministic); default: the pipeline's 'threads:'")
+  run->add_option("--threads", run_threads, "worker threads: 0 = one thread in topological order (deterministic); default: the pipeline's 'threads:'")
       ->check(CLI::Range(0, 256));
   run->add_option("--stall-timeout", run_stall, "seconds without progress before a running graph is reported stalled")
       ->check(CLI::PositiveNumber);
@@ -335,6 +337,16 @@ int main(int argc, char** argv) {
       return kExitRuntime;
     }
     if (!r.errors.empty()) gf::log().warn("{} frame(s) skipped after node errors (on_error: skip)", r.errors.size());
+    if (const int sig = gf::cli::StopOnSignal::received()) {
+      std::uint64_t frames = 0;
+      for (auto& n : st.nodes) frames = std::max(frames, n.processed);
+      std::cerr << "interrupted by " << gf::cli::StopOnSignal::name(sig) << " after " << frames << " frames ("
+                << std::fixed << std::setprecision(2) << st.wall_s << " s): the frames read were finished, every output closed and valid; the input was not "
+                << "read to its end\n";
+      std::cout.flush();
+      gf::cli::print_run_summary(cfg, {run_file, st.wall_s, run_summary});
+      return gf::cli::exit_for_signal(sig);
+    }
     gf::log().info("done in {:.2f} s", st.wall_s);
     std::cout.flush();
     gf::cli::print_run_summary(cfg, {run_file, st.wall_s, run_summary});

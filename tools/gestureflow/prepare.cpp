@@ -118,7 +118,9 @@ bool prepare(const std::string& file, const std::vector<std::string>& sets, gf::
 
 namespace {
 gf::Graph* g_stop_target = nullptr;
-void on_stop_signal(int) {
+volatile std::sig_atomic_t g_signal = 0;
+void on_stop_signal(int sig) {
+  g_signal = sig;
   if (g_stop_target) g_stop_target->stop();
   std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C kills
   std::signal(SIGTERM, SIG_DFL);
@@ -130,6 +132,10 @@ StopOnSignal::StopOnSignal(gf::Graph* graph) {
   std::signal(SIGINT, on_stop_signal);
   std::signal(SIGTERM, on_stop_signal);
 }
+
+int StopOnSignal::received() { return g_signal; }
+
+std::string StopOnSignal::name(int sig) { return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "signal " + std::to_string(sig); }
 
 StopOnSignal::~StopOnSignal() {
   g_stop_target = nullptr;

@@ -13,6 +13,9 @@ class Graph;
 namespace gf::cli {
 /// The command's exit codes, defined once: success, a runtime failure, an invalid pipeline or invalid arguments.
 constexpr int kExitOk = 0, kExitRuntime = 1, kExitInvalid = 2;
+/// A run, train or compare stopped by SIGINT/SIGTERM: 128 + the signal, as a shell reports a killed command (130,
+/// 143), after the outputs were closed and left valid.
+inline int exit_for_signal(int sig) { return 128 + sig; }
 
 /// An error that ends a subcommand: its exit code and the sentence to print after "error: ".
 struct Failure {
@@ -40,6 +43,9 @@ class StopOnSignal {
  public:
   explicit StopOnSignal(gf::Graph* graph);
   ~StopOnSignal();
+  /// The signal that asked for the stop (SIGINT, SIGTERM), or 0: work cut short must not look complete.
+  static int received();
+  static std::string name(int sig);
   StopOnSignal(const StopOnSignal&) = delete;
   StopOnSignal& operator=(const StopOnSignal&) = delete;
 };

@@ -361,7 +361,7 @@ json evaluate(const GraphConfig& cfg, const SourcePart& sp, const NodeConfig& cl
 void write_report(const std::string& path, const json& rep) {
   if (path.empty()) return;
   std::ofstream f(path);
-  f << rep.dump(2) << "\n";
+  f << rep.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) << "\n";
   if (!f.flush()) throw Failure{kExitRuntime, path + ": cannot write the report"};
 }
 

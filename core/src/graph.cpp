@@ -508,16 +508,7 @@ struct Graph::Impl : std::enable_shared_from_this<Graph::Impl> {
       if (queues[qi].policy != QueuePolicy::Latest) continue;
       Gate gt;
       gt.queue = static_cast<int>(qi);
-      gt.region.assign(nodes.size(), false);
-      std::vector<int> stack{queues[qi].consumer};
-      while (!stack.empty()) {
-        int u = stack.back();
-        stack.pop_back();
-        if (gt.region[u]) continue;
-        gt.region[u] = true;
-        for (auto& ports : nodes[u].out_q)
-          for (int q : ports) stack.push_back(queues[q].consumer);
-      }
+      gt.region = downstream({queues[qi].consumer});
       queues[qi].gate = static_cast<int>(gates.size());
       gates.push_back(std::move(gt));
     }
@@ -695,6 +686,20 @@ struct Graph::Impl : std::enable_shared_from_this<Graph::Impl> {
     }
   }
 
+  // The nodes reachable from `stack` along the queues (themselves included), as a mask over `nodes`.
+  std::vector<bool> downstream(std::vector<int> stack) const {
+    std::vector<bool> region(nodes.size(), false);
+    while (!stack.empty()) {
+      const int u = stack.back();
+      stack.pop_back();
+      if (region[u]) continue;
+      region[u] = true;
+      for (auto& ports : nodes[u].out_q)
+        for (int q : ports) stack.push_back(queues[q].consumer);
+    }
+    return region;
+  }
+
   // RunOptions::max_in_flight: every source waits while that many of its frames are anywhere downstream of it.
   void add_source_gates(std::size_t limit) {
     for (std::size_t si = 0; si < nodes.size(); ++si) {
@@ -702,18 +707,10 @@ struct Graph::Impl : std::enable_shared_from_this<Graph::Impl> {
       Gate gt;
       gt.source = static_cast<int>(si);
       gt.limit = limit;
-      gt.region.assign(nodes.size(), false);
-      std::vector<int> stack;
+      std::vector<int> consumers;
       for (auto& ports : nodes[si].out_q)
-        for (int q : ports) stack.push_back(queues[q].consumer);
-      while (!stack.empty()) {
-        const int u = stack.back();
-        stack.pop_back();
-        if (gt.region[u]) continue;
-        gt.region[u] = true;
-        for (auto& ports : nodes[u].out_q)
-          for (int q : ports) stack.push_back(queues[q].consumer);
-      }
+        for (int q : ports) consumers.push_back(queues[q].consumer);
+      gt.region = downstream(std::move(consumers));
       nodes[si].source_gate = static_cast<int>(gates.size());
       gates.push_back(std::move(gt));
     }

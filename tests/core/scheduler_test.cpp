@@ -237,9 +237,9 @@ TEST(Scheduler, OnErrorStopStopsCleanlyAndClosesNodes) {
   EXPECT_LT(node_stats(g->stats(), "src").processed, 100000u) << "the source stopped";
 }
 
-TEST(Scheduler, HungNodeIsReportedWithinTheStallTimeout) {
-  auto g = test::graph(R"(
-threads: 2
+// A graph whose node 'stuck' sleeps 4 s on every frame, with a 0.3 s stall timeout; how long run() took.
+RunResult run_hung(const std::string& threads, double& took) {
+  auto g = test::graph("threads: " + threads + R"(
 stall_timeout: 0.3
 nodes:
   - {id: src, type: SyntheticSource, params: {count: 50, width: 32, height: 32}, outputs: {FRAME: a}}
@@ -248,7 +248,13 @@ nodes:
 )");
   auto t0 = Clock::now();
   RunResult r = g->run();
-  double took = std::chrono::duration<double>(Clock::now() - t0).count();
+  took = std::chrono::duration<double>(Clock::now() - t0).count();
+  return r;
+}
+
+TEST(Scheduler, HungNodeIsReportedWithinTheStallTimeout) {
+  double took = 0;
+  RunResult r = run_hung("2", took);
   EXPECT_LT(took, 2.0);
   EXPECT_FALSE(r.ok);
   EXPECT_TRUE(r.stalled);
@@ -262,17 +268,8 @@ nodes:
 // threads: 0 used to run nodes on the calling thread with no supervisor: a hung node hung the command, and the
 // stall timeout never fired. The nodes now run on one worker thread (the same order) and the caller supervises.
 TEST(Scheduler, HungNodeIsReportedWithinTheStallTimeoutWithThreads0) {
-  auto g = test::graph(R"(
-threads: 0
-stall_timeout: 0.3
-nodes:
-  - {id: src, type: SyntheticSource, params: {count: 50, width: 32, height: 32}, outputs: {FRAME: a}}
-  - {id: stuck, type: Identity, params: {sleep_ms: 4000}, inputs: {IN: a}, outputs: {OUT: b}}
-  - {id: sink, type: FrameCounter, inputs: {FRAME: b}}
-)");
-  auto t0 = Clock::now();
-  RunResult r = g->run();
-  double took = std::chrono::duration<double>(Clock::now() - t0).count();
+  double took = 0;
+  RunResult r = run_hung("0", took);
   EXPECT_LT(took, 2.0);
   EXPECT_FALSE(r.ok);
   EXPECT_TRUE(r.stalled);

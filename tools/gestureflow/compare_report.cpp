@@ -65,6 +65,17 @@ std::string model_cell(const json& p) {
   return s;
 }
 
+// The classes that have frames, in the order the pipelines list them.
+std::vector<std::string> truth_labels(const json& ps) {
+  std::vector<std::string> labels;
+  for (auto& p : ps)
+    for (auto& c : p["per_class"])
+      if (c["support"].get<std::size_t>() > 0 &&
+          std::find(labels.begin(), labels.end(), c["label"].get<std::string>()) == labels.end())
+        labels.push_back(c["label"]);
+  return labels;
+}
+
 Rows summary_rows(const json& rep) {
   const json& ps = rep["pipelines"];
   Rows rows;
@@ -86,12 +97,7 @@ Rows summary_rows(const json& rep) {
     row("  " + r, [&](const json& p) { return p["rejected_by_reason"].contains(r) ? pct(p["rejected_by_reason"][r]["rate"]) : "-"; });
   row("macro-F1", [](const json& p) { return fmt("%.3f", p["macro_f1"]); });
   row("  95% CI", [](const json& p) { return fmt("%.3f", p["macro_f1_ci95"][0]) + "-" + fmt("%.3f", p["macro_f1_ci95"][1]); });
-  std::vector<std::string> labels;
-  for (auto& p : ps)
-    for (auto& c : p["per_class"])
-      if (c["support"].get<std::size_t>() > 0 &&
-          std::find(labels.begin(), labels.end(), c["label"].get<std::string>()) == labels.end())
-        labels.push_back(c["label"]);
+  const std::vector<std::string> labels = truth_labels(ps);
   for (auto& l : labels)
     row("  F1 " + l, [&](const json& p) {
       for (auto& c : p["per_class"])
@@ -307,12 +313,7 @@ const char* kPipeColors[] = {"#3182bd", "#e6550d", "#31a354", "#756bb1", "#63636
 
 // Per-class F1 of every pipeline as grouped bars: one group per truth class, one bar per pipeline.
 std::string f1_bars_svg(const json& ps) {
-  std::vector<std::string> labels;
-  for (auto& p : ps)
-    for (auto& c : p["per_class"])
-      if (c["support"].get<std::size_t>() > 0 &&
-          std::find(labels.begin(), labels.end(), c["label"].get<std::string>()) == labels.end())
-        labels.push_back(c["label"]);
+  const std::vector<std::string> labels = truth_labels(ps);
   const int np = static_cast<int>(ps.size()), nl = static_cast<int>(labels.size());
   const int bw = np <= 2 ? 22 : np <= 4 ? 16 : 10, gap = 18, l = 44, t = 14, ph = 200, b = 40;
   const int gw = bw * np + gap;

@@ -87,6 +87,32 @@ struct RtNode {
   std::string who() const { return "node '" + cfg->id + "' (" + cfg->type + ")"; }
 };
 
+// A node's runtime fields from its entry and its type's spec (its implementation is not constructed yet).
+void init_node(RtNode& n, const NodeConfig& cfg, const NodeSpec& spec) {
+  n.cfg = &cfg;
+  n.spec = &spec;
+  n.source = spec.is_source();
+  n.io = spec.blocking_io;
+  n.ctx = std::make_unique<ProcessContext>(spec, cfg.id);
+  n.params = resolve_params(cfg, spec);
+}
+
+// Constructs the node's implementation and opens it. The error, or "" when it opened (then n.opened is set).
+std::string open_node(RtNode& n, const Registry& registry) {
+  std::string err;
+  try {
+    n.impl = registry.find(n.cfg->type)->factory();
+    Status st = n.impl->open(n.params);
+    if (st.is_error()) err = st.message();
+  } catch (const std::exception& e) {
+    err = std::string("exception: ") + e.what();
+  } catch (...) {
+    err = "unknown exception";
+  }
+  n.opened = err.empty();
+  return err;
+}
+
 }  // namespace
 
 struct Graph::Impl : std::enable_shared_from_this<Graph::Impl> {
@@ -553,11 +579,8 @@ struct Graph::Impl : std::enable_shared_from_this<Graph::Impl> {
           kept[j] = true;
         }
     auto refuse = [&](const std::string& why) {
-      swap->done = true;
-      swap->error = why;
-      swap.reset();
-      swap_cv.notify_all();
-      cv.notify_all();
+      end_swap(why);
+      cv.notify_all();  // the sources may go on
     };
     for (std::size_t j = 0; j < nodes.size(); ++j)
       if (nodes[j].source && !kept[j])
@@ -576,21 +599,9 @@ struct Graph::Impl : std::enable_shared_from_this<Graph::Impl> {
     for (int i : model.order) {
       if (from[i] >= 0) continue;
       RtNode& n = fresh[i];
-      n.cfg = &next.nodes[i];
-      n.spec = &S.registry->find(n.cfg->type)->spec;
-      n.io = n.spec->blocking_io && io_thread;  // without an I/O thread (none at the start) the pool runs it
-      n.ctx = std::make_unique<ProcessContext>(*n.spec, n.cfg->id);
-      std::string err;
-      try {
-        n.params = resolve_params(*n.cfg, *n.spec);
-        n.impl = S.registry->find(n.cfg->type)->factory();
-        Status st = n.impl->open(n.params);
-        if (st.is_error()) err = st.message();
-      } catch (const std::exception& e) {
-        err = std::string("exception: ") + e.what();
-      } catch (...) {
-        err = "unknown exception";
-      }
+      init_node(n, next.nodes[i], S.registry->find(next.nodes[i].type)->spec);
+      n.io = n.io && io_thread;  // without an I/O thread (none at the start) the pool runs it
+      const std::string err = open_node(n, *S.registry);
       if (!err.empty()) {
         for (int k : opened) try {
             fresh[k].impl->close();
@@ -598,7 +609,6 @@ struct Graph::Impl : std::enable_shared_from_this<Graph::Impl> {
           }
         return refuse(n.who() + ": open failed: " + err);
       }
-      n.opened = true;
       opened.push_back(i);
     }
     SwapReport rep;
@@ -828,33 +838,19 @@ std::unique_ptr<Graph> Graph::create(const GraphConfig& cfg, const Registry& reg
   const auto& C = I.cfg;
   I.nodes.resize(C.nodes.size());
   for (std::size_t i = 0; i < C.nodes.size(); ++i) {
-    RtNode& n = I.nodes[i];
-    n.cfg = &C.nodes[i];
-    const NodeTypeInfo* info = registry.find(n.cfg->type);
+    const NodeConfig& c = C.nodes[i];
+    const NodeTypeInfo* info = registry.find(c.type);
     if (!info) {
-      diag.error(n.cfg->type_loc, "node '" + n.cfg->id + "': unknown node type '" + n.cfg->type + "'");
+      diag.error(c.type_loc, "node '" + c.id + "': unknown node type '" + c.type + "'");
       return nullptr;
     }
-    n.spec = &info->spec;
-    n.source = n.spec->is_source();
-    n.io = n.spec->blocking_io;
-    n.ctx = std::make_unique<ProcessContext>(*n.spec, n.cfg->id);
-    n.params = resolve_params(*n.cfg, *n.spec);
+    init_node(I.nodes[i], c, info->spec);
   }
   I.wire();
   // Open in topological order; on failure close what was opened.
   for (int i : I.order) {
     RtNode& n = I.nodes[i];
-    std::string err;
-    try {
-      n.impl = registry.find(n.cfg->type)->factory();
-      Status st = n.impl->open(n.params);
-      if (st.is_error()) err = st.message();
-    } catch (const std::exception& e) {
-      err = std::string("exception: ") + e.what();
-    } catch (...) {
-      err = "unknown exception";
-    }
+    const std::string err = open_node(n, registry);
     if (!err.empty()) {
       diag.error(n.cfg->loc, n.who() + ": open failed: " + err);
       for (int j : I.order) {
@@ -865,7 +861,6 @@ std::unique_ptr<Graph> Graph::create(const GraphConfig& cfg, const Registry& reg
       }
       return nullptr;
     }
-    n.opened = true;
   }
   return g;
 }

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <functional>
 #include <mutex>
 #include <set>
 #include <thread>
@@ -396,6 +397,17 @@ TEST(Scheduler, ObserveUnknownStreamIsRefused) {
 // lost or repeated, the observers follow the rebuilt node.
 class Reconfigure : public ::testing::TestWithParam<std::string> {};
 
+// Polls `ready` (under `mu`, which the observers fill the vectors under) until it holds.
+void wait_until(std::mutex& mu, const std::function<bool()>& ready) {
+  for (;;) {
+    {
+      std::lock_guard l(mu);
+      if (ready()) return;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+}
+
 std::string swap_graph(const std::string& threads, int drop_every, int count = 400) {
   return "threads: " + threads + R"(
 nodes:
@@ -416,13 +428,7 @@ TEST_P(Reconfigure, AnEditedParamAppliesFromTheNextFrame) {
   bool swapped = false;
   std::string why;
   std::thread editor([&] {
-    for (;;) {
-      {
-        std::lock_guard l(mu);
-        if (out.size() >= 60) break;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    }
+    wait_until(mu, [&] { return out.size() >= 60; });
     Diagnostics diag;
     swapped = g->reconfigure(next, Registry::global(), diag, &rep);
     why = diag.str();
@@ -485,13 +491,7 @@ nodes:
   SwapReport rep;
   bool swapped = false;
   std::thread editor([&] {
-    for (;;) {
-      {
-        std::lock_guard l(mu);
-        if (out.size() >= 30) break;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    }
+    wait_until(mu, [&] { return out.size() >= 30; });
     Diagnostics diag;
     swapped = g->reconfigure(next, Registry::global(), diag, &rep);
   });

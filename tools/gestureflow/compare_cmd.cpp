@@ -21,6 +21,7 @@
 
 #include "gf/dataset.hpp"
 #include "gf/text.hpp"
+#include "gf/files.hpp"
 #include "gf/graph.hpp"
 #include "gf/log.hpp"
 #include "gf/metrics.hpp"
@@ -819,12 +820,13 @@ json mcnemar_pair(const Entry& x, const Entry& y) {
           {"matched_by", by_source ? "source" : "source and frame"}};
 }
 
+// Through a fresh file and a rename (gf/files.hpp): a reader never sees half a report.
 void write_file(const std::string& path, const std::string& text, const char* what) {
-  std::error_code ec;
-  if (fs::path(path).has_parent_path()) fs::create_directories(fs::path(path).parent_path(), ec);
-  std::ofstream f(path, std::ios::binary);
-  f << text;
-  if (!f.flush()) throw Failure{kRuntime, path + ": cannot write the " + what};
+  try {
+    write_file_atomic(path, text, std::string("the ") + what);
+  } catch (const std::runtime_error& e) {
+    throw Failure{kRuntime, e.what()};
+  }
 }
 
 std::string now_iso() {

@@ -367,7 +367,6 @@ std::string gallery_html(const json& p, std::size_t pi, const std::vector<Galler
   const auto rows = conf["rows"].get<std::vector<std::string>>();
   const auto cols = conf["columns"].get<std::vector<std::string>>();
   const auto counts = conf["counts"].get<std::vector<std::vector<std::size_t>>>();
-  std::size_t k = 0;
   auto figure = [&](const json& w, std::size_t idx) {
     const GalleryImage* gi = imgs && idx < imgs->size() ? &(*imgs)[idx] : nullptr;
     std::ostringstream cap;
@@ -425,7 +424,6 @@ std::string gallery_html(const json& p, std::size_t pi, const std::vector<Galler
     if (worst[i].value("row", std::string()) == "rejected") figure(worst[i], i), any = true;
   if (!any) h << "<p class=\"meta\">no frame rejected</p>";
   h << "</div></div>";
-  (void)k;
   return h.str();
 }
 

@@ -60,13 +60,8 @@ Watcher::~Watcher() {
 }
 
 void Watcher::loop() {
-  std::vector<std::string> files;
-  std::string top;
-  {
-    std::lock_guard lk(mu_);
-    files = pipeline_files(current_);
-    top = current_.file;
-  }
+  std::vector<std::string> files = pipeline_files(current_);
+  const std::string top = current_.file;
   log().info("watching {} file(s) of {}: a valid edit is swapped in between two frames", files.size(), top);
   std::string seen = stamp(files);
   const auto poll = std::chrono::duration<double>(poll_s_);
@@ -101,13 +96,9 @@ void Watcher::loop() {
                 << "; the running graph goes on unchanged\n";
       continue;
     }
-    {
-      std::lock_guard lk(mu_);
-      current_ = next;
-      files = pipeline_files(current_);
-      seen = stamp(files);
-    }
-    ++swaps_;
+    current_ = next;
+    files = pipeline_files(current_);
+    seen = stamp(files);
     if (!rep.changed()) {
       log().info("watch: {} changed, but no node did; the graph runs on", top);
       continue;

@@ -2,7 +2,6 @@
 // `run --watch`: the running graph follows its YAML files.
 #include <atomic>
 #include <functional>
-#include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
@@ -18,13 +17,11 @@ namespace gf::cli {
 class Watcher {
  public:
   using Reread = std::function<bool(gf::GraphConfig& cfg, gf::Diagnostics& diag)>;
-  /// `current` is the running graph's config; it is updated after each swap (guarded by mutex()).
+  /// `current` is the running graph's config; it is updated after each swap (read it once the Watcher is gone).
   Watcher(gf::Graph& graph, gf::GraphConfig& current, Reread reread, double poll_s = 0.2);
   ~Watcher();  ///< stops and joins
   Watcher(const Watcher&) = delete;
   Watcher& operator=(const Watcher&) = delete;
-  std::mutex& mutex() { return mu_; }
-  int swaps() const { return swaps_; }
 
  private:
   void loop();
@@ -32,9 +29,7 @@ class Watcher {
   gf::GraphConfig& current_;
   Reread reread_;
   double poll_s_;
-  std::mutex mu_;
   std::atomic<bool> stop_{false};
-  std::atomic<int> swaps_{0};
   std::thread thread_;
 };
 

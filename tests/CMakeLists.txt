@@ -143,8 +143,8 @@ gtest_discover_tests(compare_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # Gestures to commands, and the robot backends.
 add_executable(robot_tests core/test_env.cpp io/io_env.cpp robots/policy_test.cpp robots/turtlebot_test.cpp robots/nao_test.cpp
-  robots/side_by_side_test.cpp)
-target_include_directories(robot_tests PRIVATE core io)
+  robots/side_by_side_test.cpp robots/stop_test.cpp)
+target_include_directories(robot_tests PRIVATE core io ${PROJECT_SOURCE_DIR}/robots/common)
 target_link_libraries(robot_tests PRIVATE gestureflow_testing gf_diff_drive gf_nao_sim GTest::gtest GTest::gtest_main)
 gf_test_definitions(robot_tests)
 add_dependencies(robot_tests gestureflow gf_basic gf_policy gf_turtlebot gf_nao gf_test_nodes gf_synth gf_skin gf_gating gf_features

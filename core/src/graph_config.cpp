@@ -680,9 +680,25 @@ void check_node_params(const NodeConfig& n, const NodeSpec& spec, Diagnostics& d
     std::string err = check_param(*ps, pv.value);
     if (!err.empty()) diag.error(pv.value_loc, who + ": param '" + name + "': " + err);
   }
+  const std::size_t errors_before = diag.size();
   for (auto& ps : spec.params)
     if (ps.required && !n.params.count(ps.name))
       diag.error(n.loc, who + ": missing required param '" + ps.name + "' (" + param_type_name(ps.type) + ")");
+  if (spec.param_rules.empty() || diag.size() != errors_before) return;
+  for (auto& [name, pv] : n.params)
+    if (const ParamSpec* ps = spec.find_param(name); !ps || !check_param(*ps, pv.value).empty()) return;
+  const Params resolved = resolve_params(n, spec);
+  for (auto& r : spec.param_rules) {
+    std::string err;
+    try {
+      err = r.check(resolved);
+    } catch (const std::exception& e) {
+      err = e.what();
+    }
+    if (err.empty()) continue;
+    auto it = n.params.find(r.at);
+    diag.error(it != n.params.end() ? it->second.value_loc : n.loc, who + ": param '" + r.at + "': " + err);
+  }
 }
 
 namespace {

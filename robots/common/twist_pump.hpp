@@ -1,7 +1,7 @@
 #pragma once
 // TwistPump — the safety logic both Twist bridges share (RosTwistPublisher over ROS 1, Ros2TwistPublisher over
 // DDS): a thread publishes the active (v, w) at `rate` Hz while it is non-zero; a zero once when the command
-// becomes a stop, once when no fresh command came for `timeout` s, and once at finish() (the graph's close(), which
+// becomes a stop, once when no fresh command came for `timeout` s (at that moment, not at the next period), and once at finish() (the graph's close(), which
 // also runs on Ctrl-C/SIGTERM). process() only stores the command, so publishing never blocks the vision pipeline.
 // Header-only and C++17, for the ROS 1 plugin's sake.
 #include <atomic>
@@ -69,7 +69,15 @@ class TwistPump {
       bool stop_now;
       {
         std::unique_lock<std::mutex> lk(mu_);
-        cv_.wait_until(lk, next, [this] { return quit_ || stop_pending_; });
+        // While moving, wake at the command's timeout too, not only at the next period: the zero goes out when
+        // the timeout ends (within 0.5 s of the last command for any valid timeout), not up to a period later.
+        auto wake = next;
+        if (moving) {
+          const auto expiry = std::chrono::steady_clock::time_point(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+              std::chrono::duration<double>(at_ + timeout_ + 1e-4)));
+          if (expiry < wake) wake = expiry;
+        }
+        cv_.wait_until(lk, wake, [this] { return quit_ || stop_pending_; });
         if (quit_) break;
         const bool fresh = now_s() - at_ <= timeout_;
         v = fresh ? v_ : 0;
@@ -78,15 +86,19 @@ class TwistPump {
         stop_pending_ = false;
       }
       if (tick_) tick_();
+      const auto now = std::chrono::steady_clock::now();
+      const bool due = now >= next;  // a period's tick (else: woken by a stop or a timeout)
       if (v != 0 || w != 0) {
-        send(v, w);
+        if (due) send(v, w);
         moving = true;
       } else if (stop_now || moving) {
         send(0, 0);  // zero: stop
         moving = false;
       }
-      next += period;
-      if (next < std::chrono::steady_clock::now()) next = std::chrono::steady_clock::now();
+      if (due) {
+        next += period;
+        if (next < now) next = now;
+      }
     }
   }
 

@@ -23,6 +23,10 @@ const ParamSchema<NaoBulletParams>& NaoBulletParams::schema() {
     d.field(&P::footprints, "footprints", "top-down plot of every footprint and the torso's path, written at the end (.png; empty = none)").output();
     robots::declare_robot_video_params<P>(d);
     d.field(&P::finish, "finish", "at the end, simulated seconds allowed to finish the motion under way").range(0, 600);
+    d.field(&P::command_timeout, "command_timeout",
+            "no command for this long during a walk or turn: stand (s; at most 0.5). The end of input stands at once")
+        .above(0)
+        .at_most(0.5);
   });
   return s;
 }
@@ -90,7 +94,14 @@ Status NaoBulletNode::process(ProcessContext& ctx) {
     t0_ = ctx.timestamp();  // the simulation clock starts at the first command
     started_ = true;
   }
-  robot_->advance_to(ctx.timestamp() - t0_);
+  const double now = ctx.timestamp() - t0_;
+  // Commands stopped coming for longer than the timeout (a stall upstream): the walk was told to stand then.
+  if (now - last_command_ > cfg_.command_timeout && locomotion()) {
+    robot_->advance_to(last_command_ + cfg_.command_timeout);
+    stop_locomotion(robot_->time(), "no command for command_timeout");
+  }
+  robot_->advance_to(now);
+  last_command_ = now;
   const bool fresh = c.reason.rfind("hold", 0) != 0 || (c.action != last_action_ && !last_action_.empty());
   const bool first_stop = last_action_.empty() && c.action == "stop";
   if (fresh && !first_stop && !(c.action == "stop" && c.reason.rfind("step_cap", 0) == 0)) {
@@ -128,8 +139,23 @@ Status NaoBulletNode::process(ProcessContext& ctx) {
   return Status::ok();
 }
 
+bool NaoBulletNode::locomotion() const {
+  const std::string m = robot_->status().motion;
+  return m.rfind("walk_", 0) == 0 || m.rfind("turn_", 0) == 0;
+}
+
+void NaoBulletNode::stop_locomotion(double at, const char* why) {
+  std::string refused;
+  const std::string under_way = robot_->status().motion;
+  if (robot_->request("stand", 0, &refused))
+    log().info("nao: t {:.2f} s: stand ({}; the {} ends at its next safe phase)", at, why, under_way);
+  else
+    log().warn("nao: t {:.2f} s: stand refused: {} ({})", at, refused, why);
+}
+
 Status NaoBulletNode::close() {
   if (!robot_) return Status::ok();
+  if (locomotion()) stop_locomotion(robot_->time(), "end of input");
   const bool done = robot_->settle(cfg_.finish);
   if (!done) log().warn("nao: the motion under way did not finish within {:.0f} s", cfg_.finish);
   robot_->advance_to(robot_->time() + 0.5);

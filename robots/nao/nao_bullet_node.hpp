@@ -5,8 +5,11 @@
 // turn_left / turn_right / turn_back, sit_down, stand_up, stop -> stand (a running walk ends at its next safe
 // phase). A `stop` that only says the policy's step cap ran out ("step_cap: ...") is not a request: the NAO's walk
 // ends by itself after its steps. The simulation follows the stream's clock (faster than real time on recorded
-// input, paced by a live camera's timestamps). At the end it finishes the motion under way, logs every motion
-// with its steps and displacement, and writes the footprint plot and the robot video if asked for.
+// input, paced by a live camera's timestamps). Safety: when the commands stop coming (a stalled or crashed vision
+// side: no COMMAND packet for `command_timeout` s, at most 0.5) or the input ends (end of stream, Ctrl-C/SIGTERM),
+// a walk or turn under way is told to stand at once and ends at its next safe phase; a sit or stand-up keyframe
+// motion finishes. At the end it logs every motion with its steps and displacement, and writes the footprint plot
+// and the robot video if asked for.
 //
 // Inputs:  COMMAND (Command)
 // Outputs: STATE (RobotState): torso pose and heading, motion and phase, steps taken, fallen
@@ -33,6 +36,7 @@ struct NaoBulletParams : robots::RobotVideoParams {
   double friction = 1.0, step_length = 0.05, step_time = 0.5;
   std::string footprints;
   double finish = 30;  ///< at most this long (simulated s) to finish the motion under way at the end
+  double command_timeout = 0.5;  ///< no command for this long during a walk or turn: stand (s)
   static const ParamSchema<NaoBulletParams>& schema();
 };
 
@@ -53,6 +57,9 @@ class NaoBulletNode : public Node {
   double t0_ = 0;
   bool started_ = false;
   std::string last_action_;
+  double last_command_ = 0;  ///< simulated time of the last COMMAND packet
+  bool locomotion() const;
+  void stop_locomotion(double at, const char* why);
 };
 
 }  // namespace gf

@@ -9,13 +9,14 @@
 #include "gf/command.hpp"
 #include "gf/log.hpp"
 #include "gf/param_schema.hpp"
+#include "twist_limits.hpp"
 
 namespace gf {
 
 namespace {
-struct RosTwistParams {
+struct RosTwistParams : robots::TwistLimitParams {
   std::string topic = "/cmd_vel";
-  double rate = 10, linear_speed = 0.2, angular_speed = 1.0, command_timeout = 0.5;
+  double rate = 10;
   std::string node_name = "gestureflow";
   double master_timeout = 3;
   static const ParamSchema<RosTwistParams>& schema() {
@@ -23,9 +24,7 @@ struct RosTwistParams {
       using P = RosTwistParams;
       d.field(&P::topic, "topic", "Twist topic (a real Kobuki: /mobile_base/commands/velocity)");
       d.field(&P::rate, "rate", "publishing rate while a command is active (Hz)").above(0).at_most(1000);
-      d.field(&P::linear_speed, "linear_speed", "m/s for forward/backward").range(0, 0.7);
-      d.field(&P::angular_speed, "angular_speed", "rad/s for the turns").range(0, 3.1416);
-      d.field(&P::command_timeout, "command_timeout", "no fresh command for this long: publish zero and stop (s)").above(0).at_most(60);
+      robots::declare_twist_limits<P>(d, "no fresh command for this long: publish zero and stop (s; at most 0.5, twist_mux's)");
       d.field(&P::node_name, "node_name", "ROS node name");
       d.field(&P::master_timeout, "master_timeout", "seconds to wait for the ROS master at open()").above(0).at_most(600);
     });
@@ -53,6 +52,7 @@ NodeSpec RosTwistPublisherNode::spec() {
           "on command timeout and on shutdown (Ctrl-C too). forward/backward = +-linear_speed, turn_left/right = "
           "+-angular_speed. Needs a ROS master at ROS_MASTER_URI (clear error if none); a lost master is retried "
           "from the publishing thread without blocking the pipeline.";
+  robots::add_speed_rules(s, RosTwistParams::schema());
   s.input(kCommand).params_from(RosTwistParams::schema());
   s.example = "- id: ros\n  type: RosTwistPublisher\n  params: {topic: /cmd_vel}\n  inputs: {COMMAND: command}";
   return s;
@@ -62,8 +62,10 @@ Status RosTwistPublisherNode::open(const Params& p) {
   const RosTwistParams cfg = RosTwistParams::schema().read(p);
   topic_ = cfg.topic;
   rate_ = cfg.rate;
+  if (const std::string e = robots::twist_limit_error(cfg); !e.empty()) return Status::error(e);
   v_ = cfg.linear_speed;
   w_ = cfg.angular_speed;
+  limits_ = cfg.limits();
   timeout_ = cfg.command_timeout;
   if (!ros::isInitialized()) {
     ros::M_string remap;
@@ -96,7 +98,7 @@ Status RosTwistPublisherNode::open(const Params& p) {
 }
 
 Status RosTwistPublisherNode::process(ProcessContext& ctx) {
-  const Twist2 tw = twist_of(ctx.in(kCommand), v_, w_);
+  const Twist2 tw = twist_of(ctx.in(kCommand), v_, w_, limits_);
   pump_->command(tw.v, tw.w);
   return Status::ok();
 }

@@ -20,6 +20,7 @@
 #include <string>
 
 #include "gf/node.hpp"
+#include "gf/command.hpp"
 #include "twist_pump.hpp"
 
 namespace gf {
@@ -39,7 +40,8 @@ class RosTwistPublisherNode : public Node {
   std::unique_ptr<Ros> ros_;
   std::unique_ptr<robots::TwistPump> pump_;
   std::string topic_;
-  double rate_ = 10, v_ = 0.2, w_ = 1.0, timeout_ = 0.5;
+  double rate_ = 10, v_ = 0.2, w_ = 1.0, timeout_ = 0.3;
+  TwistLimits limits_;
   double last_check_ = 0;
   bool master_ok_ = true;
 };

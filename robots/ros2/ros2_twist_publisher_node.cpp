@@ -10,22 +10,21 @@
 #include "gf/command.hpp"
 #include "gf/log.hpp"
 #include "gf/param_schema.hpp"
+#include "twist_limits.hpp"
 
 namespace gf {
 
 namespace {
-struct Ros2TwistParams {
+struct Ros2TwistParams : robots::TwistLimitParams {
   std::string topic = "cmd_vel";
-  double rate = 10, linear_speed = 0.2, angular_speed = 1.0, command_timeout = 0.5;
+  double rate = 10;
   long long domain = -1;
   static const ParamSchema<Ros2TwistParams>& schema() {
     static const auto s = ParamSchema<Ros2TwistParams>::build([](auto& d) {
       using P = Ros2TwistParams;
       d.field(&P::topic, "topic", "ROS 2 topic (no leading '/'; the DDS topic is rt/<topic>)");
       d.field(&P::rate, "rate", "publishing rate while a command is active (Hz)").above(0).at_most(1000);
-      d.field(&P::linear_speed, "linear_speed", "m/s for forward/backward").range(0, 0.7);
-      d.field(&P::angular_speed, "angular_speed", "rad/s for the turns").range(0, 3.1416);
-      d.field(&P::command_timeout, "command_timeout", "no fresh command for this long: publish zero and stop (s)").above(0).at_most(60);
+      robots::declare_twist_limits<P>(d, "no fresh command for this long: publish zero and stop (s; at most 0.5, twist_mux's)");
       d.field(&P::domain, "domain", "DDS domain = ROS_DOMAIN_ID (-1: the ROS_DOMAIN_ID variable, else 0)").range(-1, 232);
     });
     return s;
@@ -41,6 +40,7 @@ NodeSpec Ros2TwistPublisherNode::spec() {
   s.doc = "Publishes on DDS topic rt/<topic> (type geometry_msgs::msg::dds_::Twist_, reliable, keep last 10) through "
           "Eclipse Cyclone DDS at `rate` Hz while a motion command is active; a zero Twist on stop, on command timeout "
           "and on shutdown (Ctrl-C too). forward/backward = +-linear_speed, turn_left/right = +-angular_speed.";
+  robots::add_speed_rules(s, Ros2TwistParams::schema());
   s.input(kCommand).params_from(Ros2TwistParams::schema());
   s.example = "- id: ros2\n  type: Ros2TwistPublisher\n  params: {topic: cmd_vel}\n  inputs: {COMMAND: command}";
   return s;
@@ -52,8 +52,10 @@ Status Ros2TwistPublisherNode::open(const Params& p) {
   if (topic_.empty() || topic_.front() == '/') topic_ = topic_.empty() ? topic_ : topic_.substr(1);
   if (topic_.empty()) return Status::error("param 'topic': empty");
   rate_ = cfg.rate;
+  if (const std::string e = robots::twist_limit_error(cfg); !e.empty()) return Status::error(e);
   v_ = cfg.linear_speed;
   w_ = cfg.angular_speed;
+  limits_ = cfg.limits();
   timeout_ = cfg.command_timeout;
   long long domain = cfg.domain;
   if (domain < 0) {
@@ -85,7 +87,7 @@ Status Ros2TwistPublisherNode::open(const Params& p) {
 }
 
 Status Ros2TwistPublisherNode::process(ProcessContext& ctx) {
-  const Twist2 tw = twist_of(ctx.in(kCommand), v_, w_);
+  const Twist2 tw = twist_of(ctx.in(kCommand), v_, w_, limits_);
   pump_->command(tw.v, tw.w);
   return Status::ok();
 }

@@ -15,6 +15,7 @@
 #include <string>
 
 #include "gf/node.hpp"
+#include "gf/command.hpp"
 #include "twist_pump.hpp"
 
 namespace gf {
@@ -31,7 +32,8 @@ class Ros2TwistPublisherNode : public Node {
   int participant_ = 0, writer_ = 0;  // dds_entity_t
   std::unique_ptr<robots::TwistPump> pump_;
   std::string topic_;
-  double rate_ = 10, v_ = 0.2, w_ = 1.0, timeout_ = 0.5;
+  double rate_ = 10, v_ = 0.2, w_ = 1.0, timeout_ = 0.3;
+  TwistLimits limits_;
 };
 
 }  // namespace gf

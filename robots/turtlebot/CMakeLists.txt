@@ -8,3 +8,4 @@ set_target_properties(gf_diff_drive PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 gf_add_plugin(gf_turtlebot plugin.cpp turtlebot_bullet_node.cpp)
 target_link_libraries(gf_turtlebot PRIVATE gf_diff_drive)
+target_include_directories(gf_turtlebot PRIVATE ${PROJECT_SOURCE_DIR}/robots/common)

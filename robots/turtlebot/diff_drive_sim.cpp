@@ -14,6 +14,14 @@ double approach(double cur, double target, double max_delta) {
   if (target > cur) return std::min(target, cur + max_delta);
   return std::max(target, cur - max_delta);
 }
+// Towards target: at `accel` while the speed grows in magnitude, at `brake` while it shrinks (through zero too).
+double smooth(double cur, double target, double accel, double brake, double dt) {
+  const bool slowing = (cur > 0 && target < cur) || (cur < 0 && target > cur);
+  if (!slowing) return approach(cur, target, accel * dt);
+  const double stop_at = std::abs(target) < std::abs(cur) && target * cur >= 0 ? target : 0.0;
+  const double next = approach(cur, stop_at, brake * dt);
+  return next == stop_at && stop_at != target ? approach(next, target, accel * dt) : next;
+}
 double yaw_of(const btTransform& tr) {
   btScalar yaw, pitch, roll;
   tr.getBasis().getEulerYPR(yaw, pitch, roll);
@@ -31,8 +39,8 @@ void VelocitySmoother::command(double v, double w, double t) {
 void VelocitySmoother::step(double dt, double now, double& v, double& w) {
   double tv = std::clamp(tv_, -p_.max_linear, p_.max_linear), tw = std::clamp(tw_, -p_.max_angular, p_.max_angular);
   if (timed_out(now)) tv = tw = 0;
-  v_ = approach(v_, tv, p_.accel_linear * dt);
-  w_ = approach(w_, tw, p_.accel_angular * dt);
+  v_ = smooth(v_, tv, p_.accel_linear, p_.brake_linear, dt);
+  w_ = smooth(w_, tw, p_.accel_angular, p_.brake_angular, dt);
   v = v_;
   w = w_;
 }
@@ -118,7 +126,8 @@ void DiffDriveSim::command(double v, double w, double t) { smoother_.command(v, 
 
 void DiffDriveSim::advance_to(double t) {
   const double dt = 1.0 / p_.rate;
-  while (t_ + dt <= t + 1e-12) step();
+  while (t_ + dt <= t + 1e-12 && !diverged_) step();
+  if (diverged_ && t > t_) t_ = t;  // a failed robot's clock still follows the stream
 }
 
 void DiffDriveSim::step() {
@@ -146,6 +155,13 @@ void DiffDriveSim::step() {
   odom_.y += ds * std::sin(odom_.theta + dth / 2);
   odom_.theta = wrap(odom_.theta + dth);
   odom_.t = t_;
+  const btVector3 v1 = w.chassis->getLinearVelocity(), w1 = w.chassis->getAngularVelocity();
+  if (!std::isfinite(p1.x()) || !std::isfinite(p1.y()) || !std::isfinite(p1.z()) || !std::isfinite(v1.length2()) ||
+      !std::isfinite(w1.length2()))
+    diverged_ = true;
+  const bool still = sv_ == 0 && sw_ == 0 && std::abs(speed()) < 0.005 && std::abs(turn_rate()) < 0.02;
+  if (!still) still_since_ = -1;
+  else if (still_since_ < 0) still_since_ = t_;
   if (steps_ % std::max(1, p_.rate / 20) == 0) {
     track_truth_.push_back(truth());
     track_odom_.push_back(odom_);

@@ -1,8 +1,8 @@
 #pragma once
 // A Kobuki-sized differential-drive robot (TurtleBot 2) in Bullet: a cylindrical chassis, two motorised wheels on
 // hinges, two frictionless casters, on a ground plane with friction; headless, at a fixed step. Commands are
-// Twist-style (v, w) through a velocity smoother (speed and acceleration limits, and a command timeout: no fresh
-// command for `command_timeout` s -> decelerate to a stop). Odometry integrates the wheels' spin (encoders) and is
+// Twist-style (v, w) through a velocity smoother (speed limits, acceleration limits when speeding up, braking
+// limits when slowing down, and a command timeout: no fresh command for `command_timeout` s -> brake to a stop). Odometry integrates the wheels' spin (encoders) and is
 // reported beside the ground-truth pose. Figures from the Kobuki datasheet (docs/robots.md).
 #include <memory>
 #include <string>
@@ -18,13 +18,15 @@ struct DiffDriveParams {
   double caster_front = 0.115, caster_back = -0.135, caster_radius = 0.0175;
   double friction = 1.0;
   double max_linear = 0.7, max_angular = 3.14159265358979;  // m/s, rad/s
-  double accel_linear = 0.3, accel_angular = 3.5;             // m/s^2, rad/s^2
-  double command_timeout = 0.5;                               // s
+  double accel_linear = 0.3, accel_angular = 3.5;             // m/s^2, rad/s^2 (speeding up)
+  double brake_linear = 4.0, brake_angular = 20.0;            // m/s^2, rad/s^2 (slowing down, stopping)
+  double command_timeout = 0.3;                               // s
   double wheel_torque = 5.0;                                  // N m, the motors' limit
   int rate = 240;                                             // simulation steps per second
 };
 
-/// Acceleration- and speed-limited tracking of the commanded (v, w), zero after the command timeout.
+/// Speed-, acceleration- and braking-limited tracking of the commanded (v, w), zero after the command timeout.
+/// From (v, w) a stop takes command_timeout + max(|v| / brake_linear, |w| / brake_angular) at most.
 class VelocitySmoother {
  public:
   explicit VelocitySmoother(const DiffDriveParams& p) : p_(p) {}
@@ -62,6 +64,11 @@ class DiffDriveSim {
   double commanded_v() const { return sv_; }  ///< the smoother's output
   double commanded_w() const { return sw_; }
   double distance() const { return dist_; }  ///< path length travelled (ground truth)
+  /// Since when the robot stands still (smoother output zero, chassis below 5 mm/s and 0.02 rad/s); < 0 while it
+  /// moves.
+  double still_since() const { return still_since_; }
+  /// The physics produced a non-finite pose or velocity (the robot is then failed: its state means nothing).
+  bool diverged() const { return diverged_; }
   /// The robot's bodies for the offscreen renderer: chassis, wheels, casters and a heading marker.
   std::vector<Primitive> primitives() const;
   /// Poses every 50 ms, for plots.
@@ -74,7 +81,8 @@ class DiffDriveSim {
   DiffDriveParams p_;
   VelocitySmoother smoother_;
   std::unique_ptr<World> w_;
-  double t_ = 0, sv_ = 0, sw_ = 0, dist_ = 0;
+  double t_ = 0, sv_ = 0, sw_ = 0, dist_ = 0, still_since_ = 0;
+  bool diverged_ = false;
   long long steps_ = 0;
   Pose2 odom_;
   std::vector<Pose2> track_truth_, track_odom_;

@@ -1,5 +1,6 @@
 #include "turtlebot_bullet_node.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "gf/command.hpp"
@@ -10,13 +11,11 @@ namespace gf {
 const ParamSchema<TurtlebotBulletParams>& TurtlebotBulletParams::schema() {
   static const auto s = ParamSchema<TurtlebotBulletParams>::build([](auto& d) {
     using P = TurtlebotBulletParams;
-    d.field(&P::linear_speed, "linear_speed", "m/s for forward/backward").range(0, 0.7);
-    d.field(&P::angular_speed, "angular_speed", "rad/s for the turns").range(0, 3.1416);
-    d.field(&P::max_linear, "max_linear", "smoother speed limit, m/s").above(0).at_most(5);
-    d.field(&P::max_angular, "max_angular", "smoother turn-rate limit, rad/s").above(0).at_most(20);
-    d.field(&P::accel_linear, "accel_linear", "smoother acceleration limit, m/s^2").above(0).at_most(50);
-    d.field(&P::accel_angular, "accel_angular", "smoother angular acceleration limit, rad/s^2").above(0).at_most(200);
-    d.field(&P::command_timeout, "command_timeout", "no fresh command for this long: decelerate to a stop (s)").above(0).at_most(60);
+    robots::declare_twist_limits<P>(d, "no fresh command for this long: brake to a stop (s; at most 0.5)");
+    d.field(&P::accel_linear, "accel_linear", "smoother acceleration limit while speeding up, m/s^2").above(0).at_most(50);
+    d.field(&P::accel_angular, "accel_angular", "smoother angular acceleration limit while speeding up, rad/s^2").above(0).at_most(200);
+    d.field(&P::brake_linear, "brake_linear", "deceleration while slowing down or stopping, m/s^2").above(0).at_most(50);
+    d.field(&P::brake_angular, "brake_angular", "angular deceleration while slowing down or stopping, rad/s^2").above(0).at_most(200);
     d.field(&P::friction, "friction", "wheel-ground friction coefficient").above(0).at_most(5);
     d.field(&P::rate, "rate", "simulation steps per second").range(60, 10000);
     d.field(&P::trajectory, "trajectory", "top-down plot of the run, written at the end (.png; empty = none)").output();
@@ -24,6 +23,21 @@ const ParamSchema<TurtlebotBulletParams>& TurtlebotBulletParams::schema() {
   });
   return s;
 }
+
+namespace {
+// The worst-case stop, from max_linear / max_angular: the timeout, then braking to zero.
+std::string stop_deadline_error(const TurtlebotBulletParams& c) {
+  const double t_lin = c.command_timeout + c.max_linear / c.brake_linear;
+  const double t_ang = c.command_timeout + c.max_angular / c.brake_angular;
+  if (std::max(t_lin, t_ang) <= robots::kStopDeadline + 1e-9) return {};
+  const bool lin = t_lin >= t_ang;
+  return cv::format("the robot would stop %.2f s after the last command (command_timeout %g + %s %g / %s %g), over the "
+                    "%.1f s deadline: lower command_timeout or %s, or raise %s",
+                    std::max(t_lin, t_ang), c.command_timeout, lin ? "max_linear" : "max_angular", lin ? c.max_linear : c.max_angular,
+                    lin ? "brake_linear" : "brake_angular", lin ? c.brake_linear : c.brake_angular, robots::kStopDeadline,
+                    lin ? "max_linear" : "max_angular", lin ? "brake_linear" : "brake_angular");
+}
+}  // namespace
 
 NodeSpec TurtlebotBulletNode::spec() {
   NodeSpec s;
@@ -33,6 +47,9 @@ NodeSpec TurtlebotBulletNode::spec() {
           "speed/acceleration limits and a command timeout. forward/backward = +-linear_speed, turn_left/right = "
           "+-angular_speed, turn_back = a half turn, anything else stops. The simulation follows the stream's "
           "timestamps. Publishes ground truth and wheel odometry; writes a trajectory plot at the end.";
+  robots::add_speed_rules(s, TurtlebotBulletParams::schema());
+  s.rule("command_timeout", "command_timeout + max(max_linear / brake_linear, max_angular / brake_angular) <= 0.5 s (the worst-case stop)",
+         [](const Params& p) { return stop_deadline_error(TurtlebotBulletParams::schema().read(p)); });
   s.input(kCommand).output(kState).output(kView).params_from(TurtlebotBulletParams::schema());
   s.blocking_io = true;
   s.example =
@@ -43,12 +60,17 @@ NodeSpec TurtlebotBulletNode::spec() {
 
 Status TurtlebotBulletNode::open(const Params& p) {
   const TurtlebotBulletParams cfg = TurtlebotBulletParams::schema().read(p);
+  if (std::string e = robots::twist_limit_error(cfg); !e.empty()) return Status::error(e);
+  if (std::string e = stop_deadline_error(cfg); !e.empty()) return Status::error("command_timeout: " + e);
+  limits_ = cfg.limits();
   v_ = cfg.linear_speed;
   w_ = cfg.angular_speed;
   dp_.max_linear = cfg.max_linear;
   dp_.max_angular = cfg.max_angular;
   dp_.accel_linear = cfg.accel_linear;
   dp_.accel_angular = cfg.accel_angular;
+  dp_.brake_linear = cfg.brake_linear;
+  dp_.brake_angular = cfg.brake_angular;
   dp_.command_timeout = cfg.command_timeout;
   dp_.friction = cfg.friction;
   dp_.rate = cfg.rate;
@@ -93,6 +115,17 @@ Status TurtlebotBulletNode::process(ProcessContext& ctx) {
   }
   const double t = ctx.timestamp() - t0_;
   capture_until(t);
+  if (sim_->diverged())
+    return Status::error(cv::format("the simulation diverged (a non-finite pose or velocity) by t %.2f s: the robot is marked failed", t));
+  // Commands stopped coming for longer than the timeout (a stalled or crashed vision side): the smoother braked.
+  if (started_ && t - last_command_ > dp_.command_timeout + 1e-9 && was_moving_) {
+    if (sim_->still_since() >= 0)
+      log().info("turtlebot: no command from {:.2f} s to {:.2f} s: standing still from {:.2f} s ({:.2f} s later)", last_command_, t,
+                 sim_->still_since(), sim_->still_since() - last_command_);
+    else
+      log().warn("turtlebot: no command from {:.2f} s to {:.2f} s and still moving", last_command_, t);
+  }
+  last_command_ = t;
   const double heading = sim_->truth().theta;
   if (c.action != action_) {
     if (!action_.empty() || c.action != "stop") log().info("turtlebot: t {:.2f} s: {} ({})", t, c.action, c.reason);
@@ -104,7 +137,7 @@ Status TurtlebotBulletNode::process(ProcessContext& ctx) {
       last_heading_ = heading;
     }
   }
-  auto [v, w] = twist_of(c, v_, w_);
+  auto [v, w] = twist_of(c, v_, w_, limits_);
   if ((marks_.empty() && c.action != "stop") || (!marks_.empty() && c.action != marks_.back().action))
     marks_.push_back({t, c.action, v, c.action == "turn_back" ? (c.angular != 0 ? c.angular : w_) : w,
                       c.action == "turn_back" ? M_PI : 0.0});
@@ -112,10 +145,12 @@ Status TurtlebotBulletNode::process(ProcessContext& ctx) {
     turned_ += std::remainder(heading - last_heading_, 2 * M_PI);
     last_heading_ = heading;
     // Braking from w takes w^2 / (2 a) radians: start it early so the half turn ends at pi.
-    const double brake = w_ * w_ / (2 * dp_.accel_angular);
-    if (turned_ < M_PI - brake) w = c.angular != 0 ? c.angular : w_;
+    const double tw = std::min(c.angular != 0 ? std::abs(c.angular) : w_, limits_.max_angular);
+    const double brake = tw * tw / (2 * dp_.brake_angular);
+    if (turned_ < M_PI - brake) w = tw;
   }
   sim_->command(v, w, t);
+  was_moving_ = v != 0 || w != 0 || sim_->still_since() < 0;
   RobotState s;
   const auto tr = sim_->truth();
   const auto od = sim_->odometry();
@@ -139,8 +174,12 @@ Status TurtlebotBulletNode::process(ProcessContext& ctx) {
 Status TurtlebotBulletNode::close() {
   if (!sim_) return Status::ok();
   // Let the robot brake to a stop (the command timeout), then report.
-  const double end = sim_->time() + dp_.command_timeout + dp_.max_linear / dp_.accel_linear + 1.0;
+  const double end = sim_->time() + dp_.command_timeout + std::max(dp_.max_linear / dp_.brake_linear, dp_.max_angular / dp_.brake_angular) + 1.0;
   capture_until(end);
+  if (sim_->diverged()) log().error("turtlebot: the simulation diverged (a non-finite pose or velocity): the robot is marked failed");
+  else if (started_ && sim_->still_since() >= 0)
+    log().info("turtlebot: the last command at {:.2f} s; standing still from {:.2f} s ({:.2f} s later)", last_command_,
+               std::max(sim_->still_since(), last_command_), std::max(0.0, sim_->still_since() - last_command_));
   const auto tr = sim_->truth();
   const auto od = sim_->odometry();
   const double err = std::hypot(tr.x - od.x, tr.y - od.y);

@@ -49,6 +49,9 @@ class TestGestureSource : public gf::Node {
     s.param(gf::param_string("script", "", "labels, one character per frame (overrides count)"));
     s.param(gf::param_double("fps", 10, "frame rate of the timestamps").above(0));
     s.param(gf::param_bool("live", false, "pace to the wall clock at fps"));
+    s.param(gf::param_int("stall_at", -1, "from this frame on, timestamps are stall_for s later (a stalled camera)"));
+    s.param(gf::param_double("stall_for", 0, "length of the stall (s)").at_least(0));
+    s.param(gf::param_int("fail_at", -1, "this frame's process() returns an error"));
     return s;
   }
   gf::Status open(const gf::Params& p) override {
@@ -56,15 +59,20 @@ class TestGestureSource : public gf::Node {
     count_ = script_.empty() ? p.get<long long>("count") : static_cast<long long>(script_.size());
     fps_ = p.get<double>("fps");
     live_ = p.get<bool>("live");
+    stall_at_ = p.get<long long>("stall_at");
+    stall_for_ = p.get<double>("stall_for");
+    fail_at_ = p.get<long long>("fail_at");
     return gf::Status::ok();
   }
   gf::Status process(gf::ProcessContext& ctx) override {
     if (n_ >= count_) return gf::Status::end_of_stream();
+    if (n_ == fail_at_) return gf::Status::error("fail_at " + std::to_string(n_));
+    const double t = static_cast<double>(n_) / fps_ + (stall_at_ >= 0 && n_ >= stall_at_ ? stall_for_ : 0.0);
     if (live_) {
       if (n_ == 0) t0_ = gf::steady_seconds();
-      gf::sleep_until_steady(t0_ + static_cast<double>(n_) / fps_);
+      gf::sleep_until_steady(t0_ + t);
     }
-    ctx.set_clock(static_cast<std::uint64_t>(n_), static_cast<double>(n_) / fps_);
+    ctx.set_clock(static_cast<std::uint64_t>(n_), t);
     if (script_.empty()) {
       ctx.emit("GESTURE", gf::Gesture{std::to_string(n_ % 6), 1.0, false, ""});
     } else {
@@ -77,9 +85,9 @@ class TestGestureSource : public gf::Node {
 
  private:
   std::string script_;
-  double fps_ = 10, t0_ = 0;
+  double fps_ = 10, t0_ = 0, stall_for_ = 0;
   bool live_ = false;
-  long long count_ = 0, n_ = 0;
+  long long count_ = 0, n_ = 0, stall_at_ = -1, fail_at_ = -1;
 };
 
 // A source that blocks like a camera read: runs on the I/O thread.

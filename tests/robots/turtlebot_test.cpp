@@ -21,14 +21,14 @@ namespace {
 constexpr double kDeg = M_PI / 180;
 
 // Distance (or angle) covered by a trapezoidal profile: ramp to `speed` at `accel`, hold the command for `hold`
-// seconds from t = 0, then brake at `accel`. Integrated in small steps like the smoother does.
-double profile(double speed, double accel, double hold, double timeout = 1e9) {
+// seconds from t = 0, then brake at `brake`. Integrated in small steps like the smoother does.
+double profile(double speed, double accel, double brake, double hold, double timeout = 1e9) {
   const double dt = 1e-4;
   double v = 0, s = 0;
   const double cut = std::min(hold, timeout);
-  for (double t = 0; t < cut + speed / accel + 1; t += dt) {
+  for (double t = 0; t < cut + speed / brake + 1; t += dt) {
     const double target = t < cut ? speed : 0;
-    v = target > v ? std::min(target, v + accel * dt) : std::max(target, v - accel * dt);
+    v = target > v ? std::min(target, v + accel * dt) : std::max(target, v - brake * dt);
     s += v * dt;
   }
   return s;
@@ -52,7 +52,8 @@ TEST(TurtlebotSim, StraightRunMatchesTheSmoothersProfile) {
   const Pose2 a = sim.truth();
   drive(sim, 0.2, 0, 5.0);
   const Pose2 b = sim.truth();
-  const double want = profile(0.2, 0.3, 5.0);  // 1.0 m: the ramps up and down cancel
+  const DiffDriveParams dp;
+  const double want = profile(0.2, dp.accel_linear, dp.brake_linear, 5.0);  // 1.0 m less the slow ramp up's loss
   const double got = std::hypot(b.x - a.x, b.y - a.y);
   EXPECT_NEAR(got, want, 0.03 * want) << "travelled " << got << " m, predicted " << want;
   EXPECT_LE(std::abs(b.theta - a.theta), 2 * kDeg) << "heading drift";
@@ -63,9 +64,10 @@ TEST(TurtlebotSim, TurnsThePredictedAngle) {
   for (double deg : {90.0, -90.0, 180.0}) {
     DiffDriveSim sim;
     const double w = deg > 0 ? 1.0 : -1.0;
-    const double hold = std::abs(deg) * kDeg / 1.0;  // 1.0 rad/s for the angle's time; the ramps cancel
+    const double hold = std::abs(deg) * kDeg / 1.0;  // 1.0 rad/s for the angle's time, less the ramps' loss
     drive(sim, 0, w, hold);
-    const double want = std::copysign(profile(1.0, 3.5, hold), w);
+    const DiffDriveParams dp;
+    const double want = std::copysign(profile(1.0, dp.accel_angular, dp.brake_angular, hold), w);
     const double got = std::remainder(sim.truth().theta, 2 * M_PI);
     EXPECT_NEAR(std::remainder(got - want, 2 * M_PI), 0, 3 * kDeg) << deg << " deg: got " << got / kDeg << ", predicted " << want / kDeg;
     EXPECT_LT(std::hypot(sim.truth().x, sim.truth().y), 0.02) << "turns on the spot";
@@ -107,14 +109,39 @@ TEST(TurtlebotSim, CommandTimeoutStopsTheRobot) {
     sim.advance_to(i * 0.01);
     if (stopped_at < 0 && i * 0.01 > p.command_timeout && std::abs(sim.commanded_v()) < 1e-9) stopped_at = i * 0.01;
   }
-  // Accelerates for 0.5 s (to 0.15 m/s), then brakes at 0.3 m/s^2: stopped by 0.5 + 0.15 / 0.3 = 1.0 s.
+  // Accelerates for command_timeout s (0.3 s, to 0.09 m/s), then brakes at brake_linear: stopped by the timeout
+  // plus 0.09 / 4.0 s, well within 0.5 s of the command.
   const double v_at_timeout = std::min(0.2, p.accel_linear * p.command_timeout);
-  const double brake = v_at_timeout / p.accel_linear;
+  const double brake = v_at_timeout / p.brake_linear;
   ASSERT_GT(stopped_at, 0);
   EXPECT_LE(stopped_at, p.command_timeout + brake + 0.02);
+  EXPECT_LE(stopped_at, 0.5);
   EXPECT_LT(std::abs(sim.speed()), 0.005);
-  const double want = profile(0.2, p.accel_linear, p.command_timeout);
-  EXPECT_NEAR(sim.truth().x, want, 0.03 * want + 0.002) << "0.5 s of acceleration plus the braking distance";
+  const double want = profile(0.2, p.accel_linear, p.brake_linear, p.command_timeout);
+  EXPECT_NEAR(sim.truth().x, want, 0.03 * want + 0.002) << "the timeout's acceleration plus the braking distance";
+}
+
+TEST(TurtlebotSim, BrakesAtTheBrakingLimitAndSpeedsUpAtTheAccelerationLimit) {
+  DiffDriveParams p;
+  DiffDriveSim sim(p);
+  for (int i = 0; i < 60; ++i) {  // 3 s forward at 0.5 m/s: reached after 1.67 s at 0.3 m/s^2
+    sim.command(0.5, 0, i * 0.05);
+    sim.advance_to((i + 1) * 0.05);
+  }
+  EXPECT_NEAR(sim.commanded_v(), 0.5, 1e-6);
+  sim.command(0, 0, 3.0);  // a stop: 0.5 / 4.0 = 0.125 s of braking
+  double stopped = -1;
+  for (int i = 1; i <= 100 && stopped < 0; ++i) {
+    sim.advance_to(3.0 + i * 0.005);
+    if (sim.commanded_v() == 0) stopped = i * 0.005;
+  }
+  EXPECT_NEAR(stopped, 0.5 / p.brake_linear, 0.01);
+  sim.advance_to(4.0);
+  for (int i = 0; i < 10; ++i) {  // and backwards: speeds up at the acceleration limit again
+    sim.command(-0.2, 0, 4.0 + i * 0.05);
+    sim.advance_to(4.0 + (i + 1) * 0.05);
+  }
+  EXPECT_NEAR(sim.commanded_v(), -std::min(0.2, 0.5 * p.accel_linear), 0.01);
 }
 
 TEST(TurtlebotSim, OdometryAfterAFiveMetreSquare) {
@@ -126,7 +153,10 @@ TEST(TurtlebotSim, OdometryAfterAFiveMetreSquare) {
   const Pose2 t = sim.truth(), o = sim.odometry();
   const double err = std::hypot(t.x - o.x, t.y - o.y);
   EXPECT_LE(err, 0.03 * 5.0) << "odometry error " << err << " m after 5 m";
-  EXPECT_NEAR(sim.distance(), 5.0, 0.15);
+  // Each side: 1.25 m commanded, less what the slow ramp up (0.3 m/s^2) loses against the quick brake (4 m/s^2).
+  const DiffDriveParams dp;
+  const double want = 4 * profile(0.2, dp.accel_linear, dp.brake_linear, 1.25 / 0.2);
+  EXPECT_NEAR(sim.distance(), want, 0.03 * want) << "predicted " << want << " m";
   std::printf("square: truth (%.3f, %.3f, %.1f deg), odometry (%.3f, %.3f, %.1f deg), error %.3f m over %.2f m\n", t.x, t.y,
               t.theta / kDeg, o.x, o.y, o.theta / kDeg, err, sim.distance());
 }

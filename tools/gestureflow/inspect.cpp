@@ -89,6 +89,10 @@ std::string describe_node(const NodeTypeInfo& info) {
     };
     row("name", "type", "default", "range", "doc");
     for (auto& p : s.params) row(p.name, type_text(p), default_text(p), p.range_text(), p.doc);
+    if (!s.param_rules.empty()) {
+      o << "\nchecks across params:\n";
+      for (auto& r : s.param_rules) o << "  " << r.doc << "\n";
+    }
   }
   if (s.source_uri) {
     const auto& u = *s.source_uri;
@@ -164,6 +168,11 @@ std::string nodes_markdown(const Registry& registry) {
           << p.doc << " |\n";
       }
       o << "\n";
+      if (!s.param_rules.empty()) {
+        o << "Checks across params (validation errors):\n";
+        for (auto& r : s.param_rules) o << "- `" << r.doc << "`\n";
+        o << "\n";
+      }
     }
     if (s.source_uri) {
       const auto& u = *s.source_uri;

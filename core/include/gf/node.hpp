@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -130,6 +131,19 @@ struct NodeSpec {
   bool results_sink = false;
   /// Set for trainable nodes: how `gestureflow train` fits the node's artifact (gf/trainer.hpp).
   std::optional<TrainerSpec> trainer;
+  /// Checks across params (a speed within its limit, a stop within its deadline), run by validation once every
+  /// param passed its own check. `at` names the param whose YAML value the error points to (the node's line when
+  /// it is left at its default); `check` gets the params with defaults filled in and returns the error, or "".
+  struct ParamRule {
+    std::string at;
+    std::string doc;  ///< the rule in words, for inspect and docs/nodes.md
+    std::function<std::string(const Params&)> check;
+  };
+  std::vector<ParamRule> param_rules;
+  NodeSpec& rule(std::string at, std::string doc, std::function<std::string(const Params&)> check) {
+    param_rules.push_back({std::move(at), std::move(doc), std::move(check)});
+    return *this;
+  }
 
   /// Typed ports (gf/port.hpp): the same constants process() uses.
   template <class T>

@@ -57,11 +57,20 @@ add_subdirectory(core)
 add_subdirectory(plugins)
 add_subdirectory(robots)
 add_subdirectory(tools)
+# Every plugin at once (tools/sanitize.sh builds them beside its suites).
+get_property(GF_ALL_PLUGINS GLOBAL PROPERTY GF_PLUGINS)
+add_custom_target(gf_plugins_all DEPENDS ${GF_ALL_PLUGINS})
 
 option(GF_BUILD_TESTS "Build the test suites and benchmarks" ON)
 if(GF_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+# libFuzzer targets (tests/fuzz): built by tools/fuzz.sh in a clang build of their own.
+option(GF_BUILD_FUZZERS "Build the libFuzzer targets (clang, with -fsanitize=fuzzer-no-link in CMAKE_CXX_FLAGS)" OFF)
+if(GF_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()
 
 install(DIRECTORY pipelines/ DESTINATION ${CMAKE_INSTALL_DATADIR}/gestureflow/pipelines)

@@ -12,6 +12,8 @@ add_library(gestureflow_core SHARED
   src/metrics.cpp
   src/dataset.cpp
   src/label_track.cpp
+  src/image_decode.cpp
+  src/crash.cpp
 )
 target_include_directories(gestureflow_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)

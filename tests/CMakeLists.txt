@@ -22,7 +22,7 @@ set_target_properties(gf_test_nodes PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTOR
 
 # Deliberately broken plugins, each in its own folder so a test can load exactly one.
 set(GF_BROKEN_TARGETS)
-foreach(b wrong_abi wrong_build no_entry dup_type throws)
+foreach(b wrong_abi wrong_build no_entry dup_type throws crashes)
   add_library(gf_broken_${b} MODULE broken_plugins/${b}.cpp)
   target_link_libraries(gf_broken_${b} PRIVATE gestureflow_core)
   set_target_properties(gf_broken_${b} PROPERTIES PREFIX "" OUTPUT_NAME gf_${b}
@@ -232,3 +232,34 @@ if(GF_CYCLONEDDS_FOUND)
   add_dependencies(ros2_tests gestureflow gf_ros2 gf_policy gf_test_nodes)
   gtest_discover_tests(ros2_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
 endif()
+
+# Fuzzing (tools/fuzz.sh, tests/fuzz): a clang build of the fuzz targets in build/fuzz, then GF_FUZZ_SECONDS per
+# target (CI: 60). `bash tools/fuzz.sh TARGET SECONDS` runs longer ones by hand.
+set(GF_FUZZ_SECONDS 60 CACHE STRING "seconds per fuzz target in the test suite (0: no fuzz tests)")
+find_program(GF_CLANGXX clang++)
+file(GLOB GF_LIBFUZZER /usr/lib/llvm-*/lib/clang/*/lib/linux/libclang_rt.fuzzer-x86_64.a)
+if(GF_CLANGXX AND GF_LIBFUZZER AND GF_FUZZ_SECONDS GREATER 0)
+  add_test(NAME fuzz_build COMMAND bash tools/fuzz.sh --build WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(fuzz_build PROPERTIES FIXTURES_SETUP fuzz TIMEOUT 2400 ENVIRONMENT "FUZZ_BUILD_DIR=${CMAKE_BINARY_DIR}/fuzz")
+  foreach(t pipeline_yaml manifest model label_track image_decode)
+    add_test(NAME fuzz_${t} COMMAND bash tools/fuzz.sh ${t} ${GF_FUZZ_SECONDS} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(fuzz_${t} PROPERTIES FIXTURES_REQUIRED fuzz TIMEOUT 900
+      ENVIRONMENT "FUZZ_BUILD_DIR=${CMAKE_BINARY_DIR}/fuzz" PASS_REGULAR_EXPRESSION "executions, coverage")
+  endforeach()
+else()
+  message(STATUS "fuzz tests: skipped (they need clang++ with libFuzzer: apt-get install clang)")
+endif()
+
+# Soak (gestureflow soak): the side-by-side graph on endless synthetic input, 2 minutes here (30 by hand:
+# `gestureflow soak --minutes 30`); alone on the machine, so its latency-drift check is not the other tests' load.
+add_test(NAME soak_short COMMAND gestureflow soak --minutes 2 --sample 20 --warmup 40 --json ${CMAKE_BINARY_DIR}/soak_short.json
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(soak_short PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "soak: passed")
+
+# ThreadSanitizer over the scheduler's tests (tools/sanitize.sh --thread), in build/tsan: one fixture builds it.
+add_test(NAME tsan_build COMMAND bash tools/sanitize.sh --thread --build-only WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(tsan_build PROPERTIES FIXTURES_SETUP tsan TIMEOUT 2400
+  ENVIRONMENT "SANITIZE_BUILD_DIR=${CMAKE_BINARY_DIR}/tsan;CI=true")
+add_test(NAME tsan_scheduler COMMAND bash tools/sanitize.sh --thread WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(tsan_scheduler PROPERTIES FIXTURES_REQUIRED tsan TIMEOUT 900
+  ENVIRONMENT "SANITIZE_BUILD_DIR=${CMAKE_BINARY_DIR}/tsan;CI=true" PASS_REGULAR_EXPRESSION "sanitize: thread: clean")

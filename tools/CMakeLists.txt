@@ -2,6 +2,7 @@ add_executable(gestureflow
   gestureflow/main.cpp
   gestureflow/inspect.cpp
   gestureflow/synth_cmd.cpp
+  gestureflow/soak_cmd.cpp
   gestureflow/train_cmd.cpp
   gestureflow/compare_cmd.cpp
   gestureflow/compare_report.cpp

@@ -194,6 +194,10 @@ void read_yaml_manifest(const fs::path& file, std::vector<DatasetItem>& items, s
   for (auto e : list) {
     const std::string where = file.string() + ":" + std::to_string(e.Mark().line + 1);
     if (!e.IsMap() || !e["path"] || !e["label"]) throw DatasetError(where + ": an item needs 'path' and 'label'");
+    // Every field is a plain value: a list, a map or a null there is an error, not an exception out of yaml-cpp.
+    for (const char* k : {"path", "label", "mask", "group", "person", "session"})
+      if (e[k] && !e[k].IsScalar())
+        throw DatasetError(where + ": '" + k + "' must be a plain value, not " + (e[k].IsMap() ? "a map" : e[k].IsSequence() ? "a list" : "empty"));
     DatasetItem it;
     fs::path p = e["path"].as<std::string>();
     if (leaves(p)) throw DatasetError(where + ": path '" + p.string() + "' leaves the manifest's folder");

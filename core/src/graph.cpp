@@ -1,7 +1,9 @@
 #include "gf/graph.hpp"
 #include "gf/graph_model.hpp"
+#include "gf/crash.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <condition_variable>
 #include <deque>
@@ -39,6 +41,64 @@ LatencySummary summarize_latency(std::vector<float> s) {
 }
 
 namespace {
+
+// A node's process() times for its stats, in bounded memory: the exact samples while there are few (every short
+// run reports exact figures), then a histogram of 1%-wide bins, so a run of any length (the soak) keeps a few KB
+// per node and its median/p95/p99 within 1%.
+class LatencyRecord {
+ public:
+  void add(float us) {
+    last_ = us;
+    ++count_;
+    sum_ += us;
+    max_ = std::max(max_, us);
+    if (hist_.empty()) {
+      exact_.push_back(us);
+      if (exact_.size() >= kExact) {
+        hist_.assign(kBins, 0);
+        for (float v : exact_) ++hist_[static_cast<std::size_t>(bin(v))];
+        std::vector<float>().swap(exact_);
+      }
+    } else {
+      ++hist_[static_cast<std::size_t>(bin(us))];
+    }
+  }
+  float last() const { return last_; }
+  LatencySummary summary() const {
+    if (hist_.empty()) return summarize_latency(exact_);
+    LatencySummary r;
+    r.count = count_;
+    r.max_us = max_;
+    r.mean_us = sum_ / static_cast<double>(count_);
+    auto q = [&](double p) {
+      const auto rank = static_cast<std::uint64_t>(p * static_cast<double>(count_ - 1) + 0.5);
+      std::uint64_t seen = 0;
+      for (int b = 0; b < kBins; ++b) {
+        seen += hist_[static_cast<std::size_t>(b)];
+        if (seen > rank) return std::min<double>(value(b), max_);
+      }
+      return static_cast<double>(max_);
+    };
+    r.median_us = q(0.5);
+    r.p95_us = q(0.95);
+    r.p99_us = q(0.99);
+    return r;
+  }
+
+ private:
+  static constexpr std::size_t kExact = 4096;
+  static constexpr int kBins = 2600;  // 0.1 us * 1.01^2600: past 10^10 us
+  static int bin(float us) {
+    if (!(us > 0.1f)) return 0;
+    return std::min(kBins - 1, 1 + static_cast<int>(std::log(static_cast<double>(us) / 0.1) / std::log(1.01)));
+  }
+  static double value(int b) { return b == 0 ? 0.1 : 0.1 * std::pow(1.01, b - 0.5); }
+  std::vector<float> exact_;
+  std::vector<std::uint32_t> hist_;
+  std::uint64_t count_ = 0;
+  double sum_ = 0;
+  float max_ = 0, last_ = 0;
+};
 
 struct Queue {
   std::string stream;
@@ -78,13 +138,14 @@ struct RtNode {
   std::uint64_t running_seq = 0;
   Clock::time_point started;
   int topo = 0;
-  std::vector<float> lat_us;
+  LatencyRecord lat_us;
   std::uint64_t processed = 0, errors = 0;
   double emit_time = 0;  // sources: when the last process() returned
   bool emitted_any = false;
   std::uint64_t last_emitted = 0;
   int source_gate = -1;  // sources under RunOptions::max_in_flight
   std::string who() const { return "node '" + cfg->id + "' (" + cfg->type + ")"; }
+  std::string label;  // who(), kept for the crash report (CrashScope)
 };
 
 // A node's runtime fields from its entry and its type's spec (its implementation is not constructed yet).
@@ -95,12 +156,14 @@ void init_node(RtNode& n, const NodeConfig& cfg, const NodeSpec& spec) {
   n.io = spec.blocking_io;
   n.ctx = std::make_unique<ProcessContext>(spec, cfg.id);
   n.params = resolve_params(cfg, spec);
+  n.label = n.who();
 }
 
 // Constructs the node's implementation and opens it. The error, or "" when it opened (then n.opened is set).
 std::string open_node(RtNode& n, const Registry& registry) {
   std::string err;
   try {
+    CrashScope in_node(n.label.c_str(), "open()");
     n.impl = registry.find(n.cfg->type)->factory();
     Status st = n.impl->open(n.params);
     if (st.is_error()) err = st.message();
@@ -357,7 +420,7 @@ struct Graph::Impl : std::enable_shared_from_this<Graph::Impl> {
         if (std::none_of(t->begin(), t->end(), [&](const TraceEntry& x) { return x.node == e.node; })) t->push_back(e);
     }
     if (n.source) origin = n.emit_time;
-    t->push_back({n.cfg->id, n.lat_us.empty() ? 0.f : n.lat_us.back()});
+    t->push_back({n.cfg->id, n.lat_us.last()});
     return t;
   }
 
@@ -655,6 +718,7 @@ struct Graph::Impl : std::enable_shared_from_this<Graph::Impl> {
     Status st;
     auto t0 = Clock::now();
     try {
+      CrashScope in_node(n.label.c_str(), "process()");
       st = n.impl->process(*n.ctx);
     } catch (const std::exception& e) {
       st = Status::error(std::string("exception: ") + e.what());
@@ -662,7 +726,7 @@ struct Graph::Impl : std::enable_shared_from_this<Graph::Impl> {
       st = Status::error("unknown exception");
     }
     auto t1 = Clock::now();
-    n.lat_us.push_back(std::chrono::duration<float, std::micro>(t1 - t0).count());
+    n.lat_us.add(std::chrono::duration<float, std::micro>(t1 - t0).count());
     if (n.source) n.emit_time = std::chrono::duration<double>(t1.time_since_epoch()).count();
     if (!st.is_error()) {
       auto& outs = n.ctx->outputs();
@@ -933,6 +997,7 @@ RunResult Graph::run(const RunOptions& opts) {
     RtNode& n = I.nodes[i];
     if (!n.opened || n.running) continue;  // a node still in process() is not closed under its feet
     try {
+      CrashScope in_node(n.label.c_str(), "close()");
       Status st = n.impl->close();
       if (st.is_error()) {
         I.result.errors.push_back(n.who() + ": close failed: " + st.message());
@@ -959,7 +1024,7 @@ GraphStats Graph::stats() const {
     ns.type = n.cfg->type;
     ns.processed = n.processed;
     ns.errors = n.errors;
-    ns.latency = summarize_latency(n.lat_us);
+    ns.latency = n.lat_us.summary();
     s.nodes.push_back(std::move(ns));
   }
   for (auto& Q : I.queues) {

@@ -75,7 +75,7 @@ void check_libsvm_text(const std::string& text) {
   auto finite = [&](const std::string& tok, const std::string& field) {
     char* end = nullptr;
     const double v = std::strtod(tok.c_str(), &end);
-    if (tok.empty() || end == tok.c_str() || *end != '\0') fail(field + ": '" + tok + "' is not a number");
+    if (tok.empty() || end != tok.c_str() + tok.size()) fail(field + ": '" + tok + "' is not a number");
     if (!std::isfinite(v)) fail(field + ": " + tok + " is not finite");
     if (std::abs(v) > 1e100) fail(field + ": " + tok + " is out of range");
     return v;
@@ -83,10 +83,19 @@ void check_libsvm_text(const std::string& text) {
   auto integer = [&](const std::string& tok, const std::string& field, long long lo, long long hi) {
     char* end = nullptr;
     const long long v = std::strtoll(tok.c_str(), &end, 10);
-    if (tok.empty() || *end != '\0') fail(field + ": '" + tok + "' is not an integer");
+    if (tok.empty() || end != tok.c_str() + tok.size()) fail(field + ": '" + tok + "' is not an integer");
     if (v < lo || v > hi) fail(field + ": " + tok + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
     return v;
   };
+  // Plain ASCII text only: libsvm's fscanf stops at a NUL or a control byte that this check would read past.
+  for (std::size_t i = 0, l = 1; i < text.size(); ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c == '\n') ++l;
+    else if ((c < 0x20 && c != '\t' && c != '\r') || c >= 0x7f) {
+      ln = static_cast<int>(l);
+      fail("byte " + std::to_string(c) + " at offset " + std::to_string(i) + " (the libsvm part is plain text)");
+    }
+  }
   std::map<std::string, std::vector<std::string>> h;
   bool sv = false;
   while (std::getline(in, line)) {

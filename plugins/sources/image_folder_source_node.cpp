@@ -1,5 +1,7 @@
 #include "image_folder_source_node.hpp"
 
+#include "gf/image_decode.hpp"
+
 #include <cstdint>
 #include <cstdlib>
 #include <fstream>
@@ -97,47 +99,6 @@ Status ImageFolderSourceNode::open(const Params& p) {
 
 namespace {
 
-// The width and height an image file's header declares (PNG, JPEG, BMP, GIF), from its bytes, without decoding;
-// nothing for another format or a header that cannot be read (the decoder then says what is wrong).
-std::optional<std::pair<std::uint64_t, std::uint64_t>> declared_size(const std::vector<uchar>& b) {
-  const std::size_t n = b.size();
-  if (n < 32) return std::nullopt;
-  const uchar* h = b.data();
-  auto be32 = [](const uchar* p) { return (std::uint64_t{p[0]} << 24) | (p[1] << 16) | (p[2] << 8) | p[3]; };
-  auto le32 = [](const uchar* p) { return std::uint64_t{p[0]} | (p[1] << 8) | (p[2] << 16) | (std::uint64_t{p[3]} << 24); };
-  if (h[0] == 0x89 && h[1] == 'P' && h[2] == 'N' && h[3] == 'G' && h[12] == 'I' && h[13] == 'H' && h[14] == 'D' && h[15] == 'R')
-    return std::make_pair(be32(h + 16), be32(h + 20));
-  if (h[0] == 'B' && h[1] == 'M') {
-    const auto w = static_cast<std::int32_t>(le32(h + 18)), ht = static_cast<std::int32_t>(le32(h + 22));
-    return std::make_pair(static_cast<std::uint64_t>(std::abs(static_cast<long long>(w))),
-                          static_cast<std::uint64_t>(std::abs(static_cast<long long>(ht))));
-  }
-  if (h[0] == 'G' && h[1] == 'I' && h[2] == 'F')
-    return std::make_pair(static_cast<std::uint64_t>(h[6] | (h[7] << 8)), static_cast<std::uint64_t>(h[8] | (h[9] << 8)));
-  if (h[0] == 0xFF && h[1] == 0xD8) {  // JPEG: walk the markers to the frame header (SOF0..SOF15 but DHT, JPG, DAC)
-    std::size_t i = 2;
-    while (i + 4 <= n) {
-      if (h[i] != 0xFF) return std::nullopt;
-      while (i + 1 < n && h[i + 1] == 0xFF) ++i;  // fill bytes
-      if (i + 4 > n) return std::nullopt;
-      const uchar m = h[i + 1];
-      if (m == 0xD8 || (m >= 0xD0 && m <= 0xD7) || m == 0x01) {  // no length
-        i += 2;
-        continue;
-      }
-      const std::size_t len = (std::size_t{h[i + 2]} << 8) | h[i + 3];
-      if (len < 2) return std::nullopt;
-      if (m >= 0xC0 && m <= 0xCF && m != 0xC4 && m != 0xC8 && m != 0xCC) {
-        if (i + 9 > n) return std::nullopt;
-        return std::make_pair(static_cast<std::uint64_t>((h[i + 7] << 8) | h[i + 8]),
-                              static_cast<std::uint64_t>((h[i + 5] << 8) | h[i + 6]));
-      }
-      i += 2 + len;
-    }
-  }
-  return std::nullopt;
-}
-
 // The whole file (empty when it cannot be read): read once, for the header check and for the decoder.
 std::vector<uchar> read_bytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -153,19 +114,16 @@ Status ImageFolderSourceNode::process(ProcessContext& ctx) {
     const DatasetItem& it = ds_.items[i];
     Frame f;
     const std::vector<uchar> bytes = read_bytes(it.path);
-    if (const auto dims = declared_size(bytes); dims && static_cast<double>(dims->first) * dims->second > max_pixels_) {
+    DecodedImage img = decode_image(bytes, max_pixels_);
+    if (img.over_cap) {
       log().warn("{}: skipping {}: its header declares {} x {} pixels, over max_megapixels ({:g}); not decoded", id_, it.path,
-                 dims->first, dims->second, max_pixels_ / 1e6);
+                 img.declared_w, img.declared_h, max_pixels_ / 1e6);
       ++skipped_;
       continue;
     }
-    try {
-      if (!bytes.empty()) f.bgr = cv::imdecode(bytes, cv::IMREAD_COLOR);
-    } catch (const cv::Exception& e) {
-      log().warn("{}: skipping {}: {}", id_, it.path, e.what());
-    }
+    f.bgr = std::move(img.bgr);
     if (f.bgr.empty()) {
-      log().warn("{}: skipping {}: cannot read or decode the image", id_, it.path);
+      log().warn("{}: skipping {}: {}", id_, it.path, img.error.empty() ? "cannot read or decode the image" : img.error);
       ++skipped_;
       continue;
     }

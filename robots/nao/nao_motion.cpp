@@ -114,9 +114,15 @@ void NaoRobot::advance_to(double t) {
     if (physics_steps_ % substeps_ == 0) {
       count_touchdowns();
       check_fall();
-      if (physics_steps_ % (substeps_ * 5) == 0) {
+      if (physics_steps_ % (substeps_ * 5 * path_every_) == 0) {
         const Pose3 b = sim_->base_pose();
         path_.push_back({sim_->time(), b.p[0], b.p[1], heading_of(b.R)});
+        if (path_.size() >= 20000) {  // bounded on a run of any length: halve the resolution
+          std::size_t k = 0;
+          for (std::size_t i = 0; i < path_.size(); i += 2) path_[k++] = path_[i];
+          path_.resize(k);
+          path_every_ *= 2;
+        }
       }
       if (on_tick) on_tick(*this);
     }

@@ -142,6 +142,7 @@ class NaoRobot {
   std::vector<MotionRecord> records_;
   std::vector<Touchdown> touchdowns_;
   std::vector<PathPoint> path_;
+  long long path_every_ = 1;  // the path keeps a point every 5 control ticks x this (doubles past 20,000 points)
   int steps_total_ = 0;
   bool foot_air_[2] = {false, false};
   bool fallen_ = false;

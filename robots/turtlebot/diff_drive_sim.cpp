@@ -162,9 +162,18 @@ void DiffDriveSim::step() {
   const bool still = sv_ == 0 && sw_ == 0 && std::abs(speed()) < 0.005 && std::abs(turn_rate()) < 0.02;
   if (!still) still_since_ = -1;
   else if (still_since_ < 0) still_since_ = t_;
-  if (steps_ % std::max(1, p_.rate / 20) == 0) {
+  if (steps_ % (std::max(1, p_.rate / 20) * track_every_) == 0) {
     track_truth_.push_back(truth());
     track_odom_.push_back(odom_);
+    // Bounded memory on a run of any length: past the cap, every other pose goes and the interval doubles.
+    if (track_truth_.size() >= kTrackCap) {
+      for (auto* t : {&track_truth_, &track_odom_}) {
+        std::size_t k = 0;
+        for (std::size_t i = 0; i < t->size(); i += 2) (*t)[k++] = (*t)[i];
+        t->resize(k);
+      }
+      track_every_ *= 2;
+    }
   }
 }
 

@@ -71,7 +71,7 @@ class DiffDriveSim {
   bool diverged() const { return diverged_; }
   /// The robot's bodies for the offscreen renderer: chassis, wheels, casters and a heading marker.
   std::vector<Primitive> primitives() const;
-  /// Poses every 50 ms, for plots.
+  /// Poses every 50 ms, for plots (on a run past 20,000 of them: every 100 ms, 200 ms, ... so memory stays bounded).
   const std::vector<Pose2>& truth_track() const { return track_truth_; }
   const std::vector<Pose2>& odom_track() const { return track_odom_; }
 
@@ -84,6 +84,8 @@ class DiffDriveSim {
   double t_ = 0, sv_ = 0, sw_ = 0, dist_ = 0, still_since_ = 0;
   bool diverged_ = false;
   long long steps_ = 0;
+  int track_every_ = 1;
+  static constexpr std::size_t kTrackCap = 20000;
   Pose2 odom_;
   std::vector<Pose2> track_truth_, track_odom_;
 };

@@ -51,6 +51,8 @@ mkfifo plugins_fifo/gf_fifo.so 2>/dev/null || true
 cp "$BROKEN"/no_entry/*.so plugins_noentry/
 cp "$BROKEN"/wrong_abi/*.so plugins_abi/
 cp "$BROKEN"/throws/*.so plugins_throws/
+mkdir -p plugins_crash && cp "$BROKEN"/crashes/*.so plugins_crash/
+printf 'nodes:\n  - {id: s, type: SyntheticSource, params: {count: 5}, outputs: {FRAME: f}}\n  - {id: boom, type: CrashingNode, inputs: {FRAME: f}, outputs: {FRAME: g}}\n' > crash.yaml
 
 # --- Models: a real one, then damaged copies ----------------------------------------------------------------
 "$GF" -q synth --out train --per-class 8 --persons 4 --width 320 --height 240 --difficulty easy --seed 3 >/dev/null
@@ -69,6 +71,8 @@ open('total_sv_svm.model', 'w').write(re.sub(r'total_sv \d+', 'total_sv 20000000
 open('no_rho_svm.model', 'w').write(re.sub(r'rho [^\\]*\\n', '', good, count=1))
 open('nan_sv_svm.model', 'w').write(re.sub(r'(SV\\n)([^ ]+) ', r'\1nan ', good, count=1))
 open('garbage_svm.model', 'w').write('\x00\x01\x02 not a model at all\n')
+# Found by fuzzing (tools/fuzz.sh model): NUL bytes inside a number of the libsvm text (libsvm leaked on it).
+open('nul_svm.model', 'w').write(re.sub(r'(probA [^ ]+)', '\\1\\\\0\\\\0\\\\0', good, count=1))
 EOF
 # A pipeline that loads a model given on the command line (--set svm.model=FILE), on 3 synthetic frames.
 printf 'name: model_check\ninclude: [pipelines/include/p1_core.yaml]\nnodes:\n  - {id: camera, type: SynthSource, params: {count: 3}, outputs: {FRAME: frames}}\n  - {id: svm, type: SvmClassifier, params: {model: good_svm.model}, inputs: {FEATURES: p1.features}, outputs: {GESTURE: g}}\n' > model_check.yaml
@@ -98,6 +102,10 @@ put('ds/1/bomb.png', png(30000, 30000, rows=b'\x00' * 10))
 put('ds/1/one_pixel.png', png(1, 1))
 put('ds/1/sixteen_bit.png', png(64, 48, depth=16))
 put('ds/1/grey.png', png(64, 48, color=0))
+# Found by fuzzing (tools/fuzz.sh image_decode): "DICM" at offset 128 sent this to OpenCV's DICOM decoder, which
+# aborted the process. Now only PNG, JPEG, BMP, TIFF, WebP and PNM files reach a decoder.
+put('ds/1/dicom.png', bytes.fromhex('ff' + '16' * 73 + 'd8ffffffc0867d00206100005252525252525252525252525252525252525252'
+                                    '0100525252525252ffffffffffd8ffffd8ffffd4ffff4449434dd8'))
 put('ds/1/rgba.png', png(64, 48, color=6))
 put('ds/1/caf\xe9.png'.encode('latin-1'), good)  # a file name that is not UTF-8
 put('ds_empty_class/1/good.png', good)
@@ -105,6 +113,8 @@ os.makedirs('ds_empty_class/2', exist_ok=True)
 os.makedirs('ds_no_classes', exist_ok=True)
 open('manifest_bad_row.csv', 'w').write('path,label\nds/1/good.png,1\nds/2/good.png\n')
 open('manifest_escape.csv', 'w').write('path,label\nds/1/good.png,1\n../../../../etc/passwd,2\n')
+# Found by fuzzing (tools/fuzz.sh manifest): a YAML manifest whose label is a map ended the process.
+open('manifest_map_label.yaml', 'w').write('- {path: ds/1/good.png, label: 1}\n- {path: ds/2/good.png, label: {two: 2}}\n')
 open('video_random.avi', 'wb').write(os.urandom(20000))
 open('bag_truncated.bag', 'wb').write(b'#ROSBAG V2.0\n' + os.urandom(100))
 EOF

@@ -90,6 +90,10 @@ TEST(Readme, EveryGestureflowCommandRunsAsWritten) {
       cmd = std::regex_replace(cmd, std::regex("--sequences 100"), "--sequences 2");
       what = "short version";
     }
+    if (has(cmd, "soak --minutes 30")) {  // the soak's own ctest (soak_short) runs 2 minutes with its checks
+      cmd = std::regex_replace(cmd, std::regex("--minutes 30"), "--minutes 0.5 --sample 5 --warmup 10 --max-drift 100");
+      what = "short version";
+    }
     const bool needs_camera = has(cmd, "--source camera") || has(cmd, "p2_ros.yaml") || has(cmd, "p2_ros2.yaml");
     if (needs_camera) {
       if (camera) {

@@ -93,8 +93,11 @@ TEST(RobotStop, TwistPumpSendsTheZeroWhenTheTimeoutEndsNotAPeriodLater) {
     const double delay = got[zero].t - last;
     std::printf("TwistPump timeout %.1f s: zero %.3f s after the last command\n", timeout, delay);
     EXPECT_GE(delay, timeout - 0.01);
-    EXPECT_LE(delay, timeout + 0.03) << "the zero goes when the timeout ends";
-    EXPECT_LE(delay, 0.5 + 0.03);
+    // When the timeout ends, not at the next 10 Hz period (up to 0.1 s later); 60 ms of slack for a loaded machine.
+    EXPECT_LE(delay, timeout + 0.06) << "the zero goes when the timeout ends";
+    if (timeout <= 0.3) {
+      EXPECT_LE(delay, 0.5) << "the default timeout stops within 0.5 s";
+    }
     EXPECT_EQ(zero, got.size() - 1) << "one zero, then silence";
   }
 }

@@ -13,6 +13,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "gf/crash.hpp"
 #include "gf/graph.hpp"
 #include "gf/log.hpp"
 #include "gf/plugin.hpp"
@@ -22,6 +23,7 @@
 #include "new_plugin_cmd.hpp"
 #include "prepare.hpp"
 #include "run_summary.hpp"
+#include "soak_cmd.hpp"
 #include "synth_cmd.hpp"
 #include "train_cmd.hpp"
 #include "watch.hpp"
@@ -85,6 +87,7 @@ std::vector<std::string> external_commands(const std::string& exe) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  gf::install_crash_report();  // a crash in a plugin names its node (gf/crash.hpp)
   CLI::App app{"gestureflow " GF_CORE_VERSION
                " - turn a camera's view of a hand into robot motion.\n"
                "Pipelines are YAML graphs of plugin nodes; see docs/yaml.md.\n"
@@ -174,6 +177,8 @@ int main(int argc, char** argv) {
   auto run_train = gf::cli::add_train_commands(app);
   auto run_compare = gf::cli::add_compare_command(app, [&] { return plugins_ok; });
   auto* compare = app.get_subcommand("compare");
+  auto run_soak = gf::cli::add_soak_command(app);
+  auto* soak = app.get_subcommand("soak");
 
   const auto externals = external_commands(exe);
   if (!externals.empty()) {
@@ -252,6 +257,7 @@ int main(int argc, char** argv) {
     std::cerr << "error: plugins were rejected (above); nothing was started\n";
     return kExitInvalid;
   }
+  if (*soak) return run_soak();
 
   if (*inspect) {
     const auto& reg = gf::Registry::global();

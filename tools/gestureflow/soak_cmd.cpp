@@ -67,26 +67,44 @@ long long count_lines(const std::string& path) {
 int soak(const SoakArgs& a) {
   GraphConfig cfg;
   if (!prepare(a.pipeline, a.sets, cfg)) return 2;
-  // The source: endless synthetic frames (random mode), as fast as the graph takes them.
+  // The source: endless frames, as fast as the graph takes them. A source qualifies when it declares `count`
+  // (0 = endless, as the synthetic source does); a `sequence` is cleared (its random mode) and `live` turned off.
   NodeConfig* src = nullptr;
+  const NodeSpec* src_spec = nullptr;
   for (auto& n : cfg.nodes)
-    if (const auto* info = Registry::global().find(n.type); info && info->spec.is_source()) src = &n;
-  if (!src || src->type != "SynthSource") {
-    std::cerr << "error: " << a.pipeline << ": soak needs a pipeline whose source is a SynthSource (it makes the endless input)\n";
+    if (const auto* info = Registry::global().find(n.type); info && info->spec.is_source()) {
+      src = &n;
+      src_spec = &info->spec;
+    }
+  if (!src || !src_spec->find_param("count")) {
+    std::cerr << "error: " << a.pipeline
+              << ": soak needs a source with a 'count' param where 0 means endless (the synthetic source: synth)\n";
     return 2;
   }
   const SourceLoc here{"<soak>", 0, 0, ""};
   src->params["count"] = ParamValue{YAML::Node(0), here, here};
-  src->params["sequence"] = ParamValue{YAML::Node(std::string()), here, here};
-  src->params["live"] = ParamValue{YAML::Node(false), here, here};
+  if (src_spec->find_param("sequence")) src->params["sequence"] = ParamValue{YAML::Node(std::string()), here, here};
+  if (src_spec->find_param("live")) src->params["live"] = ParamValue{YAML::Node(false), here, here};
   // Outputs into a folder of their own; the videos are dropped (30 minutes of them would fill the disk).
   const std::string out = a.out.empty() ? (fs::temp_directory_path() / ("gf_soak_" + std::to_string(::getpid()))).string() : a.out;
   fs::create_directories(out);
   std::vector<std::string> results;
   std::vector<NodeConfig> kept;
+  auto is_video = [](const std::string& f) {
+    const std::string e = lower_ext(f);
+    return e == ".mp4" || e == ".avi" || e == ".mkv" || e == ".mov" || e == ".webm";
+  };
   for (auto& n : cfg.nodes) {
-    if (n.type == "OverlayWriter" || n.type == "OverlayWindow") continue;
     const auto* info = Registry::global().find(n.type);
+    // A sink (no outputs) that writes a video is left out.
+    bool video_sink = info->spec.outputs.empty() && !info->spec.results_sink;
+    bool writes_video = false;
+    for (const auto& ps : info->spec.params) {
+      auto it = n.params.find(ps.name);
+      const std::string v = !ps.writes ? "" : it != n.params.end() ? it->second.value.as<std::string>("") : ps.default_value.as<std::string>("");
+      writes_video = writes_video || (!v.empty() && is_video(v));
+    }
+    if (video_sink && writes_video) continue;
     for (const auto& ps : info->spec.params) {
       if (!ps.writes) continue;
       auto it = n.params.find(ps.name);
@@ -260,7 +278,7 @@ int soak(const SoakArgs& a) {
 std::function<int()> add_soak_command(CLI::App& app) {
   auto a = std::make_shared<SoakArgs>();
   auto* c = app.add_subcommand("soak", "Run a pipeline for a long time on endless synthetic input; sample memory and latency");
-  c->add_option("pipeline", a->pipeline, "pipeline whose source is a SynthSource (default: pipelines/side_by_side.yaml)");
+  c->add_option("pipeline", a->pipeline, "pipeline whose source takes count: 0 for endless frames (default: pipelines/side_by_side.yaml)");
   c->add_option("--minutes", a->minutes, "how long (default 30)")->check(CLI::Range(0.05, 10000.0));
   c->add_option("--sample", a->sample, "seconds between samples (default 60)")->check(CLI::Range(1.0, 3600.0));
   c->add_option("--warmup", a->warmup, "seconds before the memory and latency baseline (default 60)")->check(CLI::Range(0.0, 36000.0));

@@ -79,7 +79,8 @@ void install_crash_report() {
   done = true;
   const char* env = std::getenv("GESTUREFLOW_CRASH");
   g_raise = env && std::strcmp(env, "core") == 0;
-  // Its own stack, so a stack overflow in a node is reported too.
+  // The calling (main) thread gets a stack of its own for the handler, so a stack overflow there is reported too;
+  // worker threads report every other crash on their own stacks.
   static char stack[64 * 1024];
   stack_t ss{};
   ss.ss_sp = stack;

@@ -669,6 +669,7 @@ void check_node_params(const NodeConfig& n, const NodeSpec& spec, Diagnostics& d
   const std::string who = "node '" + n.id + "' (" + n.type + ")";
   std::vector<std::string> pnames;
   for (auto& p : spec.params) pnames.push_back(p.name);
+  const std::size_t errors_before = diag.size();
   for (auto& [name, pv] : n.params) {
     const ParamSpec* ps = spec.find_param(name);
     if (!ps) {
@@ -680,13 +681,10 @@ void check_node_params(const NodeConfig& n, const NodeSpec& spec, Diagnostics& d
     std::string err = check_param(*ps, pv.value);
     if (!err.empty()) diag.error(pv.value_loc, who + ": param '" + name + "': " + err);
   }
-  const std::size_t errors_before = diag.size();
   for (auto& ps : spec.params)
     if (ps.required && !n.params.count(ps.name))
       diag.error(n.loc, who + ": missing required param '" + ps.name + "' (" + param_type_name(ps.type) + ")");
-  if (spec.param_rules.empty() || diag.size() != errors_before) return;
-  for (auto& [name, pv] : n.params)
-    if (const ParamSpec* ps = spec.find_param(name); !ps || !check_param(*ps, pv.value).empty()) return;
+  if (spec.param_rules.empty() || diag.size() != errors_before) return;  // rules read only params that passed
   const Params resolved = resolve_params(n, spec);
   for (auto& r : spec.param_rules) {
     std::string err;

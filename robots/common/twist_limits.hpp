@@ -58,15 +58,6 @@ inline std::string speed_within_limit(double speed, double limit, const char* li
          ", up to the robot's own limit, or lower the speed)";
 }
 
-/// The first speed above its limit, or "" (open() checks it too, for a node opened without validation).
-template <class P>
-std::string twist_limit_error(const P& c) {
-  std::string e = speed_within_limit(c.linear_speed, c.max_linear, "max_linear");
-  if (!e.empty()) return "linear_speed: " + e;
-  e = speed_within_limit(c.angular_speed, c.max_angular, "max_angular");
-  return e.empty() ? e : "angular_speed: " + e;
-}
-
 /// Adds the two speed-vs-limit rules to a spec whose params schema is `schema`.
 template <class P>
 void add_speed_rules(NodeSpec& s, const ParamSchema<P>& schema) {

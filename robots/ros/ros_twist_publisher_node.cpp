@@ -62,7 +62,7 @@ Status RosTwistPublisherNode::open(const Params& p) {
   const RosTwistParams cfg = RosTwistParams::schema().read(p);
   topic_ = cfg.topic;
   rate_ = cfg.rate;
-  if (const std::string e = robots::twist_limit_error(cfg); !e.empty()) return Status::error(e);
+  if (const std::string e = spec().rule_error(p); !e.empty()) return Status::error(e);
   v_ = cfg.linear_speed;
   w_ = cfg.angular_speed;
   limits_ = cfg.limits();

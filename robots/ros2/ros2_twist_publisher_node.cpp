@@ -52,7 +52,7 @@ Status Ros2TwistPublisherNode::open(const Params& p) {
   if (topic_.empty() || topic_.front() == '/') topic_ = topic_.empty() ? topic_ : topic_.substr(1);
   if (topic_.empty()) return Status::error("param 'topic': empty");
   rate_ = cfg.rate;
-  if (const std::string e = robots::twist_limit_error(cfg); !e.empty()) return Status::error(e);
+  if (const std::string e = spec().rule_error(p); !e.empty()) return Status::error(e);
   v_ = cfg.linear_speed;
   w_ = cfg.angular_speed;
   limits_ = cfg.limits();

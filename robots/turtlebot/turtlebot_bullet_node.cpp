@@ -60,8 +60,7 @@ NodeSpec TurtlebotBulletNode::spec() {
 
 Status TurtlebotBulletNode::open(const Params& p) {
   const TurtlebotBulletParams cfg = TurtlebotBulletParams::schema().read(p);
-  if (std::string e = robots::twist_limit_error(cfg); !e.empty()) return Status::error(e);
-  if (std::string e = stop_deadline_error(cfg); !e.empty()) return Status::error("command_timeout: " + e);
+  if (const std::string e = spec().rule_error(p); !e.empty()) return Status::error(e);
   limits_ = cfg.limits();
   v_ = cfg.linear_speed;
   w_ = cfg.angular_speed;

@@ -44,13 +44,6 @@ double rss_mb() {
   return 0;
 }
 
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  const auto k = static_cast<std::size_t>(std::min<double>(static_cast<double>(v.size() - 1), std::floor(q * static_cast<double>(v.size()))));
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-  return v[k];
-}
-
 struct Sample {
   double t = 0, rss = 0, fps = 0;
   std::uint64_t frames = 0;
@@ -130,7 +123,7 @@ int soak(const SoakArgs& a) {
   }
   // Latency: from the frame's entry into the graph (Packet::origin) to each gesture stream.
   std::mutex mu;
-  std::map<std::string, std::vector<double>> lat;
+  std::map<std::string, std::vector<float>> lat;  // us, this interval
   std::atomic<std::uint64_t> frames{0};
   const std::string src_stream = src->outputs.empty() ? "" : src->outputs.front().stream;
   graph->observe(src_stream, [&](const Packet&) { ++frames; });
@@ -141,9 +134,9 @@ int soak(const SoakArgs& a) {
         if (k >= 0 && info->spec.outputs[static_cast<std::size_t>(k)].type == PortType::Gesture)
           graph->observe(o.stream, [&, s = o.stream](const Packet& p) {
             if (p.origin() <= 0) return;
-            const double ms = (steady_seconds() - p.origin()) * 1e3;
+            const auto us = static_cast<float>((steady_seconds() - p.origin()) * 1e6);
             std::lock_guard<std::mutex> lk(mu);
-            lat[s].push_back(ms);
+            lat[s].push_back(us);
           });
       }
 
@@ -172,7 +165,8 @@ int soak(const SoakArgs& a) {
       {
         std::lock_guard<std::mutex> lk(mu);
         for (auto& [stream, v] : lat) {
-          s.latency[stream] = {quantile(v, 0.5), quantile(v, 0.99)};
+          const LatencySummary q = summarize_latency(std::move(v));
+          s.latency[stream] = {q.median_us / 1e3, q.p99_us / 1e3};
           v.clear();
         }
       }
@@ -197,7 +191,7 @@ int soak(const SoakArgs& a) {
   }
   stop_cv.notify_all();
   sampler.join();
-  graph.reset();  // closes every node: the results files are complete
+  graph.reset();
 
   // The verdict, over the samples after the warm-up.
   std::vector<Sample> steady;

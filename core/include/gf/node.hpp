@@ -144,6 +144,13 @@ struct NodeSpec {
     param_rules.push_back({std::move(at), std::move(doc), std::move(check)});
     return *this;
   }
+  /// The first rule `p` breaks, as "param 'AT': error", or "": what open() checks for a node built without
+  /// validation (validation itself reports every broken rule at its YAML line).
+  std::string rule_error(const Params& p) const {
+    for (const auto& r : param_rules)
+      if (std::string e = r.check(p); !e.empty()) return "param '" + r.at + "': " + e;
+    return {};
+  }
 
   /// Typed ports (gf/port.hpp): the same constants process() uses.
   template <class T>

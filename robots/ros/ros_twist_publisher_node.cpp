@@ -4,7 +4,9 @@
 #include <thread>
 
 #include <geometry_msgs/Twist.h>
+#include <ros/callback_queue.h>
 #include <ros/ros.h>
+#include <ros/xmlrpc_manager.h>
 
 #include "gf/command.hpp"
 #include "gf/log.hpp"
@@ -37,6 +39,7 @@ constexpr In<Command> kCommand{"COMMAND", "the active command (CommandPolicy)"};
 
 struct RosTwistPublisherNode::Ros {
   std::unique_ptr<ros::NodeHandle> nh;
+  ros::CallbackQueue queue;  // the publisher's connect callbacks, run on the publishing thread
   ros::Publisher pub;
 };
 
@@ -50,8 +53,10 @@ NodeSpec RosTwistPublisherNode::spec() {
   s.summary = "Robot backend: geometry_msgs/Twist to a real robot over ROS 1 (10 Hz while moving, zero on stop/exit)";
   s.doc = "Publishes on `topic` through roscpp at `rate` Hz while a motion command is active; a zero Twist on stop, "
           "on command timeout and on shutdown (Ctrl-C too). forward/backward = +-linear_speed, turn_left/right = "
-          "+-angular_speed. Needs a ROS master at ROS_MASTER_URI (clear error if none); a lost master is retried "
-          "from the publishing thread without blocking the pipeline.";
+          "+-angular_speed. A subscriber that connects gets a zero Twist first. Needs a ROS master at "
+          "ROS_MASTER_URI (clear error if none); a lost master is polled every second from the publishing thread "
+          "(the pipeline is not blocked, connected subscribers keep receiving), and when it is back the topic is "
+          "registered with it again.";
   robots::add_speed_rules(s, RosTwistParams::schema());
   s.input(kCommand).params_from(RosTwistParams::schema());
   s.example = "- id: ros\n  type: RosTwistPublisher\n  params: {topic: /cmd_vel}\n  inputs: {COMMAND: command}";
@@ -81,7 +86,12 @@ Status RosTwistPublisherNode::open(const Params& p) {
   }
   ros_ = std::make_unique<Ros>();
   ros_->nh = std::make_unique<ros::NodeHandle>();
-  ros_->pub = ros_->nh->advertise<geometry_msgs::Twist>(topic_, 10);
+  // Every subscriber that connects gets a zero Twist first, to it alone: a driver started (again) while the
+  // pipeline runs, or one that finds the publisher through a master that came back, starts from a stop.
+  ros::AdvertiseOptions ao;
+  ao.init<geometry_msgs::Twist>(topic_, 10, [](const ros::SingleSubscriberPublisher& s) { s.publish(geometry_msgs::Twist()); });
+  ao.callback_queue = &ros_->queue;
+  ros_->pub = ros_->nh->advertise(ao);
   log().info("ros: publishing geometry_msgs/Twist on {} at {} Hz (master {})", topic_, rate_, ros::master::getURI());
   last_check_ = now_s();
   pump_ = std::make_unique<robots::TwistPump>(
@@ -92,7 +102,10 @@ Status RosTwistPublisherNode::open(const Params& p) {
         t.angular.z = w;
         ros_->pub.publish(t);
       },
-      [this] { check_master(); });
+      [this] {
+        ros_->queue.callAvailable();
+        check_master();
+      });
   pump_->start();
   return Status::ok();
 }
@@ -109,8 +122,20 @@ void RosTwistPublisherNode::check_master() {
   const bool ok = ros::master::check();
   if (!ok && master_ok_) log().warn("ros: the master at {} is gone; retrying every second", ros::master::getURI());
   if (ok && !master_ok_) {
-    log().info("ros: the master is back; advertising {} again", topic_);
-    ros_->pub = ros_->nh->advertise<geometry_msgs::Twist>(topic_, 10);
+    // A master started again knows nothing of this node. roscpp registers a topic only when it is first advertised
+    // (advertising it again just reuses the publication), so register the publication we have with the master
+    // directly: subscribers connected all along keep their connection, new ones find it.
+    XmlRpc::XmlRpcValue args, result, payload;
+    args[0] = ros::this_node::getName();
+    args[1] = ros_->pub.getTopic();
+    args[2] = std::string(ros::message_traits::datatype<geometry_msgs::Twist>());
+    args[3] = ros::XMLRPCManager::instance()->getServerURI();
+    if (ros::master::execute("registerPublisher", args, result, payload, false)) {
+      log().info("ros: the master is back; {} registered with it again", ros_->pub.getTopic());
+    } else {
+      log().warn("ros: the master is back but refused to register {}; retrying in a second", ros_->pub.getTopic());
+      return;  // master_ok_ stays false: the next check tries again
+    }
   }
   master_ok_ = ok;
 }

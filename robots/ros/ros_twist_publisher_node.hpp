@@ -7,7 +7,8 @@
 // non-zero linear/angular override them), anything else is a stop.
 // Connects to ROS_MASTER_URI at open(): no master there is a clear error. A publishing thread does all ROS work, so
 // process() never blocks the vision pipeline; if the master goes away the thread keeps publishing to connected
-// subscribers, polls for the master every second, and re-advertises when it is back.
+// subscribers, polls for the master every second, and registers the topic with it again when it is back. Every
+// subscriber that connects gets a zero Twist first.
 // Built only where the ROS 1 Debian packages are (C++17: ROS 1 headers do not compile as C++20).
 //
 // Inputs:  COMMAND (Command)
@@ -35,7 +36,7 @@ class RosTwistPublisherNode : public Node {
   ~RosTwistPublisherNode() override;
 
  private:
-  void check_master();  // on the publishing thread, once a second: lost, back (re-advertise)
+  void check_master();  // on the publishing thread, once a second: lost, back (register again)
   struct Ros;
   std::unique_ptr<Ros> ros_;
   std::unique_ptr<robots::TwistPump> pump_;

@@ -1,5 +1,6 @@
 // RosTwistPublisher against a real roscore on a free loopback port (started here, stopped by its pid): the Twist
-// sequence a subscriber receives (rate, values, zero on stop and at process exit), and the error without a master.
+// sequence a subscriber receives (rate, values, zero on stop and at process exit), a master that is killed and
+// started again mid-run, and the error without a master.
 #include <gtest/gtest.h>
 
 #include <arpa/inet.h>
@@ -13,6 +14,9 @@
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
+#include <map>
+#include <sstream>
 #include <mutex>
 #include <thread>
 
@@ -57,28 +61,34 @@ class RosTwist : public ::testing::Test {
     setenv("ROS_LOG_DIR", (home + "/log").c_str(), 1);
     setenv("ROS_MASTER_URI", ("http://127.0.0.1:" + std::to_string(port_)).c_str(), 1);
     setenv("ROS_IP", "127.0.0.1", 1);
+    std::map<std::string, std::string> remap;
+    ros::init(remap, "gf_twist_test", ros::init_options::NoSigintHandler | ros::init_options::NoRosout);
+    up_ = start_master();
+  }
+  static void TearDownTestSuite() { stop_master(); }
+  /// roscore on port_ (its own process group); true once it answers (30 s at most).
+  static bool start_master() {
+    const std::string log = std::string(getenv("ROS_HOME")) + ".roscore.log";
     pid_ = fork();
     if (pid_ == 0) {
       setpgid(0, 0);  // roscore and its rosmaster child in one group, stopped together
-      const std::string log = home + ".roscore.log";
-      freopen(log.c_str(), "w", stdout);
+      freopen(log.c_str(), "a", stdout);
       freopen(log.c_str(), "a", stderr);
       execlp("roscore", "roscore", "-p", std::to_string(port_).c_str(), static_cast<char*>(nullptr));
       _exit(127);
     }
-    std::map<std::string, std::string> remap;
-    ros::init(remap, "gf_twist_test", ros::init_options::NoSigintHandler | ros::init_options::NoRosout);
     const auto t0 = std::chrono::steady_clock::now();
     while (!ros::master::check() && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(30))
-      std::this_thread::sleep_for(std::chrono::milliseconds(200));
-    up_ = ros::master::check();
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    return ros::master::check();
   }
-  static void TearDownTestSuite() {
+  static void stop_master() {
     if (pid_ > 0) {
       kill(-pid_, SIGINT);
       for (int i = 0; i < 100 && waitpid(pid_, nullptr, WNOHANG) == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
       kill(-pid_, SIGKILL);
       waitpid(pid_, nullptr, WNOHANG);
+      pid_ = -1;
     }
   }
   static int port_;
@@ -89,8 +99,9 @@ int RosTwist::port_ = 0;
 pid_t RosTwist::pid_ = -1;
 bool RosTwist::up_ = false;
 
-std::string pipeline(const std::string& dir, const std::string& script, const std::string& topic, double master_timeout = 3) {
-  const std::string path = dir + "/ros_pipeline.yaml";
+std::string pipeline(const std::string& dir, const std::string& script, const std::string& topic, double master_timeout = 3,
+                     const std::string& name = "ros_pipeline") {
+  const std::string path = dir + "/" + name + ".yaml";
   std::ofstream f(path);
   f << "nodes:\n"
        "  - {id: g, type: TestGestureSource, params: {script: '" << script << "', fps: 30, live: true}, outputs: {GESTURE: gesture}}\n"
@@ -194,4 +205,77 @@ TEST_F(RosTwist, NoMasterIsAClearError) {
                      " (start roscore, or set ROS_MASTER_URI to where it runs)"),
             std::string::npos)
       << out;
+}
+
+// roscore killed mid-run and started again on its port: the publisher registers with the new master (rostopic and
+// rosnode see it), a subscriber that connects then gets a zero Twist first and the commands after it, and a
+// subscriber connected all along was never cut off.
+TEST_F(RosTwist, AMasterThatComesBackKnowsThePublisherAgainAndANewSubscriberGetsAZeroFirst) {
+  ASSERT_TRUE(up_) << "roscore did not come up on port " << port_;
+  const std::string topic = "/gf_test/cmd_vel_master";
+  std::mutex mu;
+  std::vector<Msg> before, after;
+  bool restarted = false;
+  ros::NodeHandle nh;
+  auto record = [&](const geometry_msgs::Twist::ConstPtr& m) {
+    std::lock_guard<std::mutex> lk(mu);
+    (restarted ? after : before).push_back({0, m->linear.x, m->angular.z});
+  };
+  ros::Subscriber old_sub = nh.subscribe<geometry_msgs::Twist>(topic, 100, record);
+  ros::AsyncSpinner spinner(1);
+  spinner.start();
+  // 16 s of "forward" at 30 fps, in the background; its log goes to a file.
+  const std::string log = std::string(GF_BUILD_DIR) + "/ros_master_restart.log";
+  std::thread run([&] {
+    std::string out;
+    shell(std::string(GF_CLI) + " --plugin-dir " + GF_TEST_PLUGIN_DIR + " run " +
+              pipeline(std::string(GF_BUILD_DIR), std::string(480, 'F'), topic, 3, "ros_restart") + " > " + log,
+          out);
+  });
+  std::this_thread::sleep_for(std::chrono::seconds(3));
+  stop_master();
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  {
+    std::lock_guard<std::mutex> lk(mu);
+    restarted = true;
+  }
+  const bool up_again = start_master();
+  // A new subscriber in a process of its own registers with the new master, as a robot driver started again would
+  // (one in this process would share the subscription made before the restart). Its CSV: time,linear.x,...,angular.z
+  std::string echoed;
+  std::thread echo([&] { shell("timeout -s INT 7 rostopic echo -p " + topic, echoed); });
+  std::this_thread::sleep_for(std::chrono::seconds(4));
+  std::string info, nodes;
+  shell("rostopic info " + topic, info);
+  shell("rosnode list", nodes);
+  echo.join();
+  run.join();
+  spinner.stop();
+  std::string out;
+  {
+    std::ifstream f(log);
+    out.assign(std::istreambuf_iterator<char>(f), {});
+  }
+  ASSERT_TRUE(up_again) << "roscore did not come up again on port " << port_;
+  EXPECT_NE(info.find("Publishers: \n * /gestureflow"), std::string::npos) << info << out;
+  EXPECT_NE(nodes.find("/gestureflow"), std::string::npos) << nodes << out;
+  EXPECT_NE(out.find("the master is back"), std::string::npos) << out;
+  std::lock_guard<std::mutex> lk(mu);
+  ASSERT_GE(before.size(), 10u) << out;
+  std::vector<Msg> fresh;
+  std::istringstream lines(echoed);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.empty() || line[0] == '%') continue;
+    std::vector<double> f;
+    std::istringstream cells(line);
+    for (std::string c; std::getline(cells, c, ',');) f.push_back(std::atof(c.c_str()));
+    if (f.size() == 7) fresh.push_back({f[0], f[1], f[6]});
+  }
+  ASSERT_GE(fresh.size(), 10u) << "the new subscriber gets the commands: " << echoed << out;
+  EXPECT_TRUE(fresh.front().v == 0 && fresh.front().w == 0) << "a zero first: " << echoed << out;
+  EXPECT_DOUBLE_EQ(fresh[1].v, 0.2) << echoed << out;
+  const std::vector<Msg>& kept = after;
+  // The subscriber connected before the master went away kept receiving through the outage and after it.
+  EXPECT_GE(kept.size(), 40u) << out;
+  EXPECT_TRUE(kept.back().v == 0 && kept.back().w == 0) << out;
 }

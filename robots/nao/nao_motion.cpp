@@ -114,7 +114,7 @@ void NaoRobot::advance_to(double t) {
     if (physics_steps_ % substeps_ == 0) {
       count_touchdowns();
       check_fall();
-      if (physics_steps_ % (substeps_ * 5 * path_every_) == 0) {
+      if (physics_steps_ % (substeps_ * 5 * path_every_) == 0 && !sim_->diverged()) {
         const Pose3 b = sim_->base_pose();
         path_.push_back({sim_->time(), b.p[0], b.p[1], heading_of(b.R)});
         if (path_.size() >= 20000) {  // bounded on a run of any length: halve the resolution
@@ -361,6 +361,16 @@ void NaoRobot::count_touchdowns() {
 
 void NaoRobot::check_fall() {
   if (fallen_) return;
+  const std::string why = sim_->diverged() ? "the simulation diverged (a non-finite pose or velocity)" : fall_of_pose();
+  if (why.empty()) return;
+  fallen_ = true;
+  fall_reason_ = why;
+  if (!records_.empty() && records_.back().t_end < 0) finish_current();
+  if (!records_.empty()) records_.back().fell = true;
+  pending_.reset();
+}
+
+std::string NaoRobot::fall_of_pose() const {
   const Pose3 b = sim_->base_pose();
   // The crouched sit brings the torso down to about 0.23 m: the height limit is lower while sitting.
   const bool crouched = mode_ == Mode::Sitting || mode_ == Mode::Keyframes;
@@ -378,12 +388,7 @@ void NaoRobot::check_fall() {
       break;
     }
   }
-  if (why.empty()) return;
-  fallen_ = true;
-  fall_reason_ = why;
-  if (!records_.empty() && records_.back().t_end < 0) finish_current();
-  if (!records_.empty()) records_.back().fell = true;
-  pending_.reset();
+  return why;
 }
 
 NaoStatus NaoRobot::status() const {

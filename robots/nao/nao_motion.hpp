@@ -102,7 +102,8 @@ class NaoRobot {
   void legs_for(Pose3& torso, const Foot2& left, double left_lift, const Foot2& right, double right_lift,
                 std::vector<double>& q);
   void feedback(std::vector<double>& q, int support);
-  void check_fall();
+  void check_fall();                 // a fall (fall_of_pose) or a diverged simulation: fallen
+  std::string fall_of_pose() const;  // why the pose is a fall, or ""
   void count_touchdowns();
   Foot2 foot_at(const std::vector<double>& q, bool left) const;  ///< a foot's place for joint angles q
   Foot2 foot_now(bool left) const;                                 ///< ... for the simulated robot's angles

@@ -103,6 +103,7 @@ NaoSim::~NaoSim() = default;
 
 void NaoSim::reset(double x, double y, double yaw, const std::string& posture) {
   w_->clear_robot();
+  diverged_ = false;
   build(posture, x, y, yaw);
 }
 
@@ -201,9 +202,18 @@ void NaoSim::step() {
     w.motors[i]->setPositionTarget(static_cast<btScalar>(target_[i]), static_cast<btScalar>(p_.kp));
     w.motors[i]->setVelocityTarget(static_cast<btScalar>(target_vel_[i]), static_cast<btScalar>(p_.kd));
   }
+  t_ += 1.0 / p_.rate;
+  if (diverged_) return;
   const auto dt = static_cast<btScalar>(1.0 / p_.rate);
   w.world.stepSimulation(dt, 0, dt);
-  t_ += 1.0 / p_.rate;
+  const btMultiBody& mb = *w.body;
+  auto finite = [](const btVector3& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); };
+  bool ok = finite(mb.getBasePos()) && finite(mb.getBaseVel()) && finite(mb.getBaseOmega());
+  for (int i = 0; ok && i < mb.getNumLinks(); ++i) ok = std::isfinite(mb.getJointPos(i)) && std::isfinite(mb.getJointVel(i));
+  if (!ok) {
+    diverged_ = true;
+    return;
+  }
   read_contacts();
 }
 

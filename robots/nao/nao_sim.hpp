@@ -41,7 +41,10 @@ class NaoSim {
   /// Joint targets (one per link, [0] unused) and their velocities; applied at every physics step. Targets outside
   /// a joint's limits are clamped; motors named alike (HipYawPitch) get one value: the first link's.
   void set_targets(const std::vector<double>& q, const std::vector<double>& qd);
-  void step();                 ///< one physics step
+  void step();                 ///< one physics step (once diverged: only the clock moves)
+  /// A non-finite torso pose or velocity, or joint position or velocity, after a step: the simulation blew up (a NaN
+  /// target or shove, an unstable model) and stopped stepping.
+  bool diverged() const { return diverged_; }
   double time() const { return t_; }
   double dt() const { return 1.0 / p_.rate; }
 
@@ -74,6 +77,7 @@ class NaoSim {
   std::vector<std::size_t> motor_source_;  ///< per link: the link whose target its motor takes
   std::vector<bool> contact_;
   double t_ = 0;
+  bool diverged_ = false;
 };
 
 }  // namespace gf::robots::nao

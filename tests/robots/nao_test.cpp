@@ -258,6 +258,30 @@ TEST(NaoMotion, DetectsAFallAndIgnoresMotionsUntilReset) {
   EXPECT_TRUE(robot.request("walk_forward", 2));
 }
 
+// A NaN shove mid-walk: the physics state goes non-finite. Not a pose any fall check would see (NaN compares false):
+// the simulation is marked diverged, stops stepping (its clock still follows), and the robot is fallen with that reason.
+TEST(NaoMotion, ADivergedSimulationIsDetectedAndTheRobotMarkedFallen) {
+  NaoRobot robot(builtin_model());
+  robot.advance_to(0.5);
+  ASSERT_TRUE(robot.request("walk_forward", 4));
+  robot.advance_to(1.5);
+  ASSERT_FALSE(robot.sim().diverged());
+  robot.sim().push(Vec3(std::nan(""), 0, 0));
+  robot.advance_to(2.0);
+  EXPECT_TRUE(robot.sim().diverged());
+  EXPECT_NEAR(robot.time(), 2.0, 1e-6) << "its clock still follows";
+  const NaoStatus s = robot.status();
+  EXPECT_TRUE(s.fallen);
+  EXPECT_EQ(s.fall_reason, "the simulation diverged (a non-finite pose or velocity)");
+  ASSERT_FALSE(robot.records().empty());
+  EXPECT_TRUE(robot.records().back().fell);
+  EXPECT_FALSE(robot.request("walk_forward", 2));
+  robot.reset();
+  robot.advance_to(robot.time() + 1);
+  EXPECT_FALSE(robot.sim().diverged()) << "a reset builds it afresh";
+  EXPECT_FALSE(robot.status().fallen);
+}
+
 TEST(NaoMotion, ShortSweepOfRandomSequencesWithPreemptionNeverFalls) {
   // The full sweep (100 + 100 sequences) is `gestureflow nao-sweep`; its figures are in docs/nao.md.
   for (const bool perturb : {false, true}) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <thread>
+#include <vector>
 
 #include "gf/log.hpp"
 
@@ -18,6 +19,8 @@ const ParamSchema<CameraSourceParams>& CameraSourceParams::schema() {
     d.field(&P::height, "height", "requested height (0 = device default)").range(0, 16384);
     d.field(&P::fps, "fps", "requested frame rate (0 = device default)").range(0, 1000);
     d.field(&P::reconnect_timeout, "reconnect_timeout", "seconds without a frame before the node fails").above(0).at_most(3600);
+    d.field(&P::open_timeout, "open_timeout", "seconds a URL or file may take to open (FFmpeg)").above(0).at_most(60);
+    d.field(&P::read_timeout, "read_timeout", "seconds a URL or file may take to give the next frame (FFmpeg); then it is reconnected").above(0).at_most(60);
   });
   return s;
 }
@@ -26,9 +29,11 @@ NodeSpec CameraSourceNode::spec() {
   NodeSpec s;
   s.type = "CameraSource";
   s.summary = "Live camera (OpenCV VideoCapture), reconnects with back-off";
-  s.doc = "device: a V4L2 index (\"0\"), a device path, or anything VideoCapture opens. Frames are timestamped "
-          "with the time since open. A camera that stops delivering is reopened with back-off; after "
-          "reconnect_timeout seconds without a frame the node fails.";
+  s.doc = "device: a V4L2 index (\"0\"), a device path, or anything VideoCapture opens (a URL such as "
+          "http://HOST/video.mjpg or rtsp://..., through FFmpeg). Frames are timestamped with the time since open. "
+          "A URL that gives no stream within open_timeout fails open(); one that goes silent for read_timeout is "
+          "treated as lost. A camera that stops delivering is reopened with back-off; after reconnect_timeout "
+          "seconds without a frame the node fails.";
   s.blocking_io = true;
   SourceUriSpec uri;
   uri.schemes = {"camera"};
@@ -42,10 +47,16 @@ NodeSpec CameraSourceNode::spec() {
 bool CameraSourceNode::connect() {
   cap_.release();
   bool ok = false;
+  // FFmpeg gives up on an open or a read that takes longer than these (a server that accepts and never answers).
+  const std::vector<int> timeouts{cv::CAP_PROP_OPEN_TIMEOUT_MSEC, static_cast<int>(open_timeout_ * 1000),
+                                  cv::CAP_PROP_READ_TIMEOUT_MSEC, static_cast<int>(read_timeout_ * 1000)};
   try {
-    // A path: FFmpeg first (CAP_ANY would also try the image-sequence reader, which complains on stderr).
-    ok = is_index_ ? cap_.open(std::stoi(device_), cv::CAP_ANY)
-                  : (cap_.open(device_, cv::CAP_FFMPEG) || cap_.open(device_, cv::CAP_ANY));
+    // A path: FFmpeg first (CAP_ANY would also try the image-sequence reader, which complains on stderr). A URL:
+    // FFmpeg only (the other backends have no timeouts).
+    if (is_index_)
+      ok = cap_.open(std::stoi(device_), cv::CAP_ANY);
+    else
+      ok = cap_.open(device_, cv::CAP_FFMPEG, timeouts) || (!is_url_ && cap_.open(device_, cv::CAP_ANY));
   } catch (const cv::Exception&) {
     ok = false;
   }
@@ -79,14 +90,24 @@ Status CameraSourceNode::open(const Params& p) {
   height_ = cfg.height;
   fps_ = cfg.fps;
   reconnect_timeout_ = cfg.reconnect_timeout;
+  open_timeout_ = cfg.open_timeout;
+  read_timeout_ = cfg.read_timeout;
   // An index or /dev path that names no device fails at once (OpenCV would try every backend for seconds).
   is_index_ = !device_.empty() && device_.find_first_not_of("0123456789") == std::string::npos;
   const std::string dev_path = is_index_ ? "/dev/video" + device_ : device_;
   std::error_code ec;
   if ((is_index_ || device_.rfind("/dev/", 0) == 0) && !std::filesystem::exists(dev_path, ec))
     return Status::error("cannot open camera '" + device_ + "': " + dev_path + " does not exist; " + video_devices());
-  if (!connect())
-    return Status::error("cannot open camera '" + device_ + "' (no such device, busy, or no permission); " + video_devices());
+  is_url_ = device_.find("://") != std::string::npos;
+  const auto t_open = Clock::now();
+  if (!connect()) {
+    if (!is_url_)
+      return Status::error("cannot open camera '" + device_ + "' (no such device, busy, or no permission); " + video_devices());
+    const double took = std::chrono::duration<double>(Clock::now() - t_open).count();
+    if (took >= 0.9 * open_timeout_)
+      return Status::error(fmt::format("cannot open camera '{}': no stream within {:.1f} s (open_timeout)", device_, open_timeout_));
+    return Status::error("cannot open camera '" + device_ + "': refused, not found, or not a video stream");
+  }
   t0_ = Clock::now();
   return Status::ok();
 }

@@ -1,6 +1,12 @@
 // The source nodes on fixtures the tests make themselves, and on the real dataset where ../shared has it.
 #include <gtest/gtest.h>
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <atomic>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -268,6 +274,116 @@ TEST(CameraSource, ALostCameraIsRetriedThenReported) {
   EXPECT_NE(r.stop_reason.find(" reconnect attempts"), std::string::npos) << r.stop_reason;
   EXPECT_LT(took, 5.0);
   EXPECT_EQ(st.streams[0].policy, QueuePolicy::Latest) << "a camera defaults to latest";
+}
+
+namespace {
+
+// A camera on the network: an HTTP server on a free loopback port that serves `frames` JPEGs as an MJPEG stream
+// (multipart/x-mixed-replace, as IP cameras do) on its first connection and then goes silent with the connection
+// open; every later connection is accepted and never answered (a camera that hangs).
+class HangingMjpegServer {
+ public:
+  explicit HangingMjpegServer(int frames) : frames_(frames) {
+    fd_ = socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    bind(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a);
+    socklen_t n = sizeof a;
+    getsockname(fd_, reinterpret_cast<sockaddr*>(&a), &n);
+    port_ = ntohs(a.sin_port);
+    listen(fd_, 8);
+    thread_ = std::thread([this] { serve(); });
+  }
+  ~HangingMjpegServer() {
+    quit_ = true;
+    shutdown(fd_, SHUT_RDWR);
+    thread_.join();
+    for (int c : clients_) ::close(c);
+    ::close(fd_);
+  }
+  std::string url() const { return "http://127.0.0.1:" + std::to_string(port_) + "/video.mjpg"; }
+  int connections() const { return connections_; }
+
+ private:
+  void serve() {
+    for (;;) {
+      const int c = accept(fd_, nullptr, nullptr);
+      if (c < 0 || quit_) {
+        if (c >= 0) ::close(c);
+        return;
+      }
+      clients_.push_back(c);
+      if (connections_++ > 0 || frames_ == 0) continue;  // accepted, never answered
+      char req[4096];
+      (void)!recv(c, req, sizeof req, 0);
+      send_all(c, "HTTP/1.0 200 OK\r\nContent-Type: multipart/x-mixed-replace;boundary=gfframe\r\n\r\n");
+      for (int i = 0; i < frames_; ++i) {
+        std::vector<uchar> jpg;
+        cv::imencode(".jpg", solid(160, 120, 20 * (i % 10)), jpg);
+        send_all(c, "--gfframe\r\nContent-Type: image/jpeg\r\nContent-Length: " + std::to_string(jpg.size()) + "\r\n\r\n");
+        send_all(c, std::string(jpg.begin(), jpg.end()) + "\r\n");
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
+      // ... and nothing more: the connection stays open, as a camera that froze.
+    }
+  }
+  static void send_all(int c, const std::string& s) {
+    for (std::size_t off = 0; off < s.size();) {
+      const ssize_t k = ::send(c, s.data() + off, s.size() - off, MSG_NOSIGNAL);
+      if (k <= 0) return;
+      off += static_cast<std::size_t>(k);
+    }
+  }
+  int frames_, fd_ = -1, port_ = 0;
+  std::atomic<int> connections_{0};
+  std::atomic<bool> quit_{false};
+  std::vector<int> clients_;
+  std::thread thread_;
+};
+
+}  // namespace
+
+// A URL whose server accepts and never answers: open() gives up after open_timeout with a clear error, instead of
+// blocking for good.
+TEST(CameraSource, AUrlWhoseServerNeverAnswersFailsAfterOpenTimeout) {
+  test::load_plugins();
+  HangingMjpegServer server(0);
+  GraphConfig cfg = test::config("nodes:\n  - {id: cam, type: CameraSource, params: {device: '" + server.url() +
+                                 "', open_timeout: 1}, outputs: {FRAME: f}}\n");
+  Diagnostics diag;
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_EQ(Graph::create(cfg, Registry::global(), diag), nullptr);
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_GE(server.connections(), 1);
+  EXPECT_LT(took, 4.0) << "open_timeout 1 s";
+  EXPECT_NE(diag.str().find("cannot open camera '" + server.url() + "': no stream within 1.0 s (open_timeout)"), std::string::npos)
+      << diag.str();
+}
+
+// A network camera that freezes mid-stream (its connection open, no more bytes): the read gives up after
+// read_timeout, the camera is reconnected (the server now never answers) and after reconnect_timeout the node fails;
+// every frame it sent was delivered first.
+TEST(CameraSource, AStreamThatGoesSilentIsReadTimedOutRetriedThenReported) {
+  test::load_plugins();
+  HangingMjpegServer server(25);
+  GraphConfig cfg = test::config("threads: 2\nnodes:\n  - {id: cam, type: CameraSource, params: {device: '" + server.url() +
+                                 "', open_timeout: 1, read_timeout: 1, reconnect_timeout: 2}, outputs: {FRAME: f}}\n"
+                                 "  - {id: s, type: Identity, inputs: {IN: f}, outputs: {OUT: g}}\n");
+  Diagnostics diag;
+  auto g = Graph::create(cfg, Registry::global(), diag);
+  ASSERT_TRUE(g) << diag.str();
+  const auto t0 = std::chrono::steady_clock::now();
+  RunResult r = g->run();
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.stop_reason.find("node 'cam' (CameraSource) failed on frame"), std::string::npos) << r.stop_reason;
+  EXPECT_NE(r.stop_reason.find("lost: no frame for "), std::string::npos) << r.stop_reason;
+  const GraphStats st = g->stats();
+  EXPECT_GE(st.streams[0].pushed, 20u) << "the frames sent before the freeze (the probe may hold back a few)";
+  EXPECT_LE(st.streams[0].pushed, 25u);
+  EXPECT_GE(server.connections(), 2) << "reconnected";
+  EXPECT_LT(took, 8.0) << "1 s read timeout + 2 s reconnect_timeout (+ one 1 s open timeout in flight)";
 }
 
 TEST(CameraSource, MissingDeviceIsAClearOpenError) {

@@ -313,12 +313,14 @@ SvmModel SvmModel::train(const TrainSet& set, const SvmTrainOptions& opt, SvmTra
   std::atomic<long long> done{0};
   // Large-C points train slowest; start them first so the pool finishes together.
   parallel_for(total, opt.jobs, [&](long long t) {
+    if (opt.stop && opt.stop()) return;  // the rest of the grid is skipped
     const std::size_t pi = grid.size() - 1 - static_cast<std::size_t>(t / folds);
     const int f = static_cast<int>(t % folds);
     correct[pi] += fold_correct(rows, set.y, fold, f, std::exp2(grid[pi].log2c), std::exp2(grid[pi].log2g));
     const long long d = ++done;
     if (opt.progress) opt.progress(d, total);
   });
+  if (opt.stop && opt.stop()) throw TrainingStopped();
   for (std::size_t i = 0; i < grid.size(); ++i)
     grid[i].accuracy = static_cast<double>(correct[i]) / static_cast<double>(set.size());
   // Highest accuracy. On a plateau of equal accuracy (common on easy data, where even a degenerate corner such as

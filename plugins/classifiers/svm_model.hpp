@@ -6,6 +6,7 @@
 /// the highest cross-validated accuracy; ties go to the tied point nearest the centre of the tied plateau, then the
 /// smaller C.
 #include <functional>
+#include <stdexcept>
 #include <memory>
 #include <string>
 #include <vector>
@@ -39,6 +40,13 @@ struct SvmTrainOptions {
   unsigned seed = 1;                 ///< fold assignment and libsvm's probability CV
   /// Called from worker threads as (fits done, fits total); may be empty.
   std::function<void(long long, long long)> progress;
+  /// Polled before every fit of the grid search (from worker threads); once true, train() throws TrainingStopped.
+  std::function<bool()> stop;
+};
+
+/// SvmModel::train() was asked to stop (SvmTrainOptions::stop) before it finished: nothing was trained.
+struct TrainingStopped : std::runtime_error {
+  TrainingStopped() : std::runtime_error("training stopped on request") {}
 };
 
 struct SvmTrainReport {

@@ -119,6 +119,7 @@ Status fit_svm(TrainContext& c, TrainReport& r) {
                                                   (so.log2g.empty() ? 10 : so.log2g.size())) *
                            std::min<long long>(o.folds, static_cast<long long>(std::max<std::size_t>(2, set.size())));
     so.progress = [&c, fits](long long d, long long) { c.report_progress("grid search", d, fits); };
+    so.stop = [&c] { return c.stop_requested(); };
     learn::SvmTrainReport sr;
     learn::SvmModel svm = learn::SvmModel::train(set, so, &sr);
     const int jobs = c.jobs > 0 ? c.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -160,6 +161,8 @@ Status fit_svm(TrainContext& c, TrainReport& r) {
     r.line("model: " + c.artifact + " (svm, " + std::to_string(set.layout.size()) + " features, " +
            std::to_string(set.classes.size()) + " classes)");
     if (!o.export_libsvm.empty()) export_libsvm(o.export_libsvm, *c.data, set, &svm, r);
+  } catch (const learn::TrainingStopped&) {
+    return Status::error("stopped during the grid search: no model written");
   } catch (const learn::ModelError& e) {
     return Status::error(std::string("training failed: ") + e.what());
   }

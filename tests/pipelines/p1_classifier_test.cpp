@@ -3,6 +3,8 @@
 // synthetic hands (cross-checked with LIBSVM's own svm-scale/svm-predict), and the real-data figures.
 #include <gtest/gtest.h>
 
+#include <atomic>
+
 #include <cmath>
 #include <fstream>
 #include <random>
@@ -133,6 +135,20 @@ TEST(SvmModel, GridSearchIsTheSameOnOneThreadAndOnMany) {
   std::vector<std::vector<double>> scaled;
   for (auto& r : set.x) scaled.push_back(sc.apply(r));
   EXPECT_DOUBLE_EQ(learn::SvmModel::cross_validate(scaled, set.y, 3, r1.c, r1.gamma, 5, 1, 2), r1.cv_accuracy);
+}
+
+// A stop asked for mid-grid (Ctrl-C in train): the fits not yet started are skipped and train() throws, with no
+// final model trained.
+TEST(SvmModel, AStopRequestSkipsTheRestOfTheGridAndThrows) {
+  const auto set = blobs(25, 5, 1.6);
+  auto o = learn::SvmTrainOptions{};  // the full grid: 110 points x 5 folds
+  o.jobs = 2;
+  std::atomic<long long> fits{0};
+  o.progress = [&](long long d, long long) { fits = d; };
+  o.stop = [&] { return fits.load() >= 10; };
+  EXPECT_THROW(learn::SvmModel::train(set, o, nullptr), learn::TrainingStopped);
+  EXPECT_GE(fits.load(), 10);
+  EXPECT_LE(fits.load(), 12) << "at most one fit per thread after the request";
 }
 
 TEST(SvmModel, RefusesAnEmptyOrOneClassSet) {

@@ -1,7 +1,8 @@
 // Node types used only by the tests: every param type, a required param, non-Frame ports, a probe that fails
-// if it is ever entered concurrently, and a node whose open() fails on request.
+// if it is ever entered concurrently, a node whose open() fails on request, and a trainer as slow as asked.
 #include <atomic>
 #include <chrono>
+#include <fstream>
 #include <thread>
 
 #include "gf/plugin.hpp"
@@ -100,23 +101,65 @@ class TestIoSource : public gf::Node {
     s.blocking_io = true;
     s.output("FRAME", gf::PortType::Frame, "frame");
     s.param(gf::param_int("count", 20, "how many").range(0, 1e9));
+    s.param(gf::param_double("period_ms", 1, "each read blocks this long").range(0, 10000));
+    s.param(gf::param_string("label", "", "every frame's label (empty: unlabeled)"));
     return s;
   }
   gf::Status open(const gf::Params& p) override {
     count_ = p.get<long long>("count");
+    period_ms_ = p.get<double>("period_ms");
+    label_ = p.get<std::string>("label");
     return gf::Status::ok();
   }
   gf::Status process(gf::ProcessContext& ctx) override {
     if (n_ >= count_) return gf::Status::end_of_stream();
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(period_ms_));
     ctx.set_clock(static_cast<std::uint64_t>(n_), static_cast<double>(n_));
-    ctx.emit("FRAME", gf::Frame{cv::Mat(8, 8, CV_8UC3), "io", std::nullopt, {}});
+    std::optional<std::string> label;
+    if (!label_.empty()) label = label_ + std::to_string(n_ % 2);
+    ctx.emit("FRAME", gf::Frame{cv::Mat(8, 8, CV_8UC3), "io", label, {}});
     ++n_;
     return gf::Status::ok();
   }
 
  private:
   long long count_ = 0, n_ = 0;
+  double period_ms_ = 1;
+  std::string label_;
+};
+
+// A trainable node whose fit() takes `seconds`, polling TrainContext::stop every 10 ms unless `poll` is false; then
+// it writes its model (one line). The node itself passes nothing on.
+class TestSlowTrainer : public gf::Node {
+ public:
+  static gf::NodeSpec spec() {
+    gf::NodeSpec s;
+    s.type = "TestSlowTrainer";
+    s.summary = "A trainer that takes as long as asked (train's Ctrl-C tests)";
+    s.input("FRAME", gf::PortType::Frame, "anything labeled");
+    s.param(gf::param_string("model", "", "the model file"));
+    gf::TrainerSpec t;
+    t.input = "FRAME";
+    t.artifact_param = "model";
+    t.options = {gf::param_double("seconds", 30, "how long fit() takes").range(0, 600),
+                 gf::param_bool("poll", true, "stop when asked (TrainContext::stop)")};
+    t.doc = "Waits, then writes one line.";
+    t.fit = [](gf::TrainContext& c, gf::TrainReport& r) {
+      const double secs = c.options->get<double>("seconds");
+      const bool poll = c.options->get<bool>("poll");
+      const auto t0 = std::chrono::steady_clock::now();
+      while (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < secs) {
+        if (poll && c.stop_requested()) return gf::Status::error("stopped");
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      }
+      std::ofstream(c.artifact) << "slow model of " << c.data->samples.size() << " samples\n";
+      r.line("slow: " + std::to_string(c.data->samples.size()) + " samples");
+      return gf::Status::ok();
+    };
+    s.trainable(std::move(t));
+    return s;
+  }
+  gf::Status process(gf::ProcessContext&) override { return gf::Status::ok(); }
 };
 
 // Fails if process() is ever entered while another call is running.
@@ -156,6 +199,7 @@ void register_nodes(gf::Registrar& r) {
   r.add<TestGestureSource>();
   r.add<TestReentrancyProbe>();
   r.add<TestIoSource>();
+  r.add<TestSlowTrainer>();
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 // keep tools/ free of node type names and plugin code; include namespaces, param overrides and node replacement.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -173,6 +174,68 @@ TEST_F(KnnPlugin, CompareAutoTrainsItBesideP1sSvm) {
       trained.insert(m["type"].get<std::string>());
     }
   EXPECT_TRUE(trained.count("KnnClassifier") && trained.count("SvmClassifier")) << r["pipelines"].dump();
+}
+
+// Ctrl-C during `train` (TestSlowTrainer and a slow TestIoSource, test plugins): the pass under way stops, a trainer
+// that polls TrainContext::stop returns before writing, and the command exits 130 saying what was written.
+class TrainInterrupt : public ::testing::Test {
+ protected:
+  // Runs train on a pipeline whose source reads `count` frames `period_ms` apart, with a SIGINT after `after` s;
+  // returns the exit code, the output and the seconds from the signal to the exit.
+  int train(const std::string& count, double period_ms, const std::string& options, double after, std::string& out, double& stop_s) {
+    std::ofstream(dir_.str("slow.yaml")) << "nodes:\n"
+                                            "  - {id: src, type: TestIoSource, params: {count: " << count << ", period_ms: " << period_ms
+                                         << ", label: g}, outputs: {FRAME: frames}}\n"
+                                            "  - {id: slow, type: TestSlowTrainer, params: {model: " << model() << "}, inputs: {FRAME: frames}}\n";
+    const auto t0 = std::chrono::steady_clock::now();
+    // One SIGINT, as Ctrl-C (--foreground: else timeout signals twice, and a second Ctrl-C kills).
+    const int rc = shell("timeout --foreground --preserve-status -s INT " + std::to_string(after) + " " + GF_CLI + " --plugin-dir " +
+                             GF_TEST_PLUGIN_DIR + " train " + dir_.str("slow.yaml") + " " + options + " --report " + report() + " 2>&1",
+                         out);
+    stop_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() - after;
+    return rc;
+  }
+  std::string model() const { return dir_.str("slow.model"); }
+  std::string report() const { return dir_.str("slow.json"); }
+  TempDir dir_{"gf_train_int"};
+};
+
+TEST_F(TrainInterrupt, DuringTheFeaturePassNoModelIsWritten) {
+  std::string out;
+  double stop_s = 0;
+  const int rc = train("100000", 10, "", 1.0, out, stop_s);
+  EXPECT_EQ(rc, 130) << out;
+  EXPECT_TRUE(std::regex_search(out, std::regex(R"(error: interrupted by SIGINT while reading FRAME \(\d+ images\): no model written)"))) << out;
+  EXPECT_LT(stop_s, 1.0) << "stopped within 1 s of the signal";
+  std::printf("train: Ctrl-C during the feature pass: exit %.2f s after the signal\n", stop_s);
+  EXPECT_FALSE(fs::exists(model()));
+  EXPECT_FALSE(fs::exists(report()));
+}
+
+TEST_F(TrainInterrupt, DuringAFitThatPollsStopNoModelIsWritten) {
+  std::string out;
+  double stop_s = 0;
+  const int rc = train("20", 1, "--opt seconds=30", 1.5, out, stop_s);
+  EXPECT_EQ(rc, 130) << out;
+  EXPECT_NE(out.find("error: interrupted by SIGINT during training: no model written"), std::string::npos) << out;
+  EXPECT_LT(stop_s, 1.0) << out;
+  std::printf("train: Ctrl-C during fit(): exit %.2f s after the signal\n", stop_s);
+  EXPECT_FALSE(fs::exists(model()));
+  EXPECT_FALSE(fs::exists(report()));
+  for (auto& e : fs::directory_iterator(dir_.path)) EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << e.path();
+}
+
+TEST_F(TrainInterrupt, AFitThatDoesNotPollFinishesAndTheCommandSaysSo) {
+  std::string out;
+  double stop_s = 0;
+  const int rc = train("20", 1, "--opt seconds=2 --opt poll=false", 0.8, out, stop_s);
+  EXPECT_EQ(rc, 130) << out;
+  EXPECT_NE(out.find("error: interrupted by SIGINT at the end of training: the model was written (" + model() +
+                     "); no evaluation, no report"),
+            std::string::npos)
+      << out;
+  EXPECT_TRUE(fs::exists(model()));
+  EXPECT_FALSE(fs::exists(report()));
 }
 
 TEST(SourceUris, RunSourceResolvesThroughWhatSourcesDeclare) {

@@ -135,6 +135,11 @@ StopOnSignal::StopOnSignal(gf::Graph* graph) {
 
 int StopOnSignal::received() { return g_signal; }
 
+void StopOnSignal::retarget(gf::Graph* graph) {
+  g_stop_target = graph;
+  if (graph && g_signal) graph->stop();
+}
+
 std::string StopOnSignal::name(int sig) { return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "signal " + std::to_string(sig); }
 
 StopOnSignal::~StopOnSignal() {

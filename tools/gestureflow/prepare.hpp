@@ -45,6 +45,9 @@ class StopOnSignal {
   ~StopOnSignal();
   /// The signal that asked for the stop (SIGINT, SIGTERM), or 0: work cut short must not look complete.
   static int received();
+  /// The graph a signal stops from now on (nullptr: none, only received() is set). If a signal came already, the
+  /// new graph is stopped at once.
+  static void retarget(gf::Graph* graph);
   static std::string name(int sig);
   StopOnSignal(const StopOnSignal&) = delete;
   StopOnSignal& operator=(const StopOnSignal&) = delete;

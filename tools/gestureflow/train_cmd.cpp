@@ -126,10 +126,17 @@ TrainReport run_fit(const TrainerSpec& t, TrainContext& ctx, const std::string& 
     }
     bar->update(done);
   };
+  ctx.stop = [] { return StopOnSignal::received() != 0; };
   TrainReport report;
   Status st = t.fit(ctx, report);
   if (bar) bar->done();
   for (auto& l : report.lines) std::cout << l << "\n";
+  if (const int sig = StopOnSignal::received()) {
+    if (!st.is_ok()) throw Failure{exit_for_signal(sig), "interrupted by " + StopOnSignal::name(sig) + " during training: no model written"};
+    throw Failure{exit_for_signal(sig), "interrupted by " + StopOnSignal::name(sig) + " at the end of training" +
+                                            (ctx.artifact.empty() ? std::string() : ": the model was written (" + ctx.artifact + ")") +
+                                            "; no evaluation, no report"};
+  }
   if (!st.is_ok()) {
     if (t.input.empty()) throw Failure{kExitInvalid, st.message()};
     throw Failure{kExitRuntime, who + ": " + st.message()};
@@ -146,8 +153,10 @@ struct Row {
 };
 
 // Runs `sub` to the end, collecting each frame's label and the packets on `input_stream` / `gesture_stream`.
+// A signal stops the pass: Failure with 128 + N, "interrupted by SIGINT while reading WHAT (k of n images): NOTE".
 std::map<std::uint64_t, Row> collect(const GraphConfig& sub, const std::string& frame_stream, const std::string& input_stream,
-                                     const std::string& gesture_stream, const std::string& what, long long total) {
+                                     const std::string& gesture_stream, const std::string& what, long long total,
+                                     const std::string& interrupted_note) {
   Diagnostics diag;
   auto graph = Graph::create(sub, Registry::global(), diag);
   if (!graph) throw Failure{kExitRuntime, diag.str()};
@@ -174,8 +183,14 @@ std::map<std::uint64_t, Row> collect(const GraphConfig& sub, const std::string& 
       rows[p.seq()].gesture = p.get<Gesture>();
       bar.update(++done);
     });
+  StopOnSignal::retarget(graph.get());  // Ctrl-C stops this pass (the train command's handler is in place)
   RunResult r = graph->run();
+  StopOnSignal::retarget(nullptr);
   bar.done();
+  if (const int sig = StopOnSignal::received())
+    throw Failure{exit_for_signal(sig), "interrupted by " + StopOnSignal::name(sig) + " while reading " + what + " (" +
+                                            std::to_string(done) + (total > 0 ? " of " + std::to_string(total) : std::string()) +
+                                            " images)" + (interrupted_note.empty() ? std::string() : ": " + interrupted_note)};
   if (!r.ok) {
     std::string m = r.stop_reason.empty() ? "the pipeline failed" : r.stop_reason;
     for (auto& e : r.errors)
@@ -303,7 +318,7 @@ json evaluate(const GraphConfig& cfg, const SourcePart& sp, const NodeConfig& cl
   const GraphConfig ev_cfg = subgraph(ev, GraphModel::build(ev).upstream(ci));
   const auto t0 = std::chrono::steady_clock::now();
   auto rows = collect(ev_cfg, sp.frame_stream, input_stream, gesture_stream, "evaluate",
-                      static_cast<long long>(sp.test.items.size()));
+                      static_cast<long long>(sp.test.items.size()), "the model was written (" + artifact + "); no report");
   const double ev_s = seconds_since(t0);
   std::vector<metrics::Prediction> preds;
   std::map<std::string, std::size_t> ev_rej;
@@ -395,6 +410,9 @@ int train_files(const NodeSpec& spec, const Params* node_params, const std::stri
 
 int run_train(const TrainArgs& a) {
   const auto t_start = std::chrono::steady_clock::now();
+  // Ctrl-C / SIGTERM: the pass under way stops, a trainer that polls TrainContext::stop stops, and the command
+  // exits 128 + N saying what was and was not written (a second Ctrl-C kills).
+  StopOnSignal on_signal(nullptr);
   if (a.pipeline.empty()) {  // `train --type T --data F` (or a trainer's alias command)
     const NodeTypeInfo* info = Registry::global().find(a.type);
     if (!info)
@@ -459,7 +477,7 @@ int run_train(const TrainArgs& a) {
   const auto t_feat = std::chrono::steady_clock::now();
   const GraphConfig feat_cfg = subgraph(cfg, feat_nodes);
   auto rows = collect(feat_cfg, sp.frame_stream, input_stream, "", t.input,
-                      sp.dataset ? static_cast<long long>(sp.train.items.size()) : 0);
+                      sp.dataset ? static_cast<long long>(sp.train.items.size()) : 0, "no model written");
   const double feat_s = seconds_since(t_feat);
   TrainData data;
   std::size_t unlabeled = 0, lost = 0;
@@ -482,7 +500,7 @@ int run_train(const TrainArgs& a) {
           if (n.id == src.id) set_param(n, "split", YAML::Node("test"));
         std::size_t u = 0, l = 0;
         held_out = samples_of(collect(held, sp.frame_stream, input_stream, "", t.input + " (held out)",
-                                      static_cast<long long>(sp.test.items.size())),
+                                      static_cast<long long>(sp.test.items.size()), ""),
                               u, l);
       }
       return *held_out;

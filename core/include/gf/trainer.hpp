@@ -65,6 +65,11 @@ struct TrainContext {
   void report_progress(const std::string& stage, long long done, long long total) const {
     if (progress) progress(stage, done, total);
   }
+  /// True once the user asked to stop (Ctrl-C, SIGTERM). A long fit() polls it between units of work (a grid point,
+  /// a fold) and returns an error before writing the artifact; the command then says it was interrupted and that no
+  /// model was written. Safe to call from fit()'s own threads.
+  std::function<bool()> stop;
+  bool stop_requested() const { return stop && stop(); }
 };
 
 using TrainFn = std::function<Status(TrainContext&, TrainReport&)>;

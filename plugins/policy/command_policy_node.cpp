@@ -93,8 +93,11 @@ Status CommandPolicyNode::open(const Params& p) {
   for (auto it = oa.begin(); it != oa.end(); ++it) {
     const std::string a = it->first.Scalar();
     if (!kActions.count(a)) return Status::error("only_after: unknown action '" + a + "' (" + actions_list() + ")");
-    if (!it->second.IsSequence()) return Status::error("only_after: " + a + ": expected a list of actions");
-    for (const auto& b : it->second) {
+    // A copy: `it->second` lives in a proxy that dies with the expression (ASan: stack-use-after-scope when a
+    // range-for iterated it directly).
+    const YAML::Node list = it->second;
+    if (!list.IsSequence()) return Status::error("only_after: " + a + ": expected a list of actions");
+    for (const auto& b : list) {
       if (!kActions.count(b.Scalar()))
         return Status::error("only_after: " + a + ": unknown action '" + b.Scalar() + "' (" + actions_list() + ")");
       only_after_[a].insert(b.Scalar());

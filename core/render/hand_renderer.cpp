@@ -118,16 +118,23 @@ void draw_background(const Scene& s, cv::Mat& img, cv::RNG& rng) {
   }
   const int W = img.cols, H = img.rows;
   for (int i = 0; i < s.clutter; ++i) {
-    cv::Scalar col(rng.uniform(0, 256), rng.uniform(0, 256), rng.uniform(0, 256));
+    // Draws in an explicit order: a function's arguments are evaluated in an order the compiler picks (GCC right
+    // to left, clang left to right), which made the images depend on the compiler. This is GCC's order, so the
+    // stored expectations hold.
+    const int c2 = rng.uniform(0, 256), c1 = rng.uniform(0, 256), c0 = rng.uniform(0, 256);
+    cv::Scalar col(c0, c1, c2);
     const int kind = rng.uniform(0, 3);
-    cv::Point a(rng.uniform(0, W), rng.uniform(0, H));
+    const int ay = rng.uniform(0, H), ax = rng.uniform(0, W);
+    cv::Point a(ax, ay);
     if (kind == 0) {
-      cv::Point b(a.x + rng.uniform(-W / 4, W / 4), a.y + rng.uniform(-H / 4, H / 4));
+      const int dy = rng.uniform(-H / 4, H / 4), dx = rng.uniform(-W / 4, W / 4);
+      cv::Point b(a.x + dx, a.y + dy);
       cv::rectangle(img, a, b, col, cv::FILLED, cv::LINE_8);
     } else if (kind == 1) {
       cv::circle(img, a, rng.uniform(4, std::max(5, H / 10)), col, cv::FILLED, cv::LINE_8);
     } else {
-      cv::Point b(rng.uniform(0, W), rng.uniform(0, H));
+      const int by = rng.uniform(0, H), bx = rng.uniform(0, W);
+      cv::Point b(bx, by);
       cv::line(img, a, b, col, rng.uniform(1, 6), cv::LINE_8);
     }
   }
@@ -135,7 +142,9 @@ void draw_background(const Scene& s, cv::Mat& img, cv::RNG& rng) {
     // A face-like skin blob in an upper corner, partly off the image: a distractor for skin segmentation.
     const cv::Vec3b tone = skin_tone(rng);
     const int fw = static_cast<int>(H * rng.uniform(0.13, 0.2));
-    cv::Point c(rng.uniform(0, 2) ? rng.uniform(W - fw, W) : rng.uniform(0, fw), rng.uniform(fw / 2, H / 3));
+    const int cy = rng.uniform(fw / 2, H / 3);
+    const int cx = rng.uniform(0, 2) ? rng.uniform(W - fw, W) : rng.uniform(0, fw);
+    cv::Point c(cx, cy);
     cv::ellipse(img, c, cv::Size(fw, static_cast<int>(fw * 1.3)), 0, 0, 360, cv::Scalar(tone[0], tone[1], tone[2]),
                 cv::FILLED, cv::LINE_8);
     const cv::Scalar dark = scaled(tone, 0.35);
@@ -146,7 +155,8 @@ void draw_background(const Scene& s, cv::Mat& img, cv::RNG& rng) {
   for (int i = 0; i < s.distractors; ++i) {
     const cv::Vec3b tone = skin_tone(rng);
     const int r = static_cast<int>(std::sqrt(W * H * rng.uniform(0.002, 0.012) / kPi));
-    cv::Point c(rng.uniform(r, W - r), rng.uniform(r, H - r));
+    const int cy = rng.uniform(r, H - r), cx = rng.uniform(r, W - r);
+    cv::Point c(cx, cy);
     if (rng.uniform(0, 2))
       cv::circle(img, c, r, cv::Scalar(tone[0], tone[1], tone[2]), cv::FILLED, cv::LINE_8);
     else
@@ -290,7 +300,8 @@ void add_extras(Scene& s, const Options& o) {
   if ((o.extras & kThumb) && s.raised[0]) s.thumb_angle_deg = -x.uniform(80.0, 100.0);
   if ((o.extras & kDesk) && x.uniform(0, 2) == 1) {
     s.desk = true;
-    cv::Mat hsv(1, 1, CV_8UC3, cv::Scalar(x.uniform(8, 20), x.uniform(70, 170), x.uniform(110, 220))), bgr;
+    const int v = x.uniform(110, 220), sat = x.uniform(70, 170), hue = x.uniform(8, 20);  // GCC's order, as above
+    cv::Mat hsv(1, 1, CV_8UC3, cv::Scalar(hue, sat, v)), bgr;
     cv::cvtColor(hsv, bgr, cv::COLOR_HSV2BGR);
     s.desk_color = bgr.at<cv::Vec3b>(0, 0);
     s.desk_top = H * x.uniform(0.55, 0.8);
@@ -302,14 +313,17 @@ void add_extras(Scene& s, const Options& o) {
     const bool left = s.cx > W / 2.0;
     s.face_x = left ? x.uniform(0.1, 0.25) * W : x.uniform(0.75, 0.9) * W;
     s.face_y = x.uniform(0.18, 0.32) * H;
-    s.shirt_color = cv::Vec3b(static_cast<uchar>(x.uniform(20, 200)), static_cast<uchar>(x.uniform(20, 200)),
-                              static_cast<uchar>(x.uniform(20, 120)));
+    const int r = x.uniform(20, 120), g = x.uniform(20, 200), b = x.uniform(20, 200);
+    s.shirt_color = cv::Vec3b(static_cast<uchar>(b), static_cast<uchar>(g), static_cast<uchar>(r));
   }
   if ((o.extras & kBacklight) && x.uniform(0, 3) == 2) {
     s.backlight = true;
     s.backlight_dim = x.uniform(0.45, 0.7);
   }
-  if ((o.extras & kWarm) && x.uniform(0, 2) == 1) s.cast = cv::Vec3d(x.uniform(0.72, 0.85), x.uniform(0.95, 1.03), x.uniform(1.1, 1.22));
+  if ((o.extras & kWarm) && x.uniform(0, 2) == 1) {
+    const double r = x.uniform(1.1, 1.22), g = x.uniform(0.95, 1.03), b = x.uniform(0.72, 0.85);
+    s.cast = cv::Vec3d(b, g, r);
+  }
 }
 
 Difficulty parse_difficulty(const std::string& s) {

@@ -103,16 +103,19 @@ class TestIoSource : public gf::Node {
     s.param(gf::param_int("count", 20, "how many").range(0, 1e9));
     s.param(gf::param_double("period_ms", 1, "each read blocks this long").range(0, 10000));
     s.param(gf::param_string("label", "", "every frame's label (empty: unlabeled)"));
+    s.param(gf::param_string("mark", "", "a file to create at the first frame (tests wait for it)"));
     return s;
   }
   gf::Status open(const gf::Params& p) override {
     count_ = p.get<long long>("count");
     period_ms_ = p.get<double>("period_ms");
     label_ = p.get<std::string>("label");
+    mark_ = p.get<std::string>("mark");
     return gf::Status::ok();
   }
   gf::Status process(gf::ProcessContext& ctx) override {
     if (n_ >= count_) return gf::Status::end_of_stream();
+    if (n_ == 0 && !mark_.empty()) std::ofstream(mark_) << "reading\n";
     std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(period_ms_));
     ctx.set_clock(static_cast<std::uint64_t>(n_), static_cast<double>(n_));
     std::optional<std::string> label;
@@ -125,7 +128,7 @@ class TestIoSource : public gf::Node {
  private:
   long long count_ = 0, n_ = 0;
   double period_ms_ = 1;
-  std::string label_;
+  std::string label_, mark_;
 };
 
 // A trainable node whose fit() takes `seconds`, polling TrainContext::stop every 10 ms unless `poll` is false; then
@@ -142,11 +145,13 @@ class TestSlowTrainer : public gf::Node {
     t.input = "FRAME";
     t.artifact_param = "model";
     t.options = {gf::param_double("seconds", 30, "how long fit() takes").range(0, 600),
-                 gf::param_bool("poll", true, "stop when asked (TrainContext::stop)")};
+                 gf::param_bool("poll", true, "stop when asked (TrainContext::stop)"),
+                 gf::param_string("mark", "", "a file to create when fit() starts (tests wait for it)")};
     t.doc = "Waits, then writes one line.";
     t.fit = [](gf::TrainContext& c, gf::TrainReport& r) {
       const double secs = c.options->get<double>("seconds");
       const bool poll = c.options->get<bool>("poll");
+      if (const std::string mark = c.options->get<std::string>("mark"); !mark.empty()) std::ofstream(mark) << "fitting\n";
       const auto t0 = std::chrono::steady_clock::now();
       while (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < secs) {
         if (poll && c.stop_requested()) return gf::Status::error("stopped");

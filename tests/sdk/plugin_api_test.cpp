@@ -180,32 +180,45 @@ TEST_F(KnnPlugin, CompareAutoTrainsItBesideP1sSvm) {
 // that polls TrainContext::stop returns before writing, and the command exits 130 saying what was written.
 class TrainInterrupt : public ::testing::Test {
  protected:
-  // Runs train on a pipeline whose source reads `count` frames `period_ms` apart, with a SIGINT after `after` s;
-  // returns the exit code, the output and the seconds from the signal to the exit.
-  int train(const std::string& count, double period_ms, const std::string& options, double after, std::string& out, double& stop_s) {
+  // Runs train in the background on a pipeline whose source reads `count` frames `period_ms` apart, waits for the
+  // file `mark` (made by the source at its first frame, or by the trainer when fit() starts) and `after` s more,
+  // sends one SIGINT (as Ctrl-C) and waits; returns the exit code and the output, and the seconds from the signal to
+  // the exit in `stop_s`.
+  int train(const std::string& count, double period_ms, const std::string& options, const std::string& mark, double after,
+            std::string& out, double& stop_s) {
     std::ofstream(dir_.str("slow.yaml")) << "nodes:\n"
                                             "  - {id: src, type: TestIoSource, params: {count: " << count << ", period_ms: " << period_ms
-                                         << ", label: g}, outputs: {FRAME: frames}}\n"
+                                         << ", label: g" << (mark == "source" ? ", mark: " + this->mark() : std::string())
+                                         << "}, outputs: {FRAME: frames}}\n"
                                             "  - {id: slow, type: TestSlowTrainer, params: {model: " << model() << "}, inputs: {FRAME: frames}}\n";
-    const auto t0 = std::chrono::steady_clock::now();
-    // One SIGINT, as Ctrl-C (--foreground: else timeout signals twice, and a second Ctrl-C kills).
-    const int rc = shell("timeout --foreground --preserve-status -s INT " + std::to_string(after) + " " + GF_CLI + " --plugin-dir " +
-                             GF_TEST_PLUGIN_DIR + " train " + dir_.str("slow.yaml") + " " + options + " --report " + report() + " 2>&1",
-                         out);
-    stop_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() - after;
+    const std::string opts = options + (mark == "fit" ? " --opt mark=" + this->mark() : std::string());
+    const std::string log = dir_.str("train.log");
+    const std::string script =
+        std::string(GF_CLI) + " --plugin-dir " + GF_TEST_PLUGIN_DIR + " train " + dir_.str("slow.yaml") + " " + opts +
+        " --report " + report() + " > " + log + " 2>&1 & pid=$!\n"
+        "while [ ! -e " + this->mark() + " ] && kill -0 $pid 2>/dev/null; do sleep 0.02; done\n"
+        "sleep " + std::to_string(after) + "\n"
+        "t0=$(date +%s%N); kill -INT $pid; wait $pid; rc=$?; t1=$(date +%s%N)\n"
+        "echo \"stop_ns=$((t1 - t0))\"; cat " + log + "; exit $rc\n";
+    std::ofstream(dir_.str("train.sh")) << script;
+    const int rc = shell("sh " + dir_.str("train.sh"), out);
+    std::smatch m;
+    stop_s = std::regex_search(out, m, std::regex(R"(stop_ns=(\d+))")) ? std::stod(m[1]) / 1e9 : -1;
     return rc;
   }
   std::string model() const { return dir_.str("slow.model"); }
   std::string report() const { return dir_.str("slow.json"); }
+  std::string mark() const { return dir_.str("started"); }
   TempDir dir_{"gf_train_int"};
 };
 
 TEST_F(TrainInterrupt, DuringTheFeaturePassNoModelIsWritten) {
   std::string out;
   double stop_s = 0;
-  const int rc = train("100000", 10, "", 1.0, out, stop_s);
+  const int rc = train("100000", 10, "", "source", 0.3, out, stop_s);
   EXPECT_EQ(rc, 130) << out;
   EXPECT_TRUE(std::regex_search(out, std::regex(R"(error: interrupted by SIGINT while reading FRAME \(\d+ images\): no model written)"))) << out;
+  EXPECT_GE(stop_s, 0) << out;
   EXPECT_LT(stop_s, 1.0) << "stopped within 1 s of the signal";
   std::printf("train: Ctrl-C during the feature pass: exit %.2f s after the signal\n", stop_s);
   EXPECT_FALSE(fs::exists(model()));
@@ -215,9 +228,10 @@ TEST_F(TrainInterrupt, DuringTheFeaturePassNoModelIsWritten) {
 TEST_F(TrainInterrupt, DuringAFitThatPollsStopNoModelIsWritten) {
   std::string out;
   double stop_s = 0;
-  const int rc = train("20", 1, "--opt seconds=30", 1.5, out, stop_s);
+  const int rc = train("20", 1, "--opt seconds=30", "fit", 0.3, out, stop_s);
   EXPECT_EQ(rc, 130) << out;
   EXPECT_NE(out.find("error: interrupted by SIGINT during training: no model written"), std::string::npos) << out;
+  EXPECT_GE(stop_s, 0) << out;
   EXPECT_LT(stop_s, 1.0) << out;
   std::printf("train: Ctrl-C during fit(): exit %.2f s after the signal\n", stop_s);
   EXPECT_FALSE(fs::exists(model()));
@@ -228,7 +242,7 @@ TEST_F(TrainInterrupt, DuringAFitThatPollsStopNoModelIsWritten) {
 TEST_F(TrainInterrupt, AFitThatDoesNotPollFinishesAndTheCommandSaysSo) {
   std::string out;
   double stop_s = 0;
-  const int rc = train("20", 1, "--opt seconds=2 --opt poll=false", 0.8, out, stop_s);
+  const int rc = train("20", 1, "--opt seconds=1.5 --opt poll=false", "fit", 0.3, out, stop_s);
   EXPECT_EQ(rc, 130) << out;
   EXPECT_NE(out.find("error: interrupted by SIGINT at the end of training: the model was written (" + model() +
                      "); no evaluation, no report"),

@@ -246,8 +246,26 @@ if(GF_CLANGXX AND GF_LIBFUZZER AND GF_FUZZ_SECONDS GREATER 0)
     set_tests_properties(fuzz_${t} PROPERTIES FIXTURES_REQUIRED fuzz TIMEOUT 900
       ENVIRONMENT "FUZZ_BUILD_DIR=${CMAKE_BINARY_DIR}/fuzz" PASS_REGULAR_EXPRESSION "executions, coverage")
   endforeach()
+  # ASan + UBSan over every suite (tools/sanitize.sh --quick: without the few long end-to-end tests), in the same
+  # build: asan_build adds the suites, the command and the plugins to what fuzz_build compiled, then one test per suite.
+  add_test(NAME asan_build COMMAND bash tools/sanitize.sh --quick --build-only WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(asan_build PROPERTIES FIXTURES_REQUIRED fuzz FIXTURES_SETUP asan TIMEOUT 3000
+    ENVIRONMENT "SANITIZE_BUILD_DIR=${CMAKE_BINARY_DIR}/fuzz;CI=true")
+  foreach(s core_tests io_tests pipeline_tests robot_tests compare_tests robust_tests expectations_tests bad_input_tests
+            sdk_tests ros_tests ros_twist_tests ros2_tests)
+    if(TARGET ${s})
+      add_test(NAME asan_${s} COMMAND bash tools/sanitize.sh --quick --no-build ${s} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+      set_tests_properties(asan_${s} PROPERTIES FIXTURES_REQUIRED asan TIMEOUT 2400
+        ENVIRONMENT "SANITIZE_BUILD_DIR=${CMAKE_BINARY_DIR}/fuzz;CI=true" PASS_REGULAR_EXPRESSION "sanitize: address: clean")
+    endif()
+  endforeach()
+  foreach(s ros_twist_tests ros2_tests)  # paced by the wall clock, as their own suites
+    if(TARGET ${s})
+      set_tests_properties(asan_${s} PROPERTIES RUN_SERIAL TRUE)
+    endif()
+  endforeach()
 else()
-  message(STATUS "fuzz tests: skipped (they need clang++ with libFuzzer: apt-get install clang)")
+  message(STATUS "fuzz and ASan tests: skipped (they need clang++ with libFuzzer: apt-get install clang)")
 endif()
 
 # Soak (gestureflow soak): the side-by-side graph on endless synthetic input, 2 minutes here (30 by hand:

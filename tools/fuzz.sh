@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Fuzzes one of gestureflow's input parsers with libFuzzer (Debian's clang), under AddressSanitizer and
-# UndefinedBehaviorSanitizer, in a clang build of its own (FUZZ_BUILD_DIR, default build-fuzz/).
+# UndefinedBehaviorSanitizer, in the clang build it shares with tools/sanitize.sh (FUZZ_BUILD_DIR, default build-fuzz/).
 #   bash tools/fuzz.sh TARGET SECONDS     TARGET: pipeline_yaml manifest model label_track image_decode, or all
 #   bash tools/fuzz.sh --build            configure and build the targets only
 # Seeds: the repository's pipelines and golden invalid files (pipeline_yaml) and valid inputs each target writes
@@ -20,14 +20,7 @@ if ! command -v clang++ >/dev/null || ! ls /usr/lib/llvm-*/lib/clang/*/lib/linux
 fi
 
 build() {
-  local flags="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g -O1"
-  if [ ! -f "$BUILD/build.ninja" ]; then
-    echo "fuzz: configuring $BUILD (clang, libFuzzer + ASan + UBSan)"
-    CC=clang CXX=clang++ cmake -S "$SRC" -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DGF_BUILD_TESTS=OFF \
-      -DGF_BUILD_FUZZERS=ON -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_C_FLAGS="$flags" \
-      -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined" \
-      -DCMAKE_MODULE_LINKER_FLAGS="-fsanitize=address,undefined" >/dev/null
-  fi
+  bash tools/san_configure.sh "$BUILD"  # shared with tools/sanitize.sh (its ASan + UBSan suites)
   echo "fuzz: building the targets in $BUILD"
   cmake --build "$BUILD" --target fuzzers -- -j "${JOBS:-$(nproc)}" | tail -1
 }

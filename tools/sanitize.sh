@@ -1,51 +1,111 @@
 #!/usr/bin/env bash
 # Builds gestureflow with sanitizers and runs test suites there.
-#   bash tools/sanitize.sh                        ASan + UBSan (build-asan/): core_tests io_tests pipeline_tests
+#   bash tools/sanitize.sh                        ASan + UBSan over every test suite (the long end-to-end tests too)
+#   bash tools/sanitize.sh --quick                the same without the long end-to-end tests (what CI runs)
 #   bash tools/sanitize.sh SUITE[:FILTER] ...     ASan + UBSan on those suites (gtest filter after the colon)
 #   bash tools/sanitize.sh --thread [SUITE[:FILTER] ...]
 #                                                 ThreadSanitizer (build-tsan/); default: the scheduler's tests
 #                                                 (core_tests:Scheduler.*:Reconfigure.*:Threads.*:Lossless.*:Latency.*)
-# SANITIZE_BUILD_DIR overrides the build folder. ASan builds every plugin beside the suites (they load them).
-# ASan takes about 4 min to build and 3 to test on 2 cores; CI runs the ThreadSanitizer default (ctest tsan_*).
+#   --build-only (after the mode) configures and builds, runs nothing; --no-build runs what is built (ctest's
+#   asan_* tests, one per suite, after asan_build).
+# ASan + UBSan builds in the fuzzers' build (FUZZ_BUILD_DIR, default build-fuzz/: clang, one configure, written by
+# tools/san_configure.sh for both), so tools/fuzz.sh and this script compile the core and the plugins once.
+# SANITIZE_BUILD_DIR overrides the build folder. Every plugin and the command are built beside the suites (they load
+# them). On 2 cores: about 12 min to build everything, --quick about 14 min to run (docs/reliability.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 mode=address
+quick=0
 if [ "${1:-}" = --thread ]; then mode=thread; shift; fi
-if [ "${1:-}" = --build-only ]; then build_only=1; shift; else build_only=0; fi
+if [ "${1:-}" = --quick ]; then quick=1; shift; fi
+build_only=0
+no_build=0
+if [ "${1:-}" = --build-only ]; then build_only=1; shift; fi
+if [ "${1:-}" = --no-build ]; then no_build=1; shift; fi
+[ "${CI:-}" = true ] || [ $no_build = 1 ] || bash tools/install_deps.sh
+
+# The long end-to-end tests --quick leaves out (each over a minute without a sanitizer, 5-10x that under one). The
+# code they drive is covered by shorter tests in the same suites, which run.
+QUICK_SKIP_readme_tests='*'
+QUICK_SKIP_robust_tests='RobustPipelines.SmoothedGesturesDriveTheRobotsThroughTheirScripts:RobustPipelines.DigitsPersonSplitBeatsP1AndP2'
+QUICK_SKIP_compare_tests='CompareGallery.TwoThousandImagesFourPipelinesPageUnder3MB'
+QUICK_SKIP_robot_tests='NaoMotion.ShortSweepOfRandomSequencesWithPreemptionNeverFalls:SideBySide.BothRobotsDoWhatTheScriptedGesturesSay'
+ALL_SUITES=(core_tests io_tests pipeline_tests robot_tests compare_tests robust_tests expectations_tests bad_input_tests
+            sdk_tests readme_tests ros_tests ros_twist_tests ros2_tests)
+
 if [ $mode = thread ]; then
-  FLAGS="-fsanitize=thread -fno-omit-frame-pointer -O1 -g"
-  LINK="-fsanitize=thread"
   BUILD=${SANITIZE_BUILD_DIR:-build-tsan}
   suites=("${@:-core_tests:Scheduler.*:Reconfigure.*:Threads.*:Lossless.*:Latency.*}")
+  FLAGS="-fsanitize=thread -fno-omit-frame-pointer -O1 -g"
+  LINK="-fsanitize=thread"
+  [ $no_build = 1 ] || cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS="$FLAGS" \
+    -DCMAKE_EXE_LINKER_FLAGS="$LINK" -DCMAKE_SHARED_LINKER_FLAGS="$LINK" -DCMAKE_MODULE_LINKER_FLAGS="$LINK" >/dev/null
 else
-  FLAGS="-fsanitize=address,undefined -fno-omit-frame-pointer -O1"
-  LINK="-fsanitize=address,undefined"
-  BUILD=${SANITIZE_BUILD_DIR:-build-asan}
-  if [ $# -gt 0 ]; then suites=("$@"); else suites=(core_tests io_tests pipeline_tests); fi
+  BUILD=${SANITIZE_BUILD_DIR:-${FUZZ_BUILD_DIR:-build-fuzz}}
+  [ $no_build = 1 ] || bash tools/san_configure.sh "$BUILD"
+  if [ $# -gt 0 ]; then
+    suites=("$@")
+  else
+    suites=()
+    for s in "${ALL_SUITES[@]}"; do  # the ROS suites exist where ROS does
+      if ninja -C "$BUILD" -t query "$s" >/dev/null 2>&1; then suites+=("$s"); fi
+    done
+  fi
 fi
-[ "${CI:-}" = true ] || bash tools/install_deps.sh
-cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS="$FLAGS" \
-  -DCMAKE_EXE_LINKER_FLAGS="$LINK" -DCMAKE_SHARED_LINKER_FLAGS="$LINK" -DCMAKE_MODULE_LINKER_FLAGS="$LINK" >/dev/null
 targets=()
-for s in "${suites[@]}"; do targets+=("${s%%:*}"); done
-# ASan runs suites that load every plugin; the scheduler's tests need only what core_tests depends on.
-[ $mode = address ] && targets+=(gestureflow gf_plugins_all)
-cmake --build "$BUILD" --target "${targets[@]}" -- -j "${JOBS:-$(nproc)}" | tail -1
+for s in "${suites[@]}"; do
+  skip_var=QUICK_SKIP_${s%%:*}
+  [ $quick = 1 ] && [ "${!skip_var:-}" = '*' ] && continue  # not run: not built
+  targets+=("${s%%:*}")
+done
+# Suites that load plugins or run the command need them built too; the scheduler's tests need only core_tests.
+for t in "${targets[@]}"; do
+  if [ $mode = address ] || [ "$t" != core_tests ]; then
+    targets+=(gestureflow gf_plugins_all)
+    break
+  fi
+done
+if [ $no_build = 0 ]; then
+  echo "sanitize: building ${targets[*]} in $BUILD"
+  cmake --build "$BUILD" --target "${targets[@]}" -- -j "${JOBS:-$(nproc)}" | tail -1
+fi
 [ $build_only = 1 ] && exit 0
 # Full unwinding on malloc: fast unwinding leaves frames of third-party libraries unnamed, so suppressions miss.
 export ASAN_OPTIONS=detect_leaks=1:fast_unwind_on_malloc=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 export LSAN_OPTIONS=suppressions=$PWD/tools/lsan.supp
 # A data race or a lock-order inversion fails the suite (exit 66), with both stacks.
-export TSAN_OPTIONS="halt_on_error=1 exitcode=66 second_deadlock_stack=1"
+export TSAN_OPTIONS="halt_on_error=1 exitcode=66 second_deadlock_stack=1 suppressions=$PWD/tools/tsan.supp"
 # OpenCV probes GStreamer for cameras; its plugins leak and are unloaded (unnamed frames no suppression matches).
 export OPENCV_VIDEOIO_PRIORITY_GSTREAMER=0
 rc=0
+failed=()
+t_all=$SECONDS
 for s in "${suites[@]}"; do
   suite=${s%%:*}
   filter='*'
   [ "$suite" != "$s" ] && filter=${s#*:}
+  if [ $quick = 1 ]; then
+    skip_var=QUICK_SKIP_$suite
+    skip=${!skip_var:-}
+    if [ "$skip" = '*' ]; then
+      echo "== $suite: left out by --quick (long end-to-end runs; bash tools/sanitize.sh $suite runs it)"
+      continue
+    fi
+    [ -n "$skip" ] && filter="$filter-$skip"
+  fi
   echo "== $suite ($mode sanitizer, filter $filter)"
-  "$BUILD/bin/$suite" --gtest_brief=1 --gtest_filter="$filter" || rc=1
+  t0=$SECONDS
+  if "$BUILD/bin/$suite" --gtest_brief=1 --gtest_filter="$filter"; then
+    echo "== $suite: clean in $((SECONDS - t0)) s"
+  else
+    rc=1
+    failed+=("$suite")
+    echo "== $suite: FAILED after $((SECONDS - t0)) s"
+  fi
 done
-[ $rc = 0 ] && echo "sanitize: $mode: clean" || echo "sanitize: $mode: FAILED"
+if [ $rc = 0 ]; then
+  echo "sanitize: $mode: clean (${#suites[@]} suites, $((SECONDS - t_all)) s)"
+else
+  echo "sanitize: $mode: FAILED in ${failed[*]}"
+fi
 exit $rc

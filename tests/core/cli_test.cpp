@@ -235,10 +235,13 @@ TEST(Cli, SigintDuringRunSaysInterruptedExits130AndKeepsValidResults) {
   fs::create_directories(dir);
   const std::string res = (dir / "r.jsonl").string();
   std::string out;
-  // An endless paced source; SIGINT after 1.5 s.
+  // An endless paced source; SIGINT once the results file has more than 10 records (at most 60 s: a fixed delay
+  // was too short under ASan on a loaded machine).
   const int rc = shell("cd " + dir.string() + " && (" + kCli + " run " + GF_SOURCE_DIR +
                            "/pipelines/p2_rules.yaml --set camera.count=0 --set camera.live=true --set results.path=" + res +
-                           " --set overlay.path=" + (dir / "o.avi").string() + " 2>&1 & pid=$!; sleep 1.5; kill -INT $pid; wait $pid)",
+                           " --set overlay.path=" + (dir / "o.avi").string() + " 2>&1 & pid=$!; i=0; " +
+                           "while [ \"$(cat " + res + " 2>/dev/null | wc -l)\" -le 10 ] && [ $i -lt 600 ] && kill -0 $pid 2>/dev/null; " +
+                           "do sleep 0.1; i=$((i + 1)); done; kill -INT $pid; wait $pid)",
                        out);
   EXPECT_EQ(rc, 130) << out;
   EXPECT_NE(out.find("interrupted by SIGINT after "), std::string::npos) << out;

@@ -1,5 +1,8 @@
 // Results file, overlays and the live window.
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <iterator>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -124,7 +127,12 @@ TEST(ResultsWriter, AKilledRunLeavesAFileThatParsesToItsLastRecord) {
     execl(GF_CLI, GF_CLI, "--log-level", "error", "run", yaml.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  // Killed once it has written more than 20 records (at most 60 s: a fixed delay is too short on a loaded machine).
+  auto lines = [&] {
+    std::ifstream in(d.str("r.jsonl"));
+    return std::count(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>(), '\n');
+  };
+  for (int i = 0; i < 600 && lines() <= 20; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
   kill(pid, SIGKILL);
   int status = 0;
   waitpid(pid, &status, 0);

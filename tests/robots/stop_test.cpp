@@ -241,7 +241,15 @@ TEST(RobotStop, TurtlebotStopsWithinHalfASecondOnCtrlC) {
     execl(kCli.c_str(), kCli.c_str(), "--plugin-dir", GF_TEST_PLUGIN_DIR, "run", dir.str("p.yaml").c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(2500));  // live at 30 fps: about 2 s of driving
+  // Once the robot drives (its first command is in the log; at most 60 s: a start under ASan on a loaded machine is
+  // slow), about 1 s of driving at 30 fps, then Ctrl-C.
+  auto log_text = [&] {
+    std::ifstream in(log);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  for (int i = 0; i < 600 && log_text().find("turtlebot: t 0.00 s: forward") == std::string::npos; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
   kill(pid, SIGINT);
   int status = 0;
   waitpid(pid, &status, 0);

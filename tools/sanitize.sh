@@ -29,7 +29,7 @@ if [ "${1:-}" = --no-build ]; then no_build=1; shift; fi
 QUICK_SKIP_readme_tests='*'
 QUICK_SKIP_robust_tests='RobustPipelines.SmoothedGesturesDriveTheRobotsThroughTheirScripts:RobustPipelines.DigitsPersonSplitBeatsP1AndP2'
 QUICK_SKIP_compare_tests='CompareGallery.TwoThousandImagesFourPipelinesPageUnder3MB'
-QUICK_SKIP_robot_tests='NaoMotion.ShortSweepOfRandomSequencesWithPreemptionNeverFalls:SideBySide.BothRobotsDoWhatTheScriptedGesturesSay'
+QUICK_SKIP_robot_tests='NaoMotion.ShortSweepOfRandomSequencesWithPreemptionNeverFalls:SideBySide.BothRobotsDoWhatTheScriptedGesturesSay:NaoPipeline.P1NaoRunsItsScriptExactlyAndNeverFalls'
 ALL_SUITES=(core_tests io_tests pipeline_tests robot_tests compare_tests robust_tests expectations_tests bad_input_tests
             sdk_tests readme_tests ros_tests ros_twist_tests ros2_tests)
 

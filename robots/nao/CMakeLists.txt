@@ -9,7 +9,7 @@ add_custom_command(OUTPUT ${GF_NAO_YAML_CPP}
 
 # The simulation, gait and motion engine: a static library shared by the plugin, the tests, the sweep and the benchmark.
 add_library(gf_nao_sim STATIC nao_model.cpp nao_sim.cpp nao_gait.cpp nao_motion.cpp nao_view.cpp nao_sweep.cpp ${GF_NAO_YAML_CPP})
-target_include_directories(gf_nao_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(gf_nao_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/robots/common)
 target_include_directories(gf_nao_sim SYSTEM PUBLIC ${BULLET_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(gf_nao_sim PUBLIC gf_scene_render ${BULLET_LIBRARIES} ${OpenCV_LIBS} yaml-cpp)
 set_target_properties(gf_nao_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -5,6 +5,7 @@
 
 #include "gf/log.hpp"
 #include "nao_view.hpp"
+#include "sim_diverged.hpp"
 
 namespace gf {
 
@@ -102,7 +103,7 @@ Status NaoBulletNode::process(ProcessContext& ctx) {
   }
   robot_->advance_to(now);
   if (robot_->sim().diverged())
-    return Status::error(cv::format("the simulation diverged (a non-finite pose or velocity) by t %.2f s: the robot is marked failed", now));
+    return Status::error(robots::diverged_error(now));
   last_command_ = now;
   const bool fresh = c.reason.rfind("hold", 0) != 0 || (c.action != last_action_ && !last_action_.empty());
   const bool first_stop = last_action_.empty() && c.action == "stop";
@@ -158,7 +159,7 @@ void NaoBulletNode::stop_locomotion(double at, const char* why) {
 Status NaoBulletNode::close() {
   if (!robot_) return Status::ok();
   if (locomotion()) stop_locomotion(robot_->time(), "end of input");
-  if (robot_->sim().diverged()) log().error("nao: the simulation diverged (a non-finite pose or velocity): the robot is marked failed");
+  if (robot_->sim().diverged()) log().error("nao: {}: the robot is marked failed", robots::kDivergedReason);
   const bool done = robot_->settle(cfg_.finish);
   if (!done) log().warn("nao: the motion under way did not finish within {:.0f} s", cfg_.finish);
   robot_->advance_to(robot_->time() + 0.5);

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "sim_diverged.hpp"
+
 namespace gf::robots::nao {
 
 void tilt_of(const Mat3& R, double& pitch, double& roll) {
@@ -361,7 +363,7 @@ void NaoRobot::count_touchdowns() {
 
 void NaoRobot::check_fall() {
   if (fallen_) return;
-  const std::string why = sim_->diverged() ? "the simulation diverged (a non-finite pose or velocity)" : fall_of_pose();
+  const std::string why = sim_->diverged() ? std::string(kDivergedReason) : fall_of_pose();
   if (why.empty()) return;
   fallen_ = true;
   fall_reason_ = why;

@@ -5,6 +5,7 @@
 
 #include "gf/command.hpp"
 #include "gf/log.hpp"
+#include "sim_diverged.hpp"
 
 namespace gf {
 
@@ -115,7 +116,7 @@ Status TurtlebotBulletNode::process(ProcessContext& ctx) {
   const double t = ctx.timestamp() - t0_;
   capture_until(t);
   if (sim_->diverged())
-    return Status::error(cv::format("the simulation diverged (a non-finite pose or velocity) by t %.2f s: the robot is marked failed", t));
+    return Status::error(robots::diverged_error(t));
   // Commands stopped coming for longer than the timeout (a stalled or crashed vision side): the smoother braked.
   if (started_ && t - last_command_ > dp_.command_timeout + 1e-9 && was_moving_) {
     if (sim_->still_since() >= 0)
@@ -175,7 +176,7 @@ Status TurtlebotBulletNode::close() {
   // Let the robot brake to a stop (the command timeout), then report.
   const double end = sim_->time() + dp_.command_timeout + std::max(dp_.max_linear / dp_.brake_linear, dp_.max_angular / dp_.brake_angular) + 1.0;
   capture_until(end);
-  if (sim_->diverged()) log().error("turtlebot: the simulation diverged (a non-finite pose or velocity): the robot is marked failed");
+  if (sim_->diverged()) log().error("turtlebot: {}: the robot is marked failed", robots::kDivergedReason);
   else if (started_ && sim_->still_since() >= 0)
     log().info("turtlebot: the last command at {:.2f} s; standing still from {:.2f} s ({:.2f} s later)", last_command_,
                std::max(sim_->still_since(), last_command_), std::max(0.0, sim_->still_since() - last_command_));

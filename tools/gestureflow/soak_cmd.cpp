@@ -44,9 +44,20 @@ double rss_mb() {
   return 0;
 }
 
+// The resident size of one interval: the median of its once-a-second reads. One read lands anywhere in the frames'
+// transient buffers (freed, kept or trimmed by malloc), a spread of about 5% on the side-by-side graph; a leak moves
+// the median, that spread does not.
+double median_of_reads(std::vector<double> v) {
+  if (v.empty()) return rss_mb();
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
+}
+
 struct Sample {
   double t = 0, rss = 0, fps = 0;
   std::uint64_t frames = 0;
+  std::size_t rss_reads = 0;  // how many reads rss is the median of
   std::map<std::string, std::pair<double, double>> latency;  // stream -> (median, p99) ms in the interval
 };
 
@@ -145,21 +156,33 @@ int soak(const SoakArgs& a) {
   std::mutex stop_mu;
   std::condition_variable stop_cv;
   bool finished = false;
-  std::printf("soak: %s for %.1f min on endless synthetic frames, a sample every %.0f s (warm-up %.0f s); outputs in %s\n",
+  std::printf("soak: %s for %.1f min on endless synthetic frames, a sample every %.0f s (RSS: the median of a read a "
+              "second), warm-up %.0f s; outputs in %s\n",
               a.pipeline.c_str(), a.minutes, a.sample, a.warmup, out.c_str());
   std::printf("%8s %10s %9s %8s  %s\n", "t (s)", "frames", "frames/s", "RSS MB", "latency median / p99 (ms) per gesture stream");
   std::thread sampler([&] {
     std::uint64_t last_frames = 0;
     double last_t = 0;
+    std::vector<double> rss_reads;  // once a second in the interval
     for (;;) {
-      {
+      const double next = std::min(total, last_t + a.sample);
+      bool stop = false;
+      for (;;) {
+        rss_reads.push_back(rss_mb());
+        const double left = t0 + next - steady_seconds();
+        if (left <= 0) break;
         std::unique_lock<std::mutex> lk(stop_mu);
-        const double next = std::min(total, last_t + a.sample);
-        if (stop_cv.wait_for(lk, std::chrono::duration<double>(std::max(0.0, t0 + next - steady_seconds())), [&] { return finished; })) return;
+        if (stop_cv.wait_for(lk, std::chrono::duration<double>(std::min(1.0, left)), [&] { return finished; })) {
+          stop = true;
+          break;
+        }
       }
+      if (stop) return;
       Sample s;
       s.t = steady_seconds() - t0;
-      s.rss = rss_mb();
+      s.rss_reads = rss_reads.size();
+      s.rss = median_of_reads(std::move(rss_reads));
+      rss_reads.clear();
       s.frames = frames.load();
       s.fps = static_cast<double>(s.frames - last_frames) / std::max(1e-9, s.t - last_t);
       {
@@ -203,7 +226,7 @@ int soak(const SoakArgs& a) {
   j["frames"] = frames.load();
   j["samples"] = nlohmann::json::array();
   for (const auto& s : samples) {
-    nlohmann::json e{{"t", s.t}, {"frames", s.frames}, {"fps", s.fps}, {"rss_mb", s.rss}};
+    nlohmann::json e{{"t", s.t}, {"frames", s.frames}, {"fps", s.fps}, {"rss_mb", s.rss}, {"rss_reads", s.rss_reads}};
     for (auto& [stream, m] : s.latency) e["latency_ms"][stream] = {{"median", m.first}, {"p99", m.second}};
     j["samples"].push_back(e);
   }

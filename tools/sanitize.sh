@@ -4,8 +4,8 @@
 #   bash tools/sanitize.sh --quick                the same without the long end-to-end tests (what CI runs)
 #   bash tools/sanitize.sh SUITE[:FILTER] ...     ASan + UBSan on those suites (gtest filter after the colon)
 #   bash tools/sanitize.sh --thread [SUITE[:FILTER] ...]
-#                                                 ThreadSanitizer (build-tsan/); default: the scheduler's tests
-#                                                 (core_tests:Scheduler.*:Reconfigure.*:Threads.*:Lossless.*:Latency.*)
+#                                                 ThreadSanitizer (build-tsan/); default (what CI runs): the
+#                                                 scheduler's tests (TSAN_DEFAULT below)
 #   --build-only (after the mode) configures and builds, runs nothing; --no-build runs what is built (ctest's
 #   asan_* tests, one per suite, after asan_build).
 # ASan + UBSan builds in the fuzzers' build (FUZZ_BUILD_DIR, default build-fuzz/: clang, one configure, written by
@@ -33,9 +33,14 @@ QUICK_SKIP_robot_tests='NaoMotion.ShortSweepOfRandomSequencesWithPreemptionNever
 ALL_SUITES=(core_tests io_tests pipeline_tests robot_tests compare_tests robust_tests expectations_tests bad_input_tests
             sdk_tests readme_tests ros_tests ros_twist_tests ros2_tests)
 
+# ThreadSanitizer's default (what CI runs): the scheduler's tests, the parameterised ones over thread counts too
+# (Threads/...). The robots' stop and policy tests and compare's CLI tests are clean under it by hand
+# (docs/reliability.md); a TSan build of every plugin does not fit CI's budget beside the ASan one.
+TSAN_DEFAULT=('core_tests:Scheduler.*:Reconfigure.*:Threads/*:Latency.*')
+
 if [ $mode = thread ]; then
   BUILD=${SANITIZE_BUILD_DIR:-build-tsan}
-  suites=("${@:-core_tests:Scheduler.*:Reconfigure.*:Threads.*:Lossless.*:Latency.*}")
+  if [ $# -gt 0 ]; then suites=("$@"); else suites=("${TSAN_DEFAULT[@]}"); fi
   FLAGS="-fsanitize=thread -fno-omit-frame-pointer -O1 -g"
   LINK="-fsanitize=thread"
   [ $no_build = 1 ] || cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS="$FLAGS" \

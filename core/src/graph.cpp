@@ -126,6 +126,9 @@ struct Gate {
 
 struct RtNode {
   const NodeConfig* cfg = nullptr;
+  // The node's own copy of its type's spec (its context reads the ports from it): a node stuck in process() can
+  // return after run() did and the caller freed the registry; the Impl it holds alive has all it touches.
+  std::shared_ptr<const NodeSpec> own_spec;
   const NodeSpec* spec = nullptr;
   std::unique_ptr<Node> impl;
   Params params;
@@ -151,10 +154,11 @@ struct RtNode {
 // A node's runtime fields from its entry and its type's spec (its implementation is not constructed yet).
 void init_node(RtNode& n, const NodeConfig& cfg, const NodeSpec& spec) {
   n.cfg = &cfg;
-  n.spec = &spec;
+  n.own_spec = std::make_shared<const NodeSpec>(spec);
+  n.spec = n.own_spec.get();
   n.source = spec.is_source();
   n.io = spec.blocking_io;
-  n.ctx = std::make_unique<ProcessContext>(spec, cfg.id);
+  n.ctx = std::make_unique<ProcessContext>(*n.own_spec, cfg.id);
   n.params = resolve_params(cfg, spec);
   n.label = n.who();
 }
@@ -198,6 +202,7 @@ struct Graph::Impl : std::enable_shared_from_this<Graph::Impl> {
   RunResult result;
   double wall_s = 0;
   bool over = false;  // run() has returned
+  int observing = 0;  // threads inside observers (the caller's functions: never called once `over` is set)
 
   // Observers by stream name, kept so a reconfigured graph can attach them to its new producers.
   struct Observer {
@@ -732,12 +737,28 @@ struct Graph::Impl : std::enable_shared_from_this<Graph::Impl> {
       auto& outs = n.ctx->outputs();
       std::shared_ptr<const std::vector<TraceEntry>> trace;
       double origin = 0;
+      bool observed = false;
       for (std::size_t k = 0; k < outs.size(); ++k)
         if (!outs[k].empty()) {
           if (!trace) trace = make_trace(n, origin);
           outs[k].set_trace(trace, origin);
-          for (auto& fn : n.observers[k]) fn(outs[k]);
+          observed = observed || !n.observers[k].empty();
         }
+      // The observers are the caller's: a node that comes back from process() after run() returned (stuck past
+      // the stall timeout) must not call them, the caller's state may be gone.
+      if (observed) {
+        {
+          std::lock_guard lk(mu);
+          if (over) return st;
+          ++observing;
+        }
+        for (std::size_t k = 0; k < outs.size(); ++k)
+          if (!outs[k].empty())
+            for (auto& fn : n.observers[k]) fn(outs[k]);
+        std::lock_guard lk(mu);
+        --observing;
+        cv.notify_all();
+      }
     }
     return st;
   }
@@ -990,8 +1011,9 @@ RunResult Graph::run(const RunOptions& opts) {
   else
     I.run_threads(threads, stall);
   I.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
-  std::lock_guard lk(I.mu);
+  std::unique_lock lk(I.mu);
   I.over = true;
+  I.cv.wait(lk, [&] { return I.observing == 0; });  // an observer that started before stays until it returns
   I.end_swap("the run ended before the graph could be swapped");
   for (int i : I.order) {
     RtNode& n = I.nodes[i];

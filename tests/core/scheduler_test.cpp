@@ -1,11 +1,14 @@
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <set>
 #include <thread>
 
+#include "gf/plugin.hpp"
 #include "test_env.hpp"
 
 using namespace gf;
@@ -276,6 +279,51 @@ TEST(Scheduler, HungNodeIsReportedWithinTheStallTimeoutWithThreads0) {
   EXPECT_TRUE(r.stalled);
   EXPECT_NE(r.stop_reason.find("node 'stuck' (Identity) has been in process() for 0."), std::string::npos) << r.stop_reason;
 }
+
+// A node stuck past the stall timeout comes back from process() after run() returned, the graph was destroyed and
+// the caller freed its registry (ThreadSanitizer found it reading its ports from the registry's freed spec): it
+// touches only what the graph holds alive, and never calls the caller's observers again.
+class StuckNodeAfterRun : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(StuckNodeAfterRun, TouchesNothingOfTheCaller) {
+  auto registry = std::make_unique<Registry>();
+  const auto rep = load_plugins(*registry, {GF_PLUGIN_DIR});
+  ASSERT_TRUE(rep.errors.empty());
+  Diagnostics d;
+  GraphConfig cfg = parse_graph_string(std::string("threads: ") + GetParam() + R"(
+stall_timeout: 0.2
+nodes:
+  - {id: src, type: SyntheticSource, params: {count: 5, width: 32, height: 32}, outputs: {FRAME: a}}
+  - {id: stuck, type: Identity, params: {sleep_ms: 800}, inputs: {IN: a}, outputs: {OUT: b}}
+  - {id: sink, type: FrameCounter, inputs: {FRAME: b}}
+)", "stuck.yaml", d);
+  validate_graph(cfg, *registry, d);
+  ASSERT_TRUE(d.empty()) << d.str();
+  auto g = Graph::create(cfg, *registry, d);
+  ASSERT_TRUE(g) << d.str();
+  auto returned = std::make_shared<std::atomic<bool>>(false);
+  auto calls_after = std::make_shared<std::atomic<int>>(0);
+  auto callers_state = std::make_unique<int>(0);
+  ASSERT_TRUE(g->observe("b", [returned, calls_after, state = callers_state.get()](const Packet&) {
+    if (*returned)
+      ++*calls_after;  // not *state: it is gone by then
+    else
+      ++*state;
+  }));
+  const auto t0 = Clock::now();
+  const RunResult r = g->run();
+  returned->store(true);
+  EXPECT_TRUE(r.stalled) << r.stop_reason;
+  EXPECT_LT(std::chrono::duration<double>(Clock::now() - t0).count(), 0.8) << "run() returned before the node did";
+  g.reset();
+  registry.reset();
+  callers_state.reset();
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // the node comes back and its thread ends
+  EXPECT_EQ(calls_after->load(), 0) << "an observer was called after run() returned";
+}
+
+INSTANTIATE_TEST_SUITE_P(Threads, StuckNodeAfterRun, ::testing::Values("0", "2"),
+                         [](const ::testing::TestParamInfo<const char*>& i) { return std::string("threads") + i.param; });
 
 TEST(Scheduler, StopWithThreads0StopsWhileANodeIsSlow) {
   auto g = test::graph(R"(

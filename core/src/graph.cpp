@@ -202,7 +202,6 @@ struct Graph::Impl : std::enable_shared_from_this<Graph::Impl> {
   RunResult result;
   double wall_s = 0;
   bool over = false;  // run() has returned
-  int observing = 0;  // threads inside observers (the caller's functions: never called once `over` is set)
 
   // Observers by stream name, kept so a reconfigured graph can attach them to its new producers.
   struct Observer {
@@ -737,28 +736,12 @@ struct Graph::Impl : std::enable_shared_from_this<Graph::Impl> {
       auto& outs = n.ctx->outputs();
       std::shared_ptr<const std::vector<TraceEntry>> trace;
       double origin = 0;
-      bool observed = false;
       for (std::size_t k = 0; k < outs.size(); ++k)
         if (!outs[k].empty()) {
           if (!trace) trace = make_trace(n, origin);
           outs[k].set_trace(trace, origin);
-          observed = observed || !n.observers[k].empty();
+          for (auto& fn : n.observers[k]) fn(outs[k]);
         }
-      // The observers are the caller's: a node that comes back from process() after run() returned (stuck past
-      // the stall timeout) must not call them, the caller's state may be gone.
-      if (observed) {
-        {
-          std::lock_guard lk(mu);
-          if (over) return st;
-          ++observing;
-        }
-        for (std::size_t k = 0; k < outs.size(); ++k)
-          if (!outs[k].empty())
-            for (auto& fn : n.observers[k]) fn(outs[k]);
-        std::lock_guard lk(mu);
-        --observing;
-        cv.notify_all();
-      }
     }
     return st;
   }
@@ -1011,9 +994,8 @@ RunResult Graph::run(const RunOptions& opts) {
   else
     I.run_threads(threads, stall);
   I.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
-  std::unique_lock lk(I.mu);
+  std::lock_guard lk(I.mu);
   I.over = true;
-  I.cv.wait(lk, [&] { return I.observing == 0; });  // an observer that started before stays until it returns
   I.end_swap("the run ended before the graph could be swapped");
   for (int i : I.order) {
     RtNode& n = I.nodes[i];

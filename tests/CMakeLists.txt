@@ -240,7 +240,12 @@ find_program(GF_CLANGXX clang++)
 file(GLOB GF_LIBFUZZER /usr/lib/llvm-*/lib/clang/*/lib/linux/libclang_rt.fuzzer-x86_64.a)
 if(GF_CLANGXX AND GF_LIBFUZZER AND GF_FUZZ_SECONDS GREATER 0)
   add_test(NAME fuzz_build COMMAND bash tools/fuzz.sh --build WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(fuzz_build PROPERTIES FIXTURES_SETUP fuzz TIMEOUT 2400 ENVIRONMENT "FUZZ_BUILD_DIR=${CMAKE_BINARY_DIR}/fuzz")
+  # The sanitizer chain (fuzz_build, asan_build, then the asan_ suites) is the longest path of the run. A COST above
+  # every other test's (ctest runs in descending cost; a fresh clone has no timings) runs each link as soon as the
+  # one before is done: without it the asan_ suites, the longest tests, waited for every other test (by number)
+  # and ran as a tail on a half-idle machine.
+  set_tests_properties(fuzz_build PROPERTIES FIXTURES_SETUP fuzz TIMEOUT 2400 COST 10000
+    ENVIRONMENT "FUZZ_BUILD_DIR=${CMAKE_BINARY_DIR}/fuzz")
   foreach(t pipeline_yaml manifest model label_track image_decode)
     add_test(NAME fuzz_${t} COMMAND bash tools/fuzz.sh ${t} ${GF_FUZZ_SECONDS} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
     set_tests_properties(fuzz_${t} PROPERTIES FIXTURES_REQUIRED fuzz TIMEOUT 900
@@ -249,13 +254,13 @@ if(GF_CLANGXX AND GF_LIBFUZZER AND GF_FUZZ_SECONDS GREATER 0)
   # ASan + UBSan over every suite (tools/sanitize.sh --quick: without the few long end-to-end tests), in the same
   # build: asan_build adds the suites, the command and the plugins to what fuzz_build compiled, then one test per suite.
   add_test(NAME asan_build COMMAND bash tools/sanitize.sh --quick --build-only WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(asan_build PROPERTIES FIXTURES_REQUIRED fuzz FIXTURES_SETUP asan TIMEOUT 3000
+  set_tests_properties(asan_build PROPERTIES FIXTURES_REQUIRED fuzz FIXTURES_SETUP asan TIMEOUT 3000 COST 9000
     ENVIRONMENT "SANITIZE_BUILD_DIR=${CMAKE_BINARY_DIR}/fuzz;CI=true")
   foreach(s core_tests io_tests pipeline_tests robot_tests compare_tests robust_tests expectations_tests bad_input_tests
             sdk_tests ros_tests ros_twist_tests ros2_tests)
     if(TARGET ${s})
       add_test(NAME asan_${s} COMMAND bash tools/sanitize.sh --quick --no-build ${s} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-      set_tests_properties(asan_${s} PROPERTIES FIXTURES_REQUIRED asan TIMEOUT 2400
+      set_tests_properties(asan_${s} PROPERTIES FIXTURES_REQUIRED asan TIMEOUT 2400 COST 5000
         ENVIRONMENT "SANITIZE_BUILD_DIR=${CMAKE_BINARY_DIR}/fuzz;CI=true" PASS_REGULAR_EXPRESSION "sanitize: address: clean")
     endif()
   endforeach()
@@ -274,10 +279,11 @@ add_test(NAME soak_short COMMAND gestureflow soak --minutes 2 --sample 20 --warm
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(soak_short PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "soak: passed")
 
-# ThreadSanitizer over the scheduler's tests (tools/sanitize.sh --thread), in build/tsan: one fixture builds it.
+# ThreadSanitizer over the scheduler's tests (tools/sanitize.sh --thread), in build/tsan: one fixture builds it. Started
+# early too (COST), like the ASan chain.
 add_test(NAME tsan_build COMMAND bash tools/sanitize.sh --thread --build-only WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties(tsan_build PROPERTIES FIXTURES_SETUP tsan TIMEOUT 2400
+set_tests_properties(tsan_build PROPERTIES FIXTURES_SETUP tsan TIMEOUT 2400 COST 8000
   ENVIRONMENT "SANITIZE_BUILD_DIR=${CMAKE_BINARY_DIR}/tsan;CI=true")
 add_test(NAME tsan_scheduler COMMAND bash tools/sanitize.sh --thread WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties(tsan_scheduler PROPERTIES FIXTURES_REQUIRED tsan TIMEOUT 900
+set_tests_properties(tsan_scheduler PROPERTIES FIXTURES_REQUIRED tsan TIMEOUT 900 COST 4000
   ENVIRONMENT "SANITIZE_BUILD_DIR=${CMAKE_BINARY_DIR}/tsan;CI=true" PASS_REGULAR_EXPRESSION "sanitize: thread: clean")

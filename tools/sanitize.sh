@@ -36,11 +36,11 @@ ALL_SUITES=(core_tests io_tests pipeline_tests robot_tests compare_tests robust_
 # ThreadSanitizer's default (what CI runs): the scheduler's tests, the parameterised ones over thread counts too
 # (Threads/...). The robots' stop and policy tests and compare's CLI tests are clean under it by hand
 # (docs/reliability.md); a TSan build of every plugin does not fit CI's budget beside the ASan one.
-TSAN_DEFAULT=('core_tests:Scheduler.*:Reconfigure.*:Threads/*:Latency.*')
+TSAN_DEFAULT='core_tests:Scheduler.*:Reconfigure.*:Threads/*:Latency.*'
 
 if [ $mode = thread ]; then
   BUILD=${SANITIZE_BUILD_DIR:-build-tsan}
-  if [ $# -gt 0 ]; then suites=("$@"); else suites=("${TSAN_DEFAULT[@]}"); fi
+  suites=("${@:-$TSAN_DEFAULT}")
   FLAGS="-fsanitize=thread -fno-omit-frame-pointer -O1 -g"
   LINK="-fsanitize=thread"
   [ $no_build = 1 ] || cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS="$FLAGS" \

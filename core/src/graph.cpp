@@ -128,8 +128,7 @@ struct RtNode {
   const NodeConfig* cfg = nullptr;
   // The node's own copy of its type's spec (its context reads the ports from it): a node stuck in process() can
   // return after run() did and the caller freed the registry; the Impl it holds alive has all it touches.
-  std::shared_ptr<const NodeSpec> own_spec;
-  const NodeSpec* spec = nullptr;
+  std::unique_ptr<const NodeSpec> spec;
   std::unique_ptr<Node> impl;
   Params params;
   std::vector<int> in_q;               // per input port; -1 when unconnected
@@ -154,11 +153,10 @@ struct RtNode {
 // A node's runtime fields from its entry and its type's spec (its implementation is not constructed yet).
 void init_node(RtNode& n, const NodeConfig& cfg, const NodeSpec& spec) {
   n.cfg = &cfg;
-  n.own_spec = std::make_shared<const NodeSpec>(spec);
-  n.spec = n.own_spec.get();
+  n.spec = std::make_unique<const NodeSpec>(spec);
   n.source = spec.is_source();
   n.io = spec.blocking_io;
-  n.ctx = std::make_unique<ProcessContext>(*n.own_spec, cfg.id);
+  n.ctx = std::make_unique<ProcessContext>(*n.spec, cfg.id);
   n.params = resolve_params(cfg, spec);
   n.label = n.who();
 }

@@ -21,6 +21,7 @@
 #include "gf/files.hpp"
 #include "gf/graph.hpp"
 #include "gf/log.hpp"
+#include "gf/metrics.hpp"
 #include "gf/registry.hpp"
 #include "prepare.hpp"
 
@@ -42,16 +43,6 @@ double rss_mb() {
   for (std::string line; std::getline(in, line);)
     if (line.rfind("VmRSS:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
   return 0;
-}
-
-// The resident size of one interval: the median of its once-a-second reads. One read lands anywhere in the frames'
-// transient buffers (freed, kept or trimmed by malloc), a spread of about 5% on the side-by-side graph; a leak moves
-// the median, that spread does not.
-double median_of_reads(std::vector<double> v) {
-  if (v.empty()) return rss_mb();
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
 }
 
 struct Sample {
@@ -166,22 +157,20 @@ int soak(const SoakArgs& a) {
     std::vector<double> rss_reads;  // once a second in the interval
     for (;;) {
       const double next = std::min(total, last_t + a.sample);
-      bool stop = false;
       for (;;) {
         rss_reads.push_back(rss_mb());
         const double left = t0 + next - steady_seconds();
         if (left <= 0) break;
         std::unique_lock<std::mutex> lk(stop_mu);
-        if (stop_cv.wait_for(lk, std::chrono::duration<double>(std::min(1.0, left)), [&] { return finished; })) {
-          stop = true;
-          break;
-        }
+        if (stop_cv.wait_for(lk, std::chrono::duration<double>(std::min(1.0, left)), [&] { return finished; })) return;
       }
-      if (stop) return;
       Sample s;
       s.t = steady_seconds() - t0;
+      // The interval's resident size: the median of its reads. One read lands anywhere in the frames' transient
+      // buffers (freed, kept or trimmed by malloc), a spread of about 5% on the side-by-side graph; a leak moves the
+      // median, that spread does not.
       s.rss_reads = rss_reads.size();
-      s.rss = median_of_reads(std::move(rss_reads));
+      s.rss = metrics::quantile(std::move(rss_reads), 0.5);
       rss_reads.clear();
       s.frames = frames.load();
       s.fps = static_cast<double>(s.frames - last_frames) / std::max(1e-9, s.t - last_t);

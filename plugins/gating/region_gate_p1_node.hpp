@@ -30,8 +30,11 @@ struct GateP1Params {
   static const ParamSchema<GateP1Params>& schema();
 };
 
-/// The whole step on one mask.
+/// The whole step on one mask: the components labelled, only those of min_area pixels or more measured.
 void region_gate_p1(const cv::Mat& skin, const GateP1Params& p, cv::Mat& hand, HandRegions& regions);
+/// The same step by labelling the whole mask (cv::connectedComponentsWithStats): the same result always, slower on
+/// speckled masks (stats of every speck). Tests compare the two.
+void region_gate_p1_labelled(const cv::Mat& skin, const GateP1Params& p, cv::Mat& hand, HandRegions& regions);
 
 class RegionGateP1Node : public Node {
  public:

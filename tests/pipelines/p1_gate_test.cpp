@@ -74,3 +74,96 @@ TEST(BinaryOps, ComponentsWithStatsAreOpenCvsOnNoisyMasks) {
     EXPECT_LE(cv::norm(c1, c2, cv::NORM_INF), 1e-9);
   }
 }
+
+namespace {
+// Everything region_gate_p1 gives, compared with the whole-image labelling's: exactly (the centroid too).
+void expect_same_as_labelled(const cv::Mat& m, const GateP1Params& p, const std::string& what) {
+  SCOPED_TRACE(what);
+  cv::Mat h1, h2;
+  HandRegions r1, r2;
+  region_gate_p1(m, p, h1, r1);
+  region_gate_p1_labelled(m, p, h2, r2);
+  ASSERT_EQ(r1.reject_reason, r2.reject_reason);
+  EXPECT_EQ(r1.image_size, r2.image_size);
+  EXPECT_EQ(cv::countNonZero(h1 != h2), 0);
+  ASSERT_EQ(r1.regions.size(), r2.regions.size());
+  for (std::size_t i = 0; i < r1.regions.size(); ++i) {
+    EXPECT_EQ(r1.regions[i].box, r2.regions[i].box);
+    EXPECT_EQ(r1.regions[i].area, r2.regions[i].area);
+    EXPECT_EQ(r1.regions[i].centroid.x, r2.regions[i].centroid.x);
+    EXPECT_EQ(r1.regions[i].centroid.y, r2.regions[i].centroid.y);
+    EXPECT_EQ(r1.regions[i].contour, r2.regions[i].contour);
+  }
+}
+}  // namespace
+
+// The gating (labels, then stats of the large regions only) against the whole-image stats pass on random masks of every kind: speckle of every density
+// (Otsu's worst case merges most of the frame), blobs on and off the border, rings holding larger blobs, ties.
+TEST(RegionGateP1, LargeRegionStatsAreTheLabellingsOnRandomMasks) {
+  cv::RNG rng(17);
+  int accepted = 0, rejected = 0;
+  for (int t = 0; t < 300; ++t) {
+    const cv::Size size = t % 3 == 0 ? cv::Size(320, 240) : t % 3 == 1 ? cv::Size(160, 120) : cv::Size(97, 131);
+    cv::Mat m = cv::Mat::zeros(size, CV_8UC1);
+    const int kind = t % 5;
+    if (kind == 0 || kind == 4) {
+      cv::Mat noise(size, CV_8UC1);
+      rng.fill(noise, cv::RNG::UNIFORM, 0, 256);
+      m = noise > rng.uniform(60, 250);
+      if (kind == 4) cv::morphologyEx(m, m, cv::MORPH_CLOSE, cv::Mat::ones(3, 3, CV_8U));
+    }
+    const int blobs = rng.uniform(0, 6);
+    for (int b = 0; b < blobs; ++b) {
+      const cv::Point c(rng.uniform(-10, size.width + 10), rng.uniform(-10, size.height + 10));
+      const cv::Size ax(rng.uniform(3, size.width / 3), rng.uniform(3, size.height / 2));
+      if (kind == 2) {  // a ring, sometimes with a bigger blob in its hole
+        cv::ellipse(m, c, ax, rng.uniform(0, 180), 0, 360, cv::Scalar(255), rng.uniform(1, 4));
+        if (ax.width > 8 && ax.height > 8) cv::ellipse(m, c, ax - cv::Size(6, 6), 0, 0, 360, cv::Scalar(255), cv::FILLED);
+      } else {
+        cv::ellipse(m, c, ax, rng.uniform(0, 180), 0, 360, cv::Scalar(kind == 3 ? 0 : 255), cv::FILLED);
+      }
+    }
+    for (const char* border : {"ignore", "keep"}) {
+      GateP1Params p;
+      p.border = border;
+      if (t % 7 == 0) p.min_area_ratio = 0;
+      if (t % 11 == 0) p.aspect_min = 0.2, p.aspect_max = 8;
+      expect_same_as_labelled(m, p, "mask " + std::to_string(t) + ", border " + border);
+      cv::Mat h;
+      HandRegions r;
+      region_gate_p1(m, p, h, r);
+      (r.reject_reason.empty() ? accepted : rejected)++;
+    }
+  }
+  // Both outcomes were exercised, many times.
+  EXPECT_GT(accepted, 100);
+  EXPECT_GT(rejected, 100);
+}
+
+TEST(RegionGateP1, TiesNestedRegionsAndManyLargeOnesAreTheLabellingsToo) {
+  // Two equal rectangles that both pass: the labelling's order picks one, and so must the contour path.
+  cv::Mat m = cv::Mat::zeros(240, 320, CV_8UC1);
+  cv::rectangle(m, cv::Rect(200, 20, 40, 60), cv::Scalar(255), cv::FILLED);
+  cv::rectangle(m, cv::Rect(30, 21, 40, 60), cv::Scalar(255), cv::FILLED);
+  expect_same_as_labelled(m, {}, "tie");
+  // Concentric rings: each a region inside another's hole.
+  cv::Mat rings = cv::Mat::zeros(240, 320, CV_8UC1);
+  for (int r = 118; r > 10; r -= 4) cv::circle(rings, {160, 120}, r, cv::Scalar(255), 2);
+  expect_same_as_labelled(rings, {}, "rings");
+  GateP1Params tiny;
+  tiny.min_area_ratio = 0.005;  // most rings are large enough: the whole-image pass (more than 8 large regions)
+  expect_same_as_labelled(rings, tiny, "rings, many large");
+  // Twelve large squares, one of them taller (the only one in the aspect window).
+  cv::Mat grid = cv::Mat::zeros(240, 320, CV_8UC1);
+  for (int i = 0; i < 12; ++i) cv::rectangle(grid, cv::Rect(5 + 78 * (i % 4), 5 + 78 * (i / 4), 60, i == 6 ? 70 : 40), cv::Scalar(255), cv::FILLED);
+  expect_same_as_labelled(grid, {}, "grid");
+  EXPECT_EQ(gate(grid).regions.at(0).box, cv::Rect(161, 83, 60, 70));
+  // A thin ring around a larger filled disc: the disc (a top-level contour inside the ring's hole) is the hand.
+  cv::Mat nest = cv::Mat::zeros(240, 320, CV_8UC1);
+  cv::circle(nest, {160, 120}, 100, cv::Scalar(255), 1);
+  cv::circle(nest, {160, 120}, 60, cv::Scalar(255), cv::FILLED);
+  HandRegions r = gate(nest);
+  ASSERT_TRUE(r.reject_reason.empty());
+  EXPECT_EQ(r.regions[0].box, cv::Rect(100, 60, 121, 121));
+  expect_same_as_labelled(nest, {}, "nest");
+}

@@ -62,6 +62,9 @@ std::vector<cv::Point2f> fingertips(const std::vector<cv::Point>& c, const cv::P
   for (int i = 0; i < n; ++i) {
     const cv::Point a = c[static_cast<std::size_t>((i - k + n) % n)] - c[static_cast<std::size_t>(i)];
     const cv::Point b = c[static_cast<std::size_t>((i + k) % n)] - c[static_cast<std::size_t>(i)];
+    // Most of a contour is nearly straight (a and b opposed): a non-positive dot product is an angle of 90 degrees
+    // or more, not sharp whenever angle_max is below 90, decided without the two square roots.
+    if (cos_min > 0 && a.x * b.x + a.y * b.y <= 0) continue;
     const double na = std::hypot(a.x, a.y), nb = std::hypot(b.x, b.y);
     if (na == 0 || nb == 0) continue;
     const double cs = (a.x * b.x + a.y * b.y) / (na * nb);

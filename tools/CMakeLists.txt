@@ -3,6 +3,8 @@ add_executable(gestureflow
   gestureflow/inspect.cpp
   gestureflow/synth_cmd.cpp
   gestureflow/soak_cmd.cpp
+  gestureflow/bench_cmd.cpp
+  gestureflow/bench_reference.cpp
   gestureflow/train_cmd.cpp
   gestureflow/compare_cmd.cpp
   gestureflow/compare_report.cpp

@@ -23,6 +23,8 @@
 #include "new_plugin_cmd.hpp"
 #include "prepare.hpp"
 #include "run_summary.hpp"
+#include "bench_cmd.hpp"
+#include "malloc_tuning.hpp"
 #include "soak_cmd.hpp"
 #include "synth_cmd.hpp"
 #include "train_cmd.hpp"
@@ -88,6 +90,7 @@ std::vector<std::string> external_commands(const std::string& exe) {
 
 int main(int argc, char** argv) {
   gf::install_crash_report();  // a crash in a plugin names its node (gf/crash.hpp)
+  gf::cli::tune_malloc();       // large frame buffers are reused, not faulted back in every frame (malloc_tuning.hpp)
   CLI::App app{"gestureflow " GF_CORE_VERSION
                " - turn a camera's view of a hand into robot motion.\n"
                "Pipelines are YAML graphs of plugin nodes; see docs/yaml.md.\n"
@@ -179,6 +182,8 @@ int main(int argc, char** argv) {
   auto* compare = app.get_subcommand("compare");
   auto run_soak = gf::cli::add_soak_command(app);
   auto* soak = app.get_subcommand("soak");
+  auto run_bench = gf::cli::add_bench_command(app);
+  auto* bench = app.get_subcommand("bench");
 
   const auto externals = external_commands(exe);
   if (!externals.empty()) {
@@ -258,6 +263,7 @@ int main(int argc, char** argv) {
     return kExitInvalid;
   }
   if (*soak) return run_soak();
+  if (*bench) return run_bench();
 
   if (*inspect) {
     const auto& reg = gf::Registry::global();

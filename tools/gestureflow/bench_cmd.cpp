@@ -1,0 +1,514 @@
+// gestureflow bench — the pipelines' speed on generated frames at several sizes, each as a graph (threads: 0, 1
+// and every core) and as an independent straight-line reference (bench_reference.cpp) in the same process, with
+// the process's page faults, OpenCV image allocations (a counting cv::MatAllocator) and peak resident memory.
+// Repetitions interleave the graph and the reference, so a noisy machine moves both; the figures are medians over
+// repetitions with their min-max spread. The Google Benchmark suites (build/bin/*_bench) time single stages.
+#include "bench_cmd.hpp"
+
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+
+#include "bench_reference.hpp"
+#include "gf/files.hpp"
+#include "gf/graph.hpp"
+#include "gf/log.hpp"
+#include "gf/metrics.hpp"
+#include "gf/node.hpp"
+#include "gf/registry.hpp"
+#include "hand_renderer.hpp"
+#include "malloc_tuning.hpp"
+#include "prepare.hpp"
+
+namespace fs = std::filesystem;
+
+namespace gf::cli {
+
+namespace {
+
+struct BenchArgs {
+  std::string sizes = "320x240,640x480,1280x720,1920x1080", threads = "0,1,all", pipelines = "p1,p2,side_by_side";
+  std::string dir = "pipelines", json;
+  int frames = 300, reps = 5, scenes = 24;
+  unsigned seed = 11;
+  bool quick = false;
+};
+
+// ---- what the process spends: page faults, image allocations, peak memory -----------------------------------
+
+/// Counts every OpenCV matrix allocation (data the Mat owns), and those of at least `image_bytes`.
+class CountingAllocator : public cv::MatAllocator {
+ public:
+  explicit CountingAllocator(cv::MatAllocator* base) : base_(base) {}
+  cv::UMatData* allocate(int dims, const int* sizes, int type, void* data, size_t* step, cv::AccessFlag flags,
+                         cv::UMatUsageFlags usage) const override {
+    cv::UMatData* u = base_->allocate(dims, sizes, type, data, step, flags, usage);
+    if (!data && u) {
+      all.fetch_add(1, std::memory_order_relaxed);
+      if (u->size >= image_bytes.load(std::memory_order_relaxed)) images.fetch_add(1, std::memory_order_relaxed);
+    }
+    return u;
+  }
+  bool allocate(cv::UMatData* u, cv::AccessFlag flags, cv::UMatUsageFlags usage) const override {
+    return base_->allocate(u, flags, usage);
+  }
+  void deallocate(cv::UMatData* u) const override { base_->deallocate(u); }
+  mutable std::atomic<std::uint64_t> all{0}, images{0};
+  std::atomic<std::size_t> image_bytes{1};
+
+ private:
+  cv::MatAllocator* base_;
+};
+
+CountingAllocator& counter() {
+  static CountingAllocator a(cv::Mat::getStdAllocator());
+  return a;
+}
+
+long minor_faults() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_minflt;
+}
+
+/// Resets the kernel's peak-RSS mark (Linux: clear_refs 5); false where it cannot.
+bool reset_peak_rss() {
+  std::ofstream f("/proc/self/clear_refs");
+  return static_cast<bool>(f << "5");
+}
+
+double peak_rss_mb() {
+  std::ifstream f("/proc/self/status");
+  for (std::string line; std::getline(f, line);)
+    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
+  return 0;
+}
+
+// ---- the frames: rendered once per size, replayed by a source of the bench's own ---------------------------
+
+std::vector<cv::Mat>& frames() {
+  static std::vector<cv::Mat> f;
+  return f;
+}
+
+/// Replays frames() (`count` frames, cycling), so rendering and decoding are not timed.
+class ReplayFrames : public Node {
+ public:
+  static NodeSpec spec() {
+    NodeSpec s;
+    s.type = "BenchReplayFrames";
+    s.summary = "gestureflow bench's frames, rendered before the run and replayed";
+    s.output("FRAME", PortType::Frame);
+    s.param(param_int("count", 300).range(1, 1e9));
+    return s;
+  }
+  Status open(const Params& p) override {
+    count_ = p.get<long long>("count");
+    return Status::ok();
+  }
+  Status process(ProcessContext& ctx) override {
+    if (n_ >= count_) return Status::end_of_stream();
+    Frame f;
+    f.bgr = frames()[static_cast<std::size_t>(n_) % frames().size()];
+    ctx.set_clock(static_cast<std::uint64_t>(n_), static_cast<double>(n_) / 30);
+    ctx.emit("FRAME", std::move(f));
+    ++n_;
+    return Status::ok();
+  }
+
+ private:
+  long long count_ = 0, n_ = 0;
+};
+
+// ---- what is measured -------------------------------------------------------------------------------------
+
+struct PipelineDef {
+  std::string name;
+  std::vector<std::string> includes;     // under <dir>/include
+  std::vector<std::string> gestures;     // the gesture streams (one per recognition pipeline)
+  bool p1 = false, p2 = false;           // which references make up its straight line
+};
+
+std::vector<PipelineDef> known_pipelines() {
+  return {{"p1", {"p1_tips_core.yaml"}, {"p1t.gesture"}, true, false},
+          {"p2", {"p2_core.yaml"}, {"p2.gesture"}, false, true},
+          {"side_by_side", {"p1_tips_core.yaml", "p2_core.yaml"}, {"p1t.gesture", "p2.gesture"}, true, true}};
+}
+
+struct Rep {
+  double ms_per_frame = 0, fps = 0, p99_ms = 0, median_ms = 0;
+  double faults_per_frame = 0, allocs_per_frame = 0, image_allocs_per_frame = 0;
+  std::map<std::string, std::pair<double, double>> stages;  // median, p99 ms
+  std::vector<int> fingers;                                  // per frame, the first gesture stream's
+};
+
+struct Variant {
+  std::string label;  // "reference" or "threads: N"
+  int threads = -2;   // -2 = reference
+  std::vector<Rep> reps;
+  double peak_rss_mb = 0;
+};
+
+double median_of(std::vector<double> v) { return metrics::quantile(std::move(v), 0.5); }
+
+struct Spread {
+  double median = 0, min = 0, max = 0;
+};
+template <class F>
+Spread spread(const std::vector<Rep>& reps, F f) {
+  std::vector<double> v;
+  for (const Rep& r : reps) v.push_back(f(r));
+  if (v.empty()) return {};
+  return {median_of(v), *std::min_element(v.begin(), v.end()), *std::max_element(v.begin(), v.end())};
+}
+
+int finger_count(const Gesture& g) {
+  if (g.rejected) return -1;
+  try {
+    return std::stoi(g.label);
+  } catch (...) {
+    return -1;
+  }
+}
+
+Rep run_reference(const PipelineDef& def, int count) {
+  bench::P1Reference p1;
+  bench::P2Reference p2;
+  Rep rep;
+  std::map<std::string, std::vector<double>> stage;
+  std::vector<double> totals;
+  const auto f0 = minor_faults();
+  const auto a0 = counter().all.load(), i0 = counter().images.load();
+  const auto t0 = std::chrono::steady_clock::now();
+  double hu = 0;
+  for (int i = 0; i < count; ++i) {
+    const cv::Mat& img = frames()[static_cast<std::size_t>(i) % frames().size()];
+    double total = 0;
+    int fingers = -2;
+    if (def.p1) {
+      const bench::RefResult r = p1.run(img);
+      for (std::size_t s = 0; s < r.stage_ms.size(); ++s) stage["p1." + bench::P1Reference::stages()[s]].push_back(r.stage_ms[s]);
+      for (double x : r.stage_ms) total += x;
+      fingers = r.fingers;
+      hu += r.hu1;
+    }
+    if (def.p2) {
+      const bench::RefResult r = p2.run(img);
+      for (std::size_t s = 0; s < r.stage_ms.size(); ++s) stage["p2." + bench::P2Reference::stages()[s]].push_back(r.stage_ms[s]);
+      for (double x : r.stage_ms) total += x;
+      if (fingers == -2) fingers = r.fingers;
+    }
+    totals.push_back(total);
+    rep.fingers.push_back(fingers);
+  }
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  rep.ms_per_frame = 1000 * secs / count;
+  rep.fps = count / secs;
+  rep.median_ms = median_of(totals);
+  rep.p99_ms = metrics::quantile(totals, 0.99);
+  rep.faults_per_frame = static_cast<double>(minor_faults() - f0) / count;
+  rep.allocs_per_frame = static_cast<double>(counter().all.load() - a0) / count;
+  rep.image_allocs_per_frame = static_cast<double>(counter().images.load() - i0) / count;
+  for (auto& [name, v] : stage) rep.stages[name] = {median_of(v), metrics::quantile(v, 0.99)};
+  volatile double sink = hu;  // the moments are computed, not optimised away
+  (void)sink;
+  return rep;
+}
+
+bool run_graph(const GraphConfig& cfg, const PipelineDef& def, int count, Rep& rep, std::string& error) {
+  Diagnostics d;
+  auto g = Graph::create(cfg, Registry::global(), d);
+  if (!g) {
+    error = d.str();
+    return false;
+  }
+  std::map<std::uint64_t, int> fingers;
+  g->observe(def.gestures.front(), [&](const Packet& p) { fingers[p.seq()] = finger_count(p.get<Gesture>()); });
+  const auto f0 = minor_faults();
+  const auto a0 = counter().all.load(), i0 = counter().images.load();
+  const auto t0 = std::chrono::steady_clock::now();
+  g->run();
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  rep.ms_per_frame = 1000 * secs / count;
+  rep.fps = count / secs;
+  rep.faults_per_frame = static_cast<double>(minor_faults() - f0) / count;
+  rep.allocs_per_frame = static_cast<double>(counter().all.load() - a0) / count;
+  rep.image_allocs_per_frame = static_cast<double>(counter().images.load() - i0) / count;
+  const GraphStats st = g->stats();
+  double sum_median = 0, sum_p99 = 0;
+  for (const NodeStats& n : st.nodes) {
+    if (n.id == "src") continue;
+    rep.stages[n.id] = {n.latency.median_us / 1000, n.latency.p99_us / 1000};
+    sum_median += n.latency.median_us / 1000;
+    sum_p99 += n.latency.p99_us / 1000;
+  }
+  // A frame's compute time through the graph is the sum of its nodes' (the medians' and p99s' sums: an estimate).
+  rep.median_ms = sum_median;
+  rep.p99_ms = sum_p99;
+  for (int i = 0; i < count; ++i) {
+    auto it = fingers.find(static_cast<std::uint64_t>(i));
+    rep.fingers.push_back(it == fingers.end() ? -3 : it->second);
+  }
+  return true;
+}
+
+bool parse_sizes(const std::string& s, std::vector<cv::Size>& out) {
+  std::stringstream ss(s);
+  for (std::string item; std::getline(ss, item, ',');) {
+    int w = 0, h = 0;
+    char x = 0;
+    std::stringstream is(item);
+    if (!(is >> w >> x >> h) || x != 'x' || w < 64 || h < 48 || w > 7680 || h > 4320 || !is.eof()) {
+      std::cerr << "error: --sizes: '" << item << "' is not WIDTHxHEIGHT (64x48 to 7680x4320), e.g. 640x480\n";
+      return false;
+    }
+    out.emplace_back(w, h);
+  }
+  return !out.empty();
+}
+
+bool parse_threads(const std::string& s, std::vector<int>& out) {
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::stringstream ss(s);
+  for (std::string item; std::getline(ss, item, ',');) {
+    if (item == "all") {
+      out.push_back(cores);
+      continue;
+    }
+    try {
+      std::size_t used = 0;
+      const int t = std::stoi(item, &used);
+      if (used != item.size() || t < 0 || t > 256) throw std::invalid_argument(item);
+      out.push_back(t);
+    } catch (...) {
+      std::cerr << "error: --threads: '" << item << "' is not a thread count (0 = the calling thread) or 'all'\n";
+      return false;
+    }
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return !out.empty();
+}
+
+std::string fmt(double v, int prec = 2) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f", prec, v);
+  return b;
+}
+
+int run_bench(BenchArgs a) {
+  if (a.quick) {
+    a.sizes = "320x240,640x480";
+    a.threads = "0,all";
+    a.frames = 60;
+    a.reps = 2;
+    a.scenes = 12;
+  }
+  std::vector<cv::Size> sizes;
+  std::vector<int> threads;
+  if (!parse_sizes(a.sizes, sizes) || !parse_threads(a.threads, threads)) return 2;
+  std::vector<PipelineDef> defs;
+  {
+    const auto known = known_pipelines();
+    std::stringstream ss(a.pipelines);
+    for (std::string item; std::getline(ss, item, ',');) {
+      auto it = std::find_if(known.begin(), known.end(), [&](const PipelineDef& d) { return d.name == item; });
+      if (it == known.end()) {
+        std::cerr << "error: --pipelines: '" << item << "' is not one of p1, p2, side_by_side\n";
+        return 2;
+      }
+      defs.push_back(*it);
+    }
+  }
+  for (const auto& d : defs)
+    for (const auto& inc : d.includes)
+      if (!fs::is_regular_file(fs::path(a.dir) / "include" / inc)) {
+        std::cerr << "error: " << (fs::path(a.dir) / "include" / inc).string()
+                  << ": not found (--dir: the folder holding the shipped pipelines, default 'pipelines')\n";
+        return 2;
+      }
+  if (!Registry::global().find(ReplayFrames::spec().type))
+    Registry::global().add(ReplayFrames::spec(), [] { return std::make_unique<ReplayFrames>(); }, "<gestureflow bench>");
+  cv::Mat::setDefaultAllocator(&counter());
+  cv::setNumThreads(1);  // OpenCV's own threads off: the graph's threads are what is measured
+  const bool peak_ok = reset_peak_rss();
+
+  std::printf("gestureflow bench: %zu size(s) x %zu pipeline(s); graph with threads %s, and the straight-line "
+              "reference; %d frames x %d repetitions (%d rendered scenes replayed, medium difficulty, seed %u); "
+              "OpenCV threads: 1; %u cores; malloc: %s\n",
+              sizes.size(), defs.size(), a.threads.c_str(), a.frames, a.reps, a.scenes, a.seed,
+              std::max(1u, std::thread::hardware_concurrency()), malloc_tuning().c_str());
+  nlohmann::json out = nlohmann::json::array();
+  for (const cv::Size& size : sizes) {
+    // The frames of this size.
+    frames().clear();
+    synth::Renderer r(a.seed);
+    synth::Options o;
+    o.difficulty = synth::Difficulty::Medium;
+    o.width = size.width;
+    o.height = size.height;
+    std::vector<synth::Person> persons;
+    for (int i = 0; i < 6; ++i) persons.push_back(r.sample_person(o));
+    for (int i = 0; i < a.scenes; ++i) frames().push_back(r.render(r.sample_scene(persons[static_cast<std::size_t>(i) % 6], i % 6, o)).bgr);
+    counter().image_bytes = static_cast<std::size_t>(size.area()) / 4;
+
+    for (const PipelineDef& def : defs) {
+      std::vector<Variant> vars;
+      vars.push_back({"reference", -2, {}, 0});
+      std::vector<GraphConfig> cfgs;
+      for (int t : threads) {
+        std::string yaml = "name: bench_" + def.name + "\nthreads: " + std::to_string(t) + "\ninclude: [";
+        for (std::size_t i = 0; i < def.includes.size(); ++i)
+          yaml += (i ? ", " : "") + (fs::absolute(fs::path(a.dir) / "include" / def.includes[i])).string();
+        yaml += "]\nnodes:\n  - {id: src, type: " + ReplayFrames::spec().type + ", params: {count: " + std::to_string(a.frames) +
+                "}, outputs: {FRAME: frames}}\n";
+        Diagnostics d;
+        GraphConfig cfg = parse_graph_string(yaml, "<bench " + def.name + ">", d);
+        validate_graph(cfg, Registry::global(), d);
+        if (!d.empty()) {
+          std::cerr << "error: the " << def.name << " bench graph: " << d.str() << "\n";
+          return 2;
+        }
+        cfgs.push_back(std::move(cfg));
+        vars.push_back({"threads: " + std::to_string(t), t, {}, 0});
+      }
+      for (int k = 0; k < a.reps; ++k)
+        for (std::size_t v = 0; v < vars.size(); ++v) {
+          if (peak_ok) reset_peak_rss();
+          Rep rep;
+          if (vars[v].threads == -2) {
+            rep = run_reference(def, a.frames);
+          } else {
+            std::string err;
+            if (!run_graph(cfgs[v - 1], def, a.frames, rep, err)) {
+              std::cerr << "error: the " << def.name << " graph: " << err << "\n";
+              return 1;
+            }
+          }
+          vars[v].peak_rss_mb = std::max(vars[v].peak_rss_mb, peak_rss_mb());
+          vars[v].reps.push_back(std::move(rep));
+        }
+
+      // The report of this size and pipeline.
+      std::printf("\n%s at %dx%d\n", def.name.c_str(), size.width, size.height);
+      std::printf("  %-12s %24s %9s %10s %10s %12s %9s %13s %14s %9s\n", "variant", "ms/frame (min-max)", "frames/s",
+                  "median ms", "p99 ms", "graph/ref", "agree", "faults/frame", "allocs/frame", "peak MB");
+      nlohmann::json jv = nlohmann::json::array();
+      for (const Variant& v : vars) {
+        const Spread ms = spread(v.reps, [](const Rep& r) { return r.ms_per_frame; });
+        const Spread fps = spread(v.reps, [](const Rep& r) { return r.fps; });
+        const Spread med = spread(v.reps, [](const Rep& r) { return r.median_ms; });
+        const Spread p99 = spread(v.reps, [](const Rep& r) { return r.p99_ms; });
+        const Spread flt = spread(v.reps, [](const Rep& r) { return r.faults_per_frame; });
+        const Spread all = spread(v.reps, [](const Rep& r) { return r.allocs_per_frame; });
+        const Spread img = spread(v.reps, [](const Rep& r) { return r.image_allocs_per_frame; });
+        // graph/reference per repetition (each against the reference of the same repetition).
+        std::vector<double> ratios;
+        for (std::size_t k = 0; k < v.reps.size() && k < vars[0].reps.size(); ++k)
+          if (vars[0].reps[k].ms_per_frame > 0) ratios.push_back(v.reps[k].ms_per_frame / vars[0].reps[k].ms_per_frame);
+        const double ratio = median_of(ratios);
+        const double rmin = ratios.empty() ? 0 : *std::min_element(ratios.begin(), ratios.end());
+        const double rmax = ratios.empty() ? 0 : *std::max_element(ratios.begin(), ratios.end());
+        // Agreement with the reference's finger count, frame by frame (first repetition).
+        int same = 0, n = 0;
+        if (!v.reps.empty() && !vars[0].reps.empty())
+          for (std::size_t i = 0; i < v.reps[0].fingers.size() && i < vars[0].reps[0].fingers.size(); ++i, ++n)
+            same += v.reps[0].fingers[i] == vars[0].reps[0].fingers[i];
+        const std::string ratio_s = v.threads == -2 ? "-" : fmt(ratio) + " (" + fmt(rmin) + "-" + fmt(rmax) + ")";
+        std::printf("  %-12s %8s (%6s-%6s) %9.0f %10s %10s %12s %8s%% %13.1f %7.1f (%4.1f) %9.0f\n", v.label.c_str(),
+                    fmt(ms.median, 3).c_str(), fmt(ms.min, 2).c_str(), fmt(ms.max, 2).c_str(), fps.median,
+                    fmt(med.median, 3).c_str(), fmt(p99.median, 3).c_str(), ratio_s.c_str(),
+                    v.threads == -2 ? "-" : fmt(n ? 100.0 * same / n : 0, 0).c_str(), flt.median, all.median, img.median,
+                    v.peak_rss_mb);
+        nlohmann::json stages = nlohmann::json::object();
+        std::map<std::string, std::vector<double>> sm, sp;
+        for (const Rep& r : v.reps)
+          for (const auto& [name, mp] : r.stages) {
+            sm[name].push_back(mp.first);
+            sp[name].push_back(mp.second);
+          }
+        std::string line;
+        for (const auto& [name, vals] : sm) {
+          stages[name] = {{"median_ms", median_of(vals)}, {"p99_ms", median_of(sp[name])}};
+          line += "  " + name + " " + fmt(median_of(vals), 3) + "/" + fmt(median_of(sp[name]), 3);
+        }
+        std::printf("  %12s stages (median/p99 ms):%s\n", "", line.c_str());
+        nlohmann::json j = {{"variant", v.label},
+                            {"ms_per_frame", {{"median", ms.median}, {"min", ms.min}, {"max", ms.max}}},
+                            {"frames_per_s", {{"median", fps.median}, {"min", fps.min}, {"max", fps.max}}},
+                            {"frame_median_ms", med.median},
+                            {"frame_p99_ms", p99.median},
+                            {"minor_faults_per_frame", {{"median", flt.median}, {"min", flt.min}, {"max", flt.max}}},
+                            {"mat_allocations_per_frame", all.median},
+                            {"image_allocations_per_frame", img.median},
+                            {"peak_rss_mb", v.peak_rss_mb},
+                            {"stages", stages}};
+        if (v.threads != -2) {
+          j["threads"] = v.threads;
+          j["ratio_to_reference"] = {{"median", ratio}, {"min", rmin}, {"max", rmax}};
+          j["agreement_with_reference"] = n ? static_cast<double>(same) / n : 0.0;
+        }
+        jv.push_back(j);
+      }
+      out.push_back({{"pipeline", def.name}, {"width", size.width}, {"height", size.height}, {"frames", a.frames},
+                     {"repetitions", a.reps}, {"variants", jv}});
+    }
+  }
+  std::printf("\nms/frame: wall time over the run / frames (its median over repetitions, min-max). median/p99 ms: a "
+              "frame's compute (reference: timed; graph: the sum of its nodes' medians and p99s). graph/ref: against "
+              "the reference of the same repetition. agree: frames whose finger count matches the reference's. "
+              "faults: minor page faults; allocs: OpenCV matrix allocations (in parentheses those of at least a "
+              "quarter of the frame's pixels in bytes). peak MB: the process's peak resident memory during the "
+              "variant%s.\n",
+              peak_ok ? "" : " (could not reset the peak here: the process's peak so far)");
+  if (!a.json.empty()) {
+    nlohmann::json doc = {{"command", "gestureflow bench"},
+                          {"cores", std::max(1u, std::thread::hardware_concurrency())},
+                          {"opencv_threads", 1},
+                          {"malloc", malloc_tuning()},
+                          {"seed", a.seed},
+                          {"runs", out}};
+    write_file_atomic(a.json, doc.dump(2) + "\n", "the bench's JSON");
+    std::printf("bench: wrote %s\n", a.json.c_str());
+  }
+  cv::Mat::setDefaultAllocator(nullptr);
+  return 0;
+}
+
+}  // namespace
+
+std::function<int()> add_bench_command(CLI::App& app) {
+  auto a = std::make_shared<BenchArgs>();
+  auto* c = app.add_subcommand("bench", "Time the pipelines' graphs against independent straight-line references on generated frames");
+  c->add_option("--sizes", a->sizes, "frame sizes, WIDTHxHEIGHT,... (default 320x240,640x480,1280x720,1920x1080)");
+  c->add_option("--threads", a->threads, "the graph's thread counts, N,... or 'all' (default 0,1,all)");
+  c->add_option("--pipelines", a->pipelines, "any of p1,p2,side_by_side (default: all three)");
+  c->add_option("--frames", a->frames, "frames per run (default 300)")->check(CLI::Range(1, 1000000));
+  c->add_option("--reps", a->reps, "repetitions, graph and reference interleaved (default 5)")->check(CLI::Range(1, 1000));
+  c->add_option("--scenes", a->scenes, "distinct rendered scenes the frames cycle through (default 24)")->check(CLI::Range(1, 10000));
+  c->add_option("--seed", a->seed, "the scenes' seed (default 11)");
+  c->add_option("--dir", a->dir, "the folder of the shipped pipelines (default 'pipelines': run from the source tree)");
+  c->add_flag("--quick", a->quick, "the short run CI does: 320x240 and 640x480, threads 0 and all, 60 frames x 2");
+  c->add_option("--json", a->json, "write every figure as JSON");
+  c->footer("P1 is the shipped P1 through its fingertip count (include/p1_tips_core.yaml), P2 as published "
+            "(include/p2_core.yaml), side_by_side both on one stream. Figures are printed, not checked: targets and "
+            "measured tables are in docs/benchmarks.md.");
+  return [a, c]() -> int {
+    if (!*c) return -1;
+    return guarded([&] { return run_bench(*a); });
+  };
+}
+
+}  // namespace gf::cli

@@ -90,6 +90,10 @@ TEST(Readme, EveryGestureflowCommandRunsAsWritten) {
       cmd = std::regex_replace(cmd, std::regex("--sequences 100"), "--sequences 2");
       what = "short version";
     }
+    if (cmd == "gestureflow bench") {  // the full run takes ~8 min; --quick is the same code on 2 sizes
+      cmd += " --quick";
+      what = "short version";
+    }
     if (has(cmd, "soak --minutes 30")) {  // the soak's own ctest (soak_short) runs 2 minutes with its checks
       cmd = std::regex_replace(cmd, std::regex("--minutes 30"), "--minutes 0.5 --sample 5 --warmup 10 --max-drift 100");
       what = "short version";
@@ -128,6 +132,7 @@ TEST(Readme, EveryGestureflowCommandRunsAsWritten) {
     if (has(cmd, "run pipelines/p1_nao.yaml")) { EXPECT_TRUE(fs::exists(work / "out/p1_nao/footprints.png")); }
     if (has(cmd, "--show")) { EXPECT_TRUE(has(out, "no display")) << out; }
     if (has(cmd, "--watch")) { EXPECT_TRUE(has(out, "watching ")) << out; }
+    if (has(cmd, "bench --quick")) { EXPECT_TRUE(has(out, "side_by_side at 640x480")) << out; }
     if (has(cmd, "--stats")) { EXPECT_TRUE(has(out, "median_us")) << out; }
     if (has(cmd, "synth --out data/synth")) { EXPECT_TRUE(fs::exists(work / "data/synth/manifest.csv")); }
     if (has(cmd, "--html out/compare.html")) { EXPECT_TRUE(fs::exists(work / "out/compare.html")); }

@@ -49,9 +49,9 @@ void region_gate_p1_labelled(const cv::Mat& skin, const GateP1Params& p, cv::Mat
 
 // The same labels as the whole-image version (so the same label order breaks ties, and regions inside another's
 // hole are found), but stats only where the gates need them: one pass counts each label's pixels, and only the
-// labels of at least min_area pixels (a handful, where an Otsu mask has thousands of specks) get a box and a
-// centroid, from their own masks. A contour-based search (findContours) was tried first: faster on clean masks,
-// but 10-70 ms on speckled ones (tens of thousands of borders), where labelling stays near 1 ms.
+// labels of at least min_area pixels (a handful, where an Otsu mask has thousands of specks) get a box, from their
+// own masks, and the winner its centroid. A contour-based search (findContours) was tried first: faster on clean
+// masks, but 10-70 ms on speckled ones (tens of thousands of borders), where labelling stays near 1 ms.
 void region_gate_p1(const cv::Mat& skin, const GateP1Params& p, cv::Mat& hand, HandRegions& regions) {
   regions = HandRegions();
   regions.image_size = skin.size();
@@ -83,11 +83,6 @@ void region_gate_p1(const cv::Mat& skin, const GateP1Params& p, cv::Mat& hand, H
   std::vector<int> area(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) area[static_cast<std::size_t>(i)] = c0[i] + c1[i] + c2[i] + c3[i];
   const double min_area = p.min_area_ratio * static_cast<double>(skin.total());
-  struct Stats {
-    int label;
-    cv::Rect box;
-    double sx, sy;
-  };
   std::vector<int> big_labels;
   for (int i = 1; i < n; ++i)
     if (area[static_cast<std::size_t>(i)] >= min_area) big_labels.push_back(i);
@@ -97,37 +92,37 @@ void region_gate_p1(const cv::Mat& skin, const GateP1Params& p, cv::Mat& hand, H
   }
   // Many large regions (each at least min_area): the whole-image stats pass costs less than a mask per region.
   if (big_labels.size() > 8) return region_gate_p1_labelled(skin, p, hand, regions);
-  // Box and centroid of each large label from its mask. The moments of a 0/1 mask are sums of whole numbers
-  // (exact in a double), so m10 / m00 is the same double as a pixel-by-pixel sum gives.
-  std::vector<Stats> big;
+  // The gates in order, as region_gate_p1_labelled, each large label's box from its own mask.
+  int best = 0;
+  cv::Rect best_box;
+  bool any_shaped = false;
   cv::Mat m;
   for (int label : big_labels) {
     cv::compare(labels, cv::Scalar(label), m, cv::CMP_EQ);
     const cv::Rect box = cv::boundingRect(m);
-    const cv::Moments mo = cv::moments(m(box), true);
-    big.push_back({label, box, mo.m10 + box.x * mo.m00, mo.m01 + box.y * mo.m00});
-  }
-  // The gates in order, as region_gate_p1_labelled.
-  const Stats* best = nullptr;
-  bool any_shaped = false;
-  for (const Stats& s : big) {
-    const double k = static_cast<double>(s.box.height) / s.box.width;
+    const double k = static_cast<double>(box.height) / box.width;
     if (k < p.aspect_min || k > p.aspect_max) continue;
     any_shaped = true;
-    const bool touches = s.box.x == 0 || s.box.y == 0 || s.box.br().x == skin.cols || s.box.br().y == skin.rows;
+    const bool touches = box.x == 0 || box.y == 0 || box.br().x == skin.cols || box.br().y == skin.rows;
     if (touches && p.ignores_border()) continue;
-    if (!best || area[static_cast<std::size_t>(s.label)] > area[static_cast<std::size_t>(best->label)]) best = &s;
+    if (!best || area[static_cast<std::size_t>(label)] > area[static_cast<std::size_t>(best)]) {
+      best = label;
+      best_box = box;
+      cv::swap(m, hand);  // the winner's mask is the hand (m gets a buffer of its own at the next compare)
+    }
   }
   if (!best) {
     regions.reject_reason = !any_shaped ? "aspect" : "touches_border";
     return;
   }
-  cv::compare(labels, cv::Scalar(best->label), hand, cv::CMP_EQ);
-  const int a = area[static_cast<std::size_t>(best->label)];
+  // The centroid from the hand's moments: sums of whole numbers over a 0/1 mask (exact in a double), so m10 / m00
+  // is the same double as a pixel-by-pixel sum gives.
+  const cv::Moments mo = cv::moments(hand(best_box), true);
+  const int a = area[static_cast<std::size_t>(best)];
   HandRegion r;
-  r.box = best->box;
+  r.box = best_box;
   r.area = a;
-  r.centroid = cv::Point2d(best->sx / a, best->sy / a);
+  r.centroid = cv::Point2d((mo.m10 + best_box.x * mo.m00) / a, (mo.m01 + best_box.y * mo.m00) / a);
   r.contour = largest_outer_contour(hand, r.box);
   regions.regions.push_back(std::move(r));
 }

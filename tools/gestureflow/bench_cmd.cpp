@@ -31,6 +31,7 @@
 #include "hand_renderer.hpp"
 #include "malloc_tuning.hpp"
 #include "prepare.hpp"
+#include "replay_source.hpp"
 
 namespace fs = std::filesystem;
 
@@ -96,41 +97,8 @@ double peak_rss_mb() {
   return 0;
 }
 
-// ---- the frames: rendered once per size, replayed by a source of the bench's own ---------------------------
-
-std::vector<cv::Mat>& frames() {
-  static std::vector<cv::Mat> f;
-  return f;
-}
-
-/// Replays frames() (`count` frames, cycling), so rendering and decoding are not timed.
-class ReplayFrames : public Node {
- public:
-  static NodeSpec spec() {
-    NodeSpec s;
-    s.type = "BenchReplayFrames";
-    s.summary = "gestureflow bench's frames, rendered before the run and replayed";
-    s.output("FRAME", PortType::Frame);
-    s.param(param_int("count", 300).range(1, 1e9));
-    return s;
-  }
-  Status open(const Params& p) override {
-    count_ = p.get<long long>("count");
-    return Status::ok();
-  }
-  Status process(ProcessContext& ctx) override {
-    if (n_ >= count_) return Status::end_of_stream();
-    Frame f;
-    f.bgr = frames()[static_cast<std::size_t>(n_) % frames().size()];
-    ctx.set_clock(static_cast<std::uint64_t>(n_), static_cast<double>(n_) / 30);
-    ctx.emit("FRAME", std::move(f));
-    ++n_;
-    return Status::ok();
-  }
-
- private:
-  long long count_ = 0, n_ = 0;
-};
+// The frames: rendered once per size, replayed by gf::bench::ReplaySource (replay_source.hpp).
+std::vector<cv::Mat>& frames() { return gf::bench::replay_frames(); }
 
 // ---- what is measured -------------------------------------------------------------------------------------
 
@@ -183,45 +151,67 @@ int finger_count(const Gesture& g) {
   }
 }
 
+/// Time, page faults and OpenCV allocations from its construction to stop(), per frame into `rep`.
+struct Meter {
+  long faults = minor_faults();
+  std::uint64_t all = counter().all.load(), images = counter().images.load();
+  std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
+  void stop(Rep& rep, int count) const {
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    rep.ms_per_frame = 1000 * secs / count;
+    rep.fps = count / secs;
+    rep.faults_per_frame = static_cast<double>(minor_faults() - faults) / count;
+    rep.allocs_per_frame = static_cast<double>(counter().all.load() - all) / count;
+    rep.image_allocs_per_frame = static_cast<double>(counter().images.load() - images) / count;
+  }
+};
+
 Rep run_reference(const PipelineDef& def, int count) {
   bench::P1Reference p1;
   bench::P2Reference p2;
   Rep rep;
-  std::map<std::string, std::vector<double>> stage;
+  // Stage names and their sample vectors are set up before the timed loop, which only appends.
+  std::vector<std::string> names;
+  if (def.p1)
+    for (const auto& n : bench::P1Reference::stages()) names.push_back("p1." + n);
+  const std::size_t p2_first = names.size();
+  if (def.p2)
+    for (const auto& n : bench::P2Reference::stages()) names.push_back("p2." + n);
+  std::vector<std::vector<double>> stage(names.size());
+  for (auto& v : stage) v.reserve(static_cast<std::size_t>(count));
   std::vector<double> totals;
-  const auto f0 = minor_faults();
-  const auto a0 = counter().all.load(), i0 = counter().images.load();
-  const auto t0 = std::chrono::steady_clock::now();
+  totals.reserve(static_cast<std::size_t>(count));
+  rep.fingers.reserve(static_cast<std::size_t>(count));
+  auto add = [&](const bench::RefResult& r, std::size_t first, double& total) {
+    for (std::size_t s = 0; s < r.stage_ms.size(); ++s) {
+      stage[first + s].push_back(r.stage_ms[s]);
+      total += r.stage_ms[s];
+    }
+  };
   double hu = 0;
+  Meter meter;
   for (int i = 0; i < count; ++i) {
     const cv::Mat& img = frames()[static_cast<std::size_t>(i) % frames().size()];
     double total = 0;
     int fingers = -2;
     if (def.p1) {
       const bench::RefResult r = p1.run(img);
-      for (std::size_t s = 0; s < r.stage_ms.size(); ++s) stage["p1." + bench::P1Reference::stages()[s]].push_back(r.stage_ms[s]);
-      for (double x : r.stage_ms) total += x;
+      add(r, 0, total);
       fingers = r.fingers;
       hu += r.hu1;
     }
     if (def.p2) {
       const bench::RefResult r = p2.run(img);
-      for (std::size_t s = 0; s < r.stage_ms.size(); ++s) stage["p2." + bench::P2Reference::stages()[s]].push_back(r.stage_ms[s]);
-      for (double x : r.stage_ms) total += x;
+      add(r, p2_first, total);
       if (fingers == -2) fingers = r.fingers;
     }
     totals.push_back(total);
     rep.fingers.push_back(fingers);
   }
-  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  rep.ms_per_frame = 1000 * secs / count;
-  rep.fps = count / secs;
+  meter.stop(rep, count);
   rep.median_ms = median_of(totals);
   rep.p99_ms = metrics::quantile(totals, 0.99);
-  rep.faults_per_frame = static_cast<double>(minor_faults() - f0) / count;
-  rep.allocs_per_frame = static_cast<double>(counter().all.load() - a0) / count;
-  rep.image_allocs_per_frame = static_cast<double>(counter().images.load() - i0) / count;
-  for (auto& [name, v] : stage) rep.stages[name] = {median_of(v), metrics::quantile(v, 0.99)};
+  for (std::size_t k = 0; k < names.size(); ++k) rep.stages[names[k]] = {median_of(stage[k]), metrics::quantile(stage[k], 0.99)};
   volatile double sink = hu;  // the moments are computed, not optimised away
   (void)sink;
   return rep;
@@ -234,18 +224,14 @@ bool run_graph(const GraphConfig& cfg, const PipelineDef& def, int count, Rep& r
     error = d.str();
     return false;
   }
-  std::map<std::uint64_t, int> fingers;
-  g->observe(def.gestures.front(), [&](const Packet& p) { fingers[p.seq()] = finger_count(p.get<Gesture>()); });
-  const auto f0 = minor_faults();
-  const auto a0 = counter().all.load(), i0 = counter().images.load();
-  const auto t0 = std::chrono::steady_clock::now();
+  // Frame i's count, -3 until its gesture is seen (the observer runs on the graph's timed path: a store, no more).
+  rep.fingers.assign(static_cast<std::size_t>(count), -3);
+  g->observe(def.gestures.front(), [&](const Packet& p) {
+    if (p.seq() < rep.fingers.size()) rep.fingers[p.seq()] = finger_count(p.get<Gesture>());
+  });
+  Meter meter;
   g->run();
-  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  rep.ms_per_frame = 1000 * secs / count;
-  rep.fps = count / secs;
-  rep.faults_per_frame = static_cast<double>(minor_faults() - f0) / count;
-  rep.allocs_per_frame = static_cast<double>(counter().all.load() - a0) / count;
-  rep.image_allocs_per_frame = static_cast<double>(counter().images.load() - i0) / count;
+  meter.stop(rep, count);
   const GraphStats st = g->stats();
   double sum_median = 0, sum_p99 = 0;
   for (const NodeStats& n : st.nodes) {
@@ -257,10 +243,6 @@ bool run_graph(const GraphConfig& cfg, const PipelineDef& def, int count, Rep& r
   // A frame's compute time through the graph is the sum of its nodes' (the medians' and p99s' sums: an estimate).
   rep.median_ms = sum_median;
   rep.p99_ms = sum_p99;
-  for (int i = 0; i < count; ++i) {
-    auto it = fingers.find(static_cast<std::uint64_t>(i));
-    rep.fingers.push_back(it == fingers.end() ? -3 : it->second);
-  }
   return true;
 }
 
@@ -339,8 +321,9 @@ int run_bench(BenchArgs a) {
                   << ": not found (--dir: the folder holding the shipped pipelines, default 'pipelines')\n";
         return 2;
       }
-  if (!Registry::global().find(ReplayFrames::spec().type))
-    Registry::global().add(ReplayFrames::spec(), [] { return std::make_unique<ReplayFrames>(); }, "<gestureflow bench>");
+  if (!Registry::global().find(gf::bench::ReplaySource::spec().type))
+    Registry::global().add(gf::bench::ReplaySource::spec(), [] { return std::make_unique<gf::bench::ReplaySource>(); },
+                           "<gestureflow bench>");
   cv::Mat::setDefaultAllocator(&counter());
   cv::setNumThreads(1);  // OpenCV's own threads off: the graph's threads are what is measured
   const bool peak_ok = reset_peak_rss();
@@ -372,7 +355,7 @@ int run_bench(BenchArgs a) {
         std::string yaml = "name: bench_" + def.name + "\nthreads: " + std::to_string(t) + "\ninclude: [";
         for (std::size_t i = 0; i < def.includes.size(); ++i)
           yaml += (i ? ", " : "") + (fs::absolute(fs::path(a.dir) / "include" / def.includes[i])).string();
-        yaml += "]\nnodes:\n  - {id: src, type: " + ReplayFrames::spec().type + ", params: {count: " + std::to_string(a.frames) +
+        yaml += "]\nnodes:\n  - {id: src, type: " + gf::bench::ReplaySource::spec().type + ", params: {count: " + std::to_string(a.frames) +
                 "}, outputs: {FRAME: frames}}\n";
         Diagnostics d;
         GraphConfig cfg = parse_graph_string(yaml, "<bench " + def.name + ">", d);

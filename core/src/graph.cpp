@@ -343,14 +343,34 @@ struct Graph::Impl : std::enable_shared_from_this<Graph::Impl> {
     for (int q : n.out_q[port]) {
       Queue& Q = queues[q];
       ++Q.pushed;
-      if ((Q.policy == QueuePolicy::DropOldest && static_cast<int>(Q.items.size()) >= Q.capacity) ||
-          (Q.policy == QueuePolicy::Latest && !Q.items.empty())) {
+      if (Q.policy == QueuePolicy::DropOldest && static_cast<int>(Q.items.size()) >= Q.capacity) {
         Q.items.pop_front();
         ++Q.dropped;
+      } else if (Q.policy == QueuePolicy::Latest) {
+        drop_unawaited(Q);
       }
       Q.items.push_back(p);
       Q.max_depth = std::max(Q.max_depth, Q.items.size());
       Q.bound = std::max(Q.bound, p.seq() + 1);
+    }
+  }
+
+  // `latest`: newest wins, except a frame the consumer still awaits from another branch. At a join (the results
+  // writer's `latest` frame beside the gesture computed from that frame) the queued frame whose other half is being
+  // worked on inside another `latest` region the consumer belongs to stays, so the join finds it when the other half
+  // arrives; dropping it lost every result computed while newer frames came in. At most one such frame per region.
+  void drop_unawaited(Queue& Q) {
+    for (auto it = Q.items.begin(); it != Q.items.end();) {
+      const std::uint64_t seq = it->seq();
+      const bool awaited = std::any_of(gates.begin(), gates.end(), [&](const Gate& g) {
+        return g.queue >= 0 && g.queue != Q.gate && g.region[static_cast<std::size_t>(Q.consumer)] && g.seqs.count(seq);
+      });
+      if (awaited) {
+        ++it;
+      } else {
+        it = Q.items.erase(it);
+        ++Q.dropped;
+      }
     }
   }
 

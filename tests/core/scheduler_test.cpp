@@ -171,6 +171,39 @@ nodes:
   EXPECT_LE(q.max_depth, 1u);
 }
 
+TEST(Scheduler, AJoinOfALatestFrameAndItsResultLosesNoComputedFrame) {
+  // The live results writer's shape: the camera's `latest` frames into a slow recognizer and, beside it, straight
+  // into the join that pairs each frame with its result. Newer frames keep coming while the recognizer works; the
+  // join must still find the frame it was computed from (it lost 23-30% of them at 120 fps, #16). With 0 or 1
+  // threads the paced camera's waits hold the only thread, so nothing is dropped: 2 and 3 threads.
+  for (const char* threads : {"2", "3"}) {
+    auto g = test::graph(std::string(R"(
+threads: )") + threads + R"(
+streams:
+  frames: {policy: latest}
+nodes:
+  - {id: cam, type: SyntheticSource, params: {count: 150, width: 32, height: 32, fps: 500, live: true}, outputs: {FRAME: frames}}
+  - {id: slow, type: Identity, params: {sleep_ms: 4}, inputs: {IN: frames}, outputs: {OUT: x}}
+  - {id: mix, type: Blend, inputs: {A: frames, B: x}, outputs: {OUT: d}}
+)");
+    std::mutex mu;
+    std::vector<std::uint64_t> computed, joined;
+    g->observe("x", [&](const Packet& p) { std::lock_guard l(mu); computed.push_back(p.seq()); });
+    g->observe("d", [&](const Packet& p) { std::lock_guard l(mu); joined.push_back(p.seq()); });
+    RunResult r = g->run();
+    ASSERT_TRUE(r.ok) << r.stop_reason;
+    GraphStats s = g->stats();
+    EXPECT_GT(stream_stats(s, "frames", "slow").dropped, 50u) << "threads " << threads << ": the camera outran the recognizer";
+    EXPECT_EQ(joined, computed) << "threads " << threads;
+    EXPECT_EQ(stream_stats(s, "frames", "mix").unmatched, 0u) << "threads " << threads;
+    EXPECT_EQ(stream_stats(s, "x", "mix").unmatched, 0u) << "threads " << threads;
+    // Newest wins at the join too: besides the awaited frame at most the newest one waits.
+    EXPECT_LE(stream_stats(s, "frames", "mix").max_depth, 2u) << "threads " << threads;
+    const auto& q = stream_stats(s, "frames", "mix");
+    EXPECT_EQ(q.pushed, q.dropped + node_stats(s, "mix").processed) << "threads " << threads;
+  }
+}
+
 TEST(Scheduler, MaxInFlightHoldsTheSourceUntilItsFramesAreThrough) {
   for (int limit : {1, 3})
     for (const char* threads : {"0", "1", "2"}) {

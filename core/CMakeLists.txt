@@ -14,6 +14,7 @@ add_library(gestureflow_core SHARED
   src/label_track.cpp
   src/image_decode.cpp
   src/crash.cpp
+  src/image_pool.cpp
 )
 target_include_directories(gestureflow_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)

@@ -40,7 +40,8 @@ add_executable(core_tests
   core/scheduler_test.cpp
   core/basic_nodes_test.cpp
   core/cli_test.cpp
-  core/metrics_test.cpp)
+  core/metrics_test.cpp
+  core/image_pool_test.cpp)
 target_link_libraries(core_tests PRIVATE gestureflow_testing GTest::gtest GTest::gtest_main)
 gf_test_definitions(core_tests)
 add_dependencies(core_tests gestureflow gf_basic gf_test_nodes ${GF_BROKEN_TARGETS})
@@ -116,6 +117,7 @@ add_executable(pipeline_tests
   pipelines/p1_gate_test.cpp
   pipelines/p1_features_test.cpp
   pipelines/p1_classifier_test.cpp
+  pipelines/steady_state_alloc_test.cpp
   ${PROJECT_SOURCE_DIR}/plugins/skin/skin_rgb_hsv_node.cpp
   ${PROJECT_SOURCE_DIR}/plugins/gating/region_gate_p2_node.cpp
   ${PROJECT_SOURCE_DIR}/plugins/gating/region_gate_p1_node.cpp

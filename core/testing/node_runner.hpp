@@ -42,6 +42,8 @@ class NodeRunner {
   const T& last(const std::string& tag) const {
     return outputs(tag).back().get<T>();
   }
+  /// Forgets what was emitted (its packets let go, as a graph's consumers do once they are done with them).
+  void clear_outputs() { out_.clear(); }
   Status close();
 
  private:

@@ -46,7 +46,7 @@ std::array<double, 7> contour_hu(const std::vector<cv::Point>& c, bool boundary)
 }
 
 std::vector<cv::Point2f> fingertips(const std::vector<cv::Point>& c, const cv::Point2d& centroid,
-                                    const cv::Size& image, const HuTipParams& p) {
+                                    const cv::Size& image, const HuTipParams& p, cv::Mat* raster) {
   std::vector<cv::Point2f> tips;
   const int n = static_cast<int>(c.size());
   if (n < 12) return tips;
@@ -56,7 +56,13 @@ std::vector<cv::Point2f> fingertips(const std::vector<cv::Point>& c, const cv::P
   // The filled contour, rasterised once over its box: the "chord midpoint inside" test is a pixel lookup instead
   // of a pointPolygonTest over every contour point (O(n) per sharp point).
   const cv::Rect box = cv::boundingRect(c);
-  cv::Mat inside = cv::Mat::zeros(box.size(), CV_8UC1);
+  cv::Mat local;
+  cv::Mat& buf = raster ? *raster : local;
+  // A kept buffer grows to the largest box seen; this box is its top-left part.
+  if (buf.rows < box.height || buf.cols < box.width || buf.type() != CV_8UC1)
+    buf.create(std::max(buf.rows, box.height), std::max(buf.cols, box.width), CV_8UC1);
+  cv::Mat inside = buf(cv::Rect(0, 0, box.width, box.height));
+  inside.setTo(0);
   cv::drawContours(inside, std::vector<std::vector<cv::Point>>{c}, 0, cv::Scalar(255), cv::FILLED, cv::LINE_8,
                    cv::noArray(), 0, -box.tl());
   for (int i = 0; i < n; ++i) {
@@ -109,7 +115,7 @@ std::vector<cv::Point2f> fingertips(const std::vector<cv::Point>& c, const cv::P
   return tips;
 }
 
-Features contour_hu_fingertips(const HandRegions& regions, const HuTipParams& p) {
+Features contour_hu_fingertips(const HandRegions& regions, const HuTipParams& p, cv::Mat* raster) {
   Features f;
   f.names = {"hu1", "hu2", "hu3", "hu4", "hu5", "hu6", "hu7", "fingertips"};
   f.values.assign(8, 0.0);
@@ -123,7 +129,7 @@ Features contour_hu_fingertips(const HandRegions& regions, const HuTipParams& p)
     const double h = hu[static_cast<std::size_t>(i)];
     f.values[static_cast<std::size_t>(i)] = p.log ? (h == 0 ? 0.0 : -std::copysign(1.0, h) * std::log10(std::abs(h))) : h;
   }
-  f.points = fingertips(r.contour, r.centroid, regions.image_size, p);
+  f.points = fingertips(r.contour, r.centroid, regions.image_size, p, raster);
   f.values[7] = static_cast<double>(f.points.size());
   return f;
 }
@@ -159,7 +165,7 @@ Status ContourHuFingertipsNode::open(const Params& p) {
 }
 
 Status ContourHuFingertipsNode::process(ProcessContext& ctx) {
-  ctx.emit(kFeatures, contour_hu_fingertips(ctx.in(kRegions), p_));
+  ctx.emit(kFeatures, contour_hu_fingertips(ctx.in(kRegions), p_, &raster_));
   return Status::ok();
 }
 

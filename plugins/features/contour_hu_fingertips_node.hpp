@@ -24,6 +24,7 @@
 //     outputs: {FEATURES: features}
 #include <array>
 
+#include "gf/image_pool.hpp"
 #include "gf/param_schema.hpp"
 
 namespace gf {
@@ -39,11 +40,11 @@ struct HuTipParams {
 
 /// The 7 Hu moments of a contour: of its pixels (boundary) or of the polygon it encloses (region).
 std::array<double, 7> contour_hu(const std::vector<cv::Point>& contour, bool boundary);
-/// The fingertips of a hand contour (image coordinates).
+/// The fingertips of a hand contour (image coordinates). `raster`: a buffer kept between calls for the filled contour.
 std::vector<cv::Point2f> fingertips(const std::vector<cv::Point>& contour, const cv::Point2d& centroid,
-                                    const cv::Size& image, const HuTipParams& p);
+                                    const cv::Size& image, const HuTipParams& p, cv::Mat* raster = nullptr);
 /// The whole step.
-Features contour_hu_fingertips(const HandRegions& regions, const HuTipParams& p);
+Features contour_hu_fingertips(const HandRegions& regions, const HuTipParams& p, cv::Mat* raster = nullptr);
 
 class ContourHuFingertipsNode : public Node {
  public:
@@ -55,6 +56,7 @@ class ContourHuFingertipsNode : public Node {
 
  private:
   HuTipParams p_;
+  cv::Mat raster_;  // the filled contour, kept between frames
 };
 
 }  // namespace gf

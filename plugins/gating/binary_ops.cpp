@@ -4,20 +4,23 @@
 
 namespace gf {
 
-void binary_median(const cv::Mat& mask, cv::Mat& out, int k) {
+void binary_median(const cv::Mat& mask, cv::Mat& out, int k, GateScratch* s) {
   CV_Assert(mask.type() == CV_8UC1 && k % 2 == 1);
   if (k <= 1) {
     mask.copyTo(out);
     return;
   }
-  cv::Mat ones, sum;
+  cv::Mat local_ones, local_sum;
+  cv::Mat& ones = s ? s->ones : local_ones;
+  cv::Mat& sum = s ? s->sum : local_sum;
   cv::threshold(mask, ones, 0, 1, cv::THRESH_BINARY);
   cv::boxFilter(ones, sum, CV_16U, cv::Size(k, k), cv::Point(-1, -1), false, cv::BORDER_REPLICATE);
   cv::compare(sum, cv::Scalar(k * k / 2), out, cv::CMP_GT);
 }
 
-int largest_component(const cv::Mat& mask, int min_area, cv::Mat& out, int& total, int& kept) {
-  cv::Mat labels;
+int largest_component(const cv::Mat& mask, int min_area, cv::Mat& out, int& total, int& kept, GateScratch* s) {
+  cv::Mat local;
+  cv::Mat& labels = s ? s->labels : local;
   const int n = cv::connectedComponents(mask, labels, 8, CV_32S);
   std::vector<int> area(static_cast<std::size_t>(n), 0);
   for (int y = 0; y < labels.rows; ++y) {
@@ -38,7 +41,7 @@ int largest_component(const cv::Mat& mask, int min_area, cv::Mat& out, int& tota
     }
   }
   if (best == 0) {
-    out = cv::Mat::zeros(mask.size(), CV_8UC1);
+    zero_mask(out, mask.size());
     return 0;
   }
   cv::compare(labels, cv::Scalar(best), out, cv::CMP_EQ);
@@ -81,7 +84,8 @@ int components_with_stats(const cv::Mat& mask, cv::Mat& labels, cv::Mat& stats, 
 
 std::vector<cv::Point> largest_outer_contour(const cv::Mat& mask, const cv::Rect& roi, cv::Point origin) {
   std::vector<std::vector<cv::Point>> c;
-  cv::findContours(mask(roi).clone(), c, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE, roi.tl() + origin);
+  // No copy of ours: findContours leaves its input as it is (OpenCV >= 3.2) and traces a bordered copy of its own.
+  cv::findContours(mask(roi), c, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE, roi.tl() + origin);
   std::vector<cv::Point> best;
   for (auto& x : c)
     if (x.size() > best.size()) best = std::move(x);

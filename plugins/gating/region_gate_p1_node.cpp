@@ -6,12 +6,15 @@
 
 namespace gf {
 
-void region_gate_p1_labelled(const cv::Mat& skin, const GateP1Params& p, cv::Mat& hand, HandRegions& regions) {
+void region_gate_p1_labelled(const cv::Mat& skin, const GateP1Params& p, cv::Mat& hand, HandRegions& regions,
+                             GateScratch* s) {
   regions = HandRegions();
   regions.image_size = skin.size();
-  cv::Mat labels, stats, centroids;
+  GateScratch local;
+  GateScratch& b = s ? *s : local;
+  cv::Mat &labels = b.labels, &stats = b.stats, &centroids = b.centroids;
   const int n = components_with_stats(skin, labels, stats, centroids);  // = cv::connectedComponentsWithStats
-  hand = cv::Mat::zeros(skin.size(), CV_8UC1);
+  zero_mask(hand, skin.size());
   if (n <= 1) {
     regions.reject_reason = "no_skin";
     return;
@@ -52,13 +55,15 @@ void region_gate_p1_labelled(const cv::Mat& skin, const GateP1Params& p, cv::Mat
 // labels of at least min_area pixels (a handful, where an Otsu mask has thousands of specks) get a box, from their
 // own masks, and the winner its centroid. A contour-based search (findContours) was tried first: faster on clean
 // masks, but 10-70 ms on speckled ones (tens of thousands of borders), where labelling stays near 1 ms.
-void region_gate_p1(const cv::Mat& skin, const GateP1Params& p, cv::Mat& hand, HandRegions& regions) {
+void region_gate_p1(const cv::Mat& skin, const GateP1Params& p, cv::Mat& hand, HandRegions& regions, GateScratch* s) {
   regions = HandRegions();
   regions.image_size = skin.size();
-  cv::Mat labels;
+  GateScratch local;
+  GateScratch& b = s ? *s : local;
+  cv::Mat& labels = b.labels;
   const int n = cv::connectedComponents(skin, labels, 8, CV_32S);
-  hand = cv::Mat::zeros(skin.size(), CV_8UC1);
   if (n <= 1) {
+    zero_mask(hand, skin.size());
     regions.reject_reason = "no_skin";
     return;
   }
@@ -87,16 +92,17 @@ void region_gate_p1(const cv::Mat& skin, const GateP1Params& p, cv::Mat& hand, H
   for (int i = 1; i < n; ++i)
     if (area[static_cast<std::size_t>(i)] >= min_area) big_labels.push_back(i);
   if (big_labels.empty()) {
+    zero_mask(hand, skin.size());
     regions.reject_reason = "too_small";
     return;
   }
   // Many large regions (each at least min_area): the whole-image stats pass costs less than a mask per region.
-  if (big_labels.size() > 8) return region_gate_p1_labelled(skin, p, hand, regions);
+  if (big_labels.size() > 8) return region_gate_p1_labelled(skin, p, hand, regions, &b);
   // The gates in order, as region_gate_p1_labelled, each large label's box from its own mask.
   int best = 0;
   cv::Rect best_box;
   bool any_shaped = false;
-  cv::Mat m;
+  cv::Mat& m = b.region;
   for (int label : big_labels) {
     cv::compare(labels, cv::Scalar(label), m, cv::CMP_EQ);
     const cv::Rect box = cv::boundingRect(m);
@@ -108,12 +114,17 @@ void region_gate_p1(const cv::Mat& skin, const GateP1Params& p, cv::Mat& hand, H
     if (!best || area[static_cast<std::size_t>(label)] > area[static_cast<std::size_t>(best)]) {
       best = label;
       best_box = box;
-      cv::swap(m, hand);  // the winner's mask is the hand (m gets a buffer of its own at the next compare)
     }
   }
   if (!best) {
+    zero_mask(hand, skin.size());
     regions.reject_reason = !any_shaped ? "aspect" : "touches_border";
     return;
+  }
+  if (best == big_labels.back()) {
+    m.copyTo(hand);  // the last mask made is the winner's
+  } else {
+    cv::compare(labels, cv::Scalar(best), hand, cv::CMP_EQ);
   }
   // The centroid from the hand's moments: sums of whole numbers over a 0/1 mask (exact in a double), so m10 / m00
   // is the same double as a pixel-by-pixel sum gives.
@@ -155,9 +166,11 @@ Status RegionGateP1Node::open(const Params& p) {
 }
 
 Status RegionGateP1Node::process(ProcessContext& ctx) {
+  const cv::Mat& skin = ctx.in(kMask).mask;
   Mask hand;
+  hand.mask = hands_.get(skin.size(), CV_8UC1);
   HandRegions regions;
-  region_gate_p1(ctx.in(kMask).mask, p_, hand.mask, regions);
+  region_gate_p1(skin, p_, hand.mask, regions, &scratch_);
   ctx.emit(kHand, std::move(hand));
   ctx.emit(kRegions, std::move(regions));
   return Status::ok();

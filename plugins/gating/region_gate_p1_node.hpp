@@ -18,6 +18,8 @@
 //     params: {border: keep}
 //     inputs: {MASK: skin}
 //     outputs: {MASK: hand, REGIONS: regions}
+#include "binary_ops.hpp"
+#include "gf/image_pool.hpp"
 #include "gf/param_schema.hpp"
 
 namespace gf {
@@ -31,10 +33,12 @@ struct GateP1Params {
 };
 
 /// The whole step on one mask: the components labelled, only those of min_area pixels or more measured.
-void region_gate_p1(const cv::Mat& skin, const GateP1Params& p, cv::Mat& hand, HandRegions& regions);
+/// `hand` gets every pixel written (a buffer of the right size is kept); `s`: buffers kept between frames.
+void region_gate_p1(const cv::Mat& skin, const GateP1Params& p, cv::Mat& hand, HandRegions& regions, GateScratch* s = nullptr);
 /// The same step by labelling the whole mask (cv::connectedComponentsWithStats): the same result always, slower on
 /// speckled masks (stats of every speck). Tests compare the two.
-void region_gate_p1_labelled(const cv::Mat& skin, const GateP1Params& p, cv::Mat& hand, HandRegions& regions);
+void region_gate_p1_labelled(const cv::Mat& skin, const GateP1Params& p, cv::Mat& hand, HandRegions& regions,
+                             GateScratch* s = nullptr);
 
 class RegionGateP1Node : public Node {
  public:
@@ -47,6 +51,8 @@ class RegionGateP1Node : public Node {
 
  private:
   GateP1Params p_;
+  GateScratch scratch_;
+  ImagePool hands_;
 };
 
 }  // namespace gf

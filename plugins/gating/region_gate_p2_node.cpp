@@ -6,22 +6,24 @@
 
 namespace gf {
 
-void region_gate_p2(const cv::Mat& skin, const GateP2Params& p, cv::Mat& hand, HandRegions& regions) {
+void region_gate_p2(const cv::Mat& skin, const GateP2Params& p, cv::Mat& hand, HandRegions& regions, GateScratch* s) {
   regions = HandRegions();
   regions.image_size = skin.size();
-  cv::Mat filtered;
-  binary_median(skin, filtered, p.median);
+  GateScratch local;
+  GateScratch& b = s ? *s : local;
+  cv::Mat& filtered = b.filtered;
+  binary_median(skin, filtered, p.median, &b);
   const int min_area = static_cast<int>(std::ceil(p.min_area_ratio * static_cast<double>(skin.total())));
   int total = 0, kept = 0;
-  const int area = largest_component(filtered, std::max(1, min_area), hand, total, kept);
+  const int area = largest_component(filtered, std::max(1, min_area), hand, total, kept, &b);
   if (area == 0) {
     regions.reject_reason = total == 0 ? "no_skin" : "too_small";
     return;
   }
   if (p.morph_iterations > 0 && p.morph_kernel > 1) {
     const cv::Mat k = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(p.morph_kernel, p.morph_kernel));
-    cv::dilate(hand, hand, k, cv::Point(-1, -1), p.morph_iterations);
-    cv::erode(hand, hand, k, cv::Point(-1, -1), p.morph_iterations);
+    cv::dilate(hand, b.morph, k, cv::Point(-1, -1), p.morph_iterations);
+    cv::erode(b.morph, hand, k, cv::Point(-1, -1), p.morph_iterations);
   }
   HandRegion r;
   const cv::Rect tight = scan_bounds(hand);
@@ -65,9 +67,11 @@ Status RegionGateP2Node::open(const Params& p) {
 }
 
 Status RegionGateP2Node::process(ProcessContext& ctx) {
+  const cv::Mat& skin = ctx.in(kMask).mask;
   Mask hand;
+  hand.mask = hands_.get(skin.size(), CV_8UC1);
   HandRegions regions;
-  region_gate_p2(ctx.in(kMask).mask, p_, hand.mask, regions);
+  region_gate_p2(skin, p_, hand.mask, regions, &scratch_);
   ctx.emit(kHand, std::move(hand));
   ctx.emit(kRegions, std::move(regions));
   return Status::ok();

@@ -18,6 +18,8 @@
 //     type: RegionGateP2
 //     inputs: {MASK: skin}
 //     outputs: {MASK: hand, REGIONS: regions}
+#include "binary_ops.hpp"
+#include "gf/image_pool.hpp"
 #include "gf/param_schema.hpp"
 
 namespace gf {
@@ -31,7 +33,8 @@ struct GateP2Params {
 };
 
 /// The whole step on one mask (also the straight-line reference's call).
-void region_gate_p2(const cv::Mat& skin, const GateP2Params& p, cv::Mat& hand, HandRegions& regions);
+/// `hand` gets every pixel written (a buffer of the right size is kept); `s`: buffers kept between frames.
+void region_gate_p2(const cv::Mat& skin, const GateP2Params& p, cv::Mat& hand, HandRegions& regions, GateScratch* s = nullptr);
 
 class RegionGateP2Node : public Node {
  public:
@@ -44,6 +47,8 @@ class RegionGateP2Node : public Node {
 
  private:
   GateP2Params p_;
+  GateScratch scratch_;
+  ImagePool hands_;
 };
 
 }  // namespace gf

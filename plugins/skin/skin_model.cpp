@@ -31,8 +31,9 @@ cv::Mat similarity_lut(const SkinGaussian& g) {
   return lut;
 }
 
-void similarity_map(const cv::Mat& bgr, const cv::Mat& lut, cv::Mat& out) {
-  cv::Mat ycrcb;
+void similarity_map(const cv::Mat& bgr, const cv::Mat& lut, cv::Mat& out, cv::Mat* scratch) {
+  cv::Mat local;
+  cv::Mat& ycrcb = scratch ? *scratch : local;
   cv::cvtColor(bgr, ycrcb, cv::COLOR_BGR2YCrCb);  // channels: Y, Cr, Cb
   out.create(bgr.size(), CV_8UC1);
   for (int y = 0; y < bgr.rows; ++y) {

@@ -20,7 +20,7 @@ std::string check_model(const SkinGaussian& g);
 /// lut.at<uchar>(cb, cr) = round(255 * p(cb, cr)).
 cv::Mat similarity_lut(const SkinGaussian& g);
 /// The similarity image of a BGR frame (CV_8UC1), through OpenCV's YCrCb conversion and the table.
-void similarity_map(const cv::Mat& bgr, const cv::Mat& lut, cv::Mat& out);
+void similarity_map(const cv::Mat& bgr, const cv::Mat& lut, cv::Mat& out, cv::Mat* ycrcb = nullptr);  // ycrcb: a scratch buffer kept between calls
 
 struct SkinFit {
   SkinGaussian model;

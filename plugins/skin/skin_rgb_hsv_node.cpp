@@ -59,8 +59,10 @@ Status SkinRgbHsvNode::open(const Params& p) {
 }
 
 Status SkinRgbHsvNode::process(ProcessContext& ctx) {
+  const cv::Mat& bgr = ctx.in(kFrame).bgr;
   Mask m;
-  skin_rgb_hsv(ctx.in(kFrame).bgr, m.mask, p_.h_min, p_.h_max, p_.s_min, p_.s_max);
+  m.mask = masks_.get(bgr.size(), CV_8UC1);  // every pixel written
+  skin_rgb_hsv(bgr, m.mask, p_.h_min, p_.h_max, p_.s_min, p_.s_max);
   ctx.emit(kMask, std::move(m));
   return Status::ok();
 }

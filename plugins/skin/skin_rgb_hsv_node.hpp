@@ -19,6 +19,7 @@
 //     outputs: {MASK: skin}
 #include <opencv2/core.hpp>
 
+#include "gf/image_pool.hpp"
 #include "gf/param_schema.hpp"
 
 namespace gf {
@@ -41,6 +42,7 @@ class SkinRgbHsvNode : public Node {
 
  private:
   SkinRgbHsvParams p_;
+  ImagePool masks_;
 };
 
 }  // namespace gf

@@ -134,13 +134,14 @@ Status SkinYCbCrOtsuNode::open(const Params& p) {
 }
 
 Status SkinYCbCrOtsuNode::process(ProcessContext& ctx) {
-  cv::Mat sim;
-  similarity_map(ctx.in(kFrame).bgr, lut_, sim);
+  const cv::Mat& bgr = ctx.in(kFrame).bgr;
+  similarity_map(bgr, lut_, sim_, &ycrcb_);
   Mask m;
+  m.mask = masks_.get(bgr.size(), CV_8UC1);  // every pixel written by the threshold
   if (threshold_ > 0)
-    cv::threshold(sim, m.mask, threshold_, 255, cv::THRESH_BINARY);
+    cv::threshold(sim_, m.mask, threshold_, 255, cv::THRESH_BINARY);
   else
-    cv::threshold(sim, m.mask, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
+    cv::threshold(sim_, m.mask, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
   ctx.emit(kMask, std::move(m));
   return Status::ok();
 }

@@ -15,6 +15,7 @@
 //     type: SkinYCbCrOtsu
 //     inputs: {FRAME: frames}
 //     outputs: {MASK: skin}
+#include "gf/image_pool.hpp"
 #include "gf/param_schema.hpp"
 #include "skin_model.hpp"
 
@@ -39,6 +40,8 @@ class SkinYCbCrOtsuNode : public Node {
  private:
   cv::Mat lut_;
   int threshold_ = 0;
+  cv::Mat ycrcb_, sim_;  // per-frame scratch, kept
+  ImagePool masks_;
 };
 
 /// The skin model file the trainer writes and the node reads (`gestureflow_model: 1, kind: skin_gaussian`).

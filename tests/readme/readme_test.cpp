@@ -94,8 +94,12 @@ TEST(Readme, EveryGestureflowCommandRunsAsWritten) {
       cmd += " --quick";
       what = "short version";
     }
-    if (has(cmd, "soak --minutes 30")) {  // the soak's own ctest (soak_short) runs 2 minutes with its checks
-      cmd = std::regex_replace(cmd, std::regex("--minutes 30"), "--minutes 0.5 --sample 5 --warmup 10 --max-drift 100");
+    // The soak's own ctest (soak_short: 2 minutes, warm-up 40 s) makes its memory and latency checks. Here the line
+    // only has to run: in 30 s the heap is still filling to its working set (RSS climbs for the first ~40 s, then
+    // stays flat), so neither a growth nor a drift limit means anything.
+    if (has(cmd, "soak --minutes 30")) {
+      cmd = std::regex_replace(cmd, std::regex("--minutes 30"),
+                               "--minutes 0.5 --sample 5 --warmup 10 --max-drift 100 --max-growth 100");
       what = "short version";
     }
     const bool needs_camera = has(cmd, "--source camera") || has(cmd, "p2_ros.yaml") || has(cmd, "p2_ros2.yaml");

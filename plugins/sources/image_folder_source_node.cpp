@@ -2,6 +2,7 @@
 
 #include "gf/image_decode.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdlib>
 #include <fstream>
@@ -32,6 +33,7 @@ struct ImageFolderSourceParams {
   long long limit = 0;
   double fps = 30;
   double max_megapixels = 100;
+  int decode_threads = 0;
   static const ParamSchema<ImageFolderSourceParams>& schema() {
     static const auto s = ParamSchema<ImageFolderSourceParams>::build([](auto& d) {
       using P = ImageFolderSourceParams;
@@ -52,6 +54,10 @@ struct ImageFolderSourceParams {
               "skip an image whose header declares more pixels than this, before decoding it (a decompression bomb)")
           .above(0)
           .at_most(10000);
+      d.field(&P::decode_threads, "decode_threads",
+              "images decoded ahead in parallel on this many threads (0 = one per core, at most 4; 1 = one at a time "
+              "in the source); frames still come in dataset order")
+          .range(0, 64);
     });
     return s;
   }
@@ -88,8 +94,17 @@ Status ImageFolderSourceNode::open(const Params& p) {
   }
   max_side_ = cfg.max_side;
   max_pixels_ = cfg.max_megapixels * 1e6;
-  limit_ = static_cast<std::size_t>(cfg.limit);
+  end_ = cfg.limit > 0 ? std::min(ds_.items.size(), static_cast<std::size_t>(cfg.limit)) : ds_.items.size();
   fps_ = cfg.fps;
+  const int threads = cfg.decode_threads > 0 ? cfg.decode_threads
+                                             : static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 4u));
+  stop_workers();  // a node opened again starts over
+  next_ = dispatched_ = skipped_ = emitted_ = 0;
+  stop_ = false;
+  if (threads > 1 && end_ > 1) {
+    ahead_ = 2 * static_cast<std::size_t>(threads);
+    for (int t = 0; t < threads; ++t) workers_.emplace_back([this] { worker(); });
+  }
   std::string counts;
   for (auto& l : ds_.labels) counts += (counts.empty() ? "" : ", ") + l + ": " + std::to_string(ds_.per_label[l]);
   log().info("dataset {}: {} images ({}){}", ds_.root, ds_.items.size(), counts,
@@ -107,31 +122,27 @@ std::vector<uchar> read_bytes(const std::string& path) {
 
 }  // namespace
 
-Status ImageFolderSourceNode::process(ProcessContext& ctx) {
-  id_ = ctx.node_id();
-  while (next_ < ds_.items.size() && (limit_ == 0 || next_ < limit_)) {
-    const std::size_t i = next_++;
-    const DatasetItem& it = ds_.items[i];
-    Frame f;
+ImageFolderSourceNode::Loaded ImageFolderSourceNode::load(std::size_t i) const {
+  const DatasetItem& it = ds_.items[i];
+  Loaded l;
+  Frame& f = l.frame;
+  try {
     const std::vector<uchar> bytes = read_bytes(it.path);
     DecodedImage img = decode_image(bytes, max_pixels_);
     if (img.over_cap) {
-      log().warn("{}: skipping {}: its header declares {} x {} pixels, over max_megapixels ({:g}); not decoded", id_, it.path,
-                 img.declared_w, img.declared_h, max_pixels_ / 1e6);
-      ++skipped_;
-      continue;
+      l.skip = fmt::format("its header declares {} x {} pixels, over max_megapixels ({:g}); not decoded", img.declared_w,
+                           img.declared_h, max_pixels_ / 1e6);
+      return l;
     }
     f.bgr = std::move(img.bgr);
     if (f.bgr.empty()) {
-      log().warn("{}: skipping {}: {}", id_, it.path, img.error.empty() ? "cannot read or decode the image" : img.error);
-      ++skipped_;
-      continue;
+      l.skip = img.error.empty() ? "cannot read or decode the image" : img.error;
+      return l;
     }
     if (!it.mask_path.empty()) {
       f.truth_mask = cv::imread(it.mask_path, cv::IMREAD_GRAYSCALE);
       if (f.truth_mask.empty() || f.truth_mask.size() != f.bgr.size()) {
-        log().warn("{}: {}: mask {} is unreadable or of another size; frame kept without mask", id_, it.path,
-                   it.mask_path);
+        l.note = "mask " + it.mask_path + " is unreadable or of another size; frame kept without mask";
         f.truth_mask.release();
       } else {
         cv::threshold(f.truth_mask, f.truth_mask, 127, 255, cv::THRESH_BINARY);
@@ -142,10 +153,68 @@ Status ImageFolderSourceNode::process(ProcessContext& ctx) {
       cv::resize(f.bgr, f.bgr, cv::Size(), k, k, cv::INTER_AREA);
       if (!f.truth_mask.empty()) cv::resize(f.truth_mask, f.truth_mask, f.bgr.size(), 0, 0, cv::INTER_NEAREST);
     }
-    f.source = it.path;
-    f.label = it.label;
+  } catch (const std::exception& e) {
+    l.frame = Frame();
+    l.skip = std::string("cannot read or decode the image (") + e.what() + ")";
+    return l;
+  }
+  f.source = it.path;
+  f.label = it.label;
+  return l;
+}
+
+void ImageFolderSourceNode::worker() {
+  std::unique_lock lk(mu_);
+  for (;;) {
+    cv_.wait(lk, [&] { return stop_ || (dispatched_ < end_ && dispatched_ < next_ + ahead_); });
+    if (stop_) return;
+    const std::size_t i = dispatched_++;
+    lk.unlock();
+    Loaded l = load(i);
+    lk.lock();
+    ready_.emplace(i, std::move(l));
+    cv_.notify_all();
+  }
+}
+
+void ImageFolderSourceNode::stop_workers() {
+  {
+    std::lock_guard lk(mu_);
+    stop_ = true;
+  }
+  cv_.notify_all();
+  for (auto& t : workers_) t.join();
+  workers_.clear();
+  ready_.clear();
+}
+
+ImageFolderSourceNode::~ImageFolderSourceNode() { stop_workers(); }
+
+Status ImageFolderSourceNode::process(ProcessContext& ctx) {
+  id_ = ctx.node_id();
+  while (next_ < end_) {
+    const std::size_t i = next_;
+    Loaded l;
+    if (workers_.empty()) {
+      l = load(i);
+      ++next_;
+    } else {
+      std::unique_lock lk(mu_);
+      cv_.wait(lk, [&] { return ready_.count(i) != 0; });
+      auto it = ready_.find(i);
+      l = std::move(it->second);
+      ready_.erase(it);
+      ++next_;
+      cv_.notify_all();  // room ahead for the workers
+    }
+    if (!l.note.empty()) log().warn("{}: {}: {}", id_, ds_.items[i].path, l.note);
+    if (!l.skip.empty()) {
+      log().warn("{}: skipping {}: {}", id_, ds_.items[i].path, l.skip);
+      ++skipped_;
+      continue;
+    }
     ctx.set_clock(i, static_cast<double>(i) / fps_);
-    ctx.emit(kFrame, std::move(f));
+    ctx.emit(kFrame, std::move(l.frame));
     ++emitted_;
     return Status::ok();
   }
@@ -153,6 +222,7 @@ Status ImageFolderSourceNode::process(ProcessContext& ctx) {
 }
 
 Status ImageFolderSourceNode::close() {
+  stop_workers();
   if (skipped_) log().warn("{}: {} of {} images skipped (unreadable)", id_, skipped_, emitted_ + skipped_);
   return Status::ok();
 }

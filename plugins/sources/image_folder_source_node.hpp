@@ -16,8 +16,15 @@
 //     type: ImageFolderSource
 //     params: {path: ../shared/data/sign-language-digits/Dataset, classes: ["0", "1", "2", "3", "4", "5"]}
 //     outputs: {FRAME: frames}
+#include <condition_variable>
+#include <map>
+#include <mutex>
+#include <thread>
+#include <vector>
+
 #include "gf/dataset.hpp"
 #include "gf/node.hpp"
+#include "gf/types.hpp"
 
 namespace gf {
 
@@ -27,13 +34,31 @@ class ImageFolderSourceNode : public Node {
   Status open(const Params& p) override;
   Status process(ProcessContext& ctx) override;
   Status close() override;
+  ~ImageFolderSourceNode() override;
 
  private:
+  // One item read, decoded, its mask attached and shrunk; or why it is skipped (the warning's text).
+  struct Loaded {
+    Frame frame;
+    std::string skip, note;  // note: a warning about a frame that is kept (its mask)
+  };
+  Loaded load(std::size_t i) const;  // reads only what open() set: safe on any thread
+  void worker();
+  void stop_workers();
+
   Dataset ds_;
-  std::size_t next_ = 0, limit_ = 0, skipped_ = 0, emitted_ = 0;
+  std::size_t next_ = 0, end_ = 0, skipped_ = 0, emitted_ = 0;
   int max_side_ = 0;
   double fps_ = 30, max_pixels_ = 100e6;
   std::string id_;
+  // Decoding ahead on decode_threads threads, at most 2 per thread ahead of the frame being emitted; frames are
+  // emitted in dataset order whatever order they finish in.
+  std::vector<std::thread> workers_;
+  std::mutex mu_;
+  std::condition_variable cv_;
+  std::map<std::size_t, Loaded> ready_;
+  std::size_t dispatched_ = 0, ahead_ = 0;
+  bool stop_ = false;
 };
 
 }  // namespace gf

@@ -12,8 +12,11 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <condition_variable>
+#include <deque>
 #include <mutex>
 #include <set>
+#include <thread>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -485,9 +488,9 @@ struct Partial {
   Packet mask, regions, features;
 };
 
-// The frame's overlay as PNG bytes in w.png, also written to --overlays DIR/PIPELINE/ when asked.
+// The frame's overlay as JPEG bytes in w.jpeg (when `jpeg`), also written to --overlays DIR/PIPELINE/ when asked.
 void draw_worst(Worst& w, const Frame& frame, const Gesture& gs, const Partial& part, const std::string& overlays,
-                const std::string& pipeline) {
+                const std::string& pipeline, bool jpeg = true) {
   OverlayInputs oi;
   oi.frame = &frame;
   oi.gesture = &gs;
@@ -496,8 +499,10 @@ void draw_worst(Worst& w, const Frame& frame, const Gesture& gs, const Partial& 
   if (!part.features.empty()) oi.features = &part.features.get<Features>();
   cv::Mat img = draw_overlay(oi);
   std::vector<uchar> buf;
-  cv::imencode(".jpg", img, buf, {cv::IMWRITE_JPEG_QUALITY, 90});
-  w.jpeg.assign(buf.begin(), buf.end());
+  if (jpeg) {
+    cv::imencode(".jpg", img, buf, {cv::IMWRITE_JPEG_QUALITY, 90});
+    w.jpeg.assign(buf.begin(), buf.end());
+  }
   if (overlays.empty()) return;
   cv::imencode(".png", img, buf);
   const ResultRecord& r = w.rec;
@@ -541,6 +546,92 @@ void collect_failures(const RunResult& rr, const SourcePlan& sp, std::vector<Ent
   }
 }
 
+// Draws and encodes the gallery's and --overlays' pictures on a thread of its own, so drawing is not on the graph's
+// threads (the pipelines' measured path). A gallery candidate is in its pipeline's buckets already (they keep the
+// worst few whatever order they come in); by the time its turn comes it may have been pushed out by worse ones, and
+// then it is not drawn at all (with --overlays only its file is written). At most `kMaxQueued` pictures wait (each
+// holds its frame); past that the observer waits for the drawer.
+class Drawer {
+ public:
+  struct Job {
+    Worst w;
+    Frame frame;
+    Gesture gs;
+    Partial part;
+    Buckets* buckets = nullptr;  // the candidate's buckets (nullptr: --overlays only)
+    std::string pipeline;
+  };
+  Drawer(std::mutex& buckets_mu, const std::string& overlays)
+      : buckets_mu_(buckets_mu), overlays_(overlays), thread_([this] { loop(); }) {}
+  ~Drawer() { finish(); }
+  void add(Job j) {
+    std::unique_lock lk(mu_);
+    room_.wait(lk, [&] { return q_.size() < kMaxQueued; });
+    q_.push_back(std::move(j));
+    cv_.notify_one();
+  }
+  /// Draws what is queued and stops the thread.
+  void finish() {
+    {
+      std::lock_guard lk(mu_);
+      done_ = true;
+    }
+    cv_.notify_one();
+    if (thread_.joinable()) thread_.join();
+  }
+  std::size_t drawn() const { return drawn_; }
+  std::size_t skipped() const { return skipped_; }
+
+ private:
+  static constexpr std::size_t kMaxQueued = 64;
+  // The candidate's entry in its bucket, if it is still one of the worst few (call with buckets_mu_ held).
+  static Worst* member(Buckets& b, const Worst& w) {
+    auto it = b.find(bucket_of(w.rec));
+    if (it == b.end()) return nullptr;
+    for (Worst& x : it->second.best)
+      if (x.rec.frame == w.rec.frame) return &x;
+    return nullptr;
+  }
+  void loop() {
+    std::unique_lock lk(mu_);
+    for (;;) {
+      cv_.wait(lk, [&] { return done_ || !q_.empty(); });
+      if (q_.empty()) return;  // done, and nothing left
+      Job j = std::move(q_.front());
+      q_.pop_front();
+      room_.notify_one();
+      lk.unlock();
+      bool in_gallery = false;
+      if (j.buckets) {
+        std::lock_guard blk(buckets_mu_);
+        in_gallery = member(*j.buckets, j.w) != nullptr;
+      }
+      if (in_gallery || !overlays_.empty()) {
+        draw_worst(j.w, j.frame, j.gs, j.part, overlays_, j.pipeline, in_gallery);
+        ++drawn_;
+      } else {
+        ++skipped_;
+      }
+      if (in_gallery) {
+        std::lock_guard blk(buckets_mu_);
+        if (Worst* m = member(*j.buckets, j.w)) {
+          m->jpeg = std::move(j.w.jpeg);
+          m->file = j.w.file;
+        }
+      }
+      lk.lock();
+    }
+  }
+  std::mutex& buckets_mu_;
+  std::string overlays_;
+  std::mutex mu_;
+  std::condition_variable cv_, room_;
+  std::deque<Job> q_;
+  bool done_ = false;
+  std::size_t drawn_ = 0, skipped_ = 0;
+  std::thread thread_;
+};
+
 // Runs the merged graph, turning every pipeline's gesture into a ResultRecord (a results file's fields).
 RunOutcome run_live(const SourcePlan& sp, std::vector<Entry*>& live, const CompareArgs& a) {
   RunOutcome out;
@@ -570,6 +661,8 @@ RunOutcome run_live(const SourcePlan& sp, std::vector<Entry*>& live, const Compa
   }();
   Progress bar("compare", total);
   const bool want_images = a.gallery > 0 || !a.overlays.empty();
+  std::optional<Drawer> drawer;
+  if (want_images) drawer.emplace(mu, a.overlays);
 
   graph->observe(kFrames, [&](const Packet& p) {
     const Frame& f = p.get<Frame>();
@@ -643,11 +736,13 @@ RunOutcome run_live(const SourcePlan& sp, std::vector<Entry*>& live, const Compa
         keep = admits(en.buckets, w, a.gallery);
         draw = !frame.bgr.empty() && (keep || !a.overlays.empty());
       }
-      if (draw) draw_worst(w, frame, gs, part, a.overlays, en.name);
-      std::lock_guard<std::mutex> lk(mu);
-      if (keep) insert(en.buckets, std::move(w), a.gallery);
-      en.records.push_back(std::move(r));
-      bar.update(static_cast<long long>(++records / live.size()));
+      {
+        std::lock_guard<std::mutex> lk(mu);
+        if (keep) insert(en.buckets, w, a.gallery);  // its picture comes from the drawer
+        en.records.push_back(std::move(r));
+        bar.update(static_cast<long long>(++records / live.size()));
+      }
+      if (draw) drawer->add({std::move(w), std::move(frame), gs, std::move(part), keep ? &en.buckets : nullptr, en.name});
     });
   }
   if (!a.overlays.empty()) {
@@ -661,6 +756,7 @@ RunOutcome run_live(const SourcePlan& sp, std::vector<Entry*>& live, const Compa
     StopOnSignal on_signal(graph.get());
     rr = graph->run(ro_opts);
   }
+  if (drawer) drawer->finish();  // the pictures still queued
   bar.done();
   const GraphStats st = graph->stats();
   out.wall_s = st.wall_s;

@@ -111,9 +111,13 @@ Rows summary_rows(const json& rep) {
       row(std::string(k == std::string("iou") ? "mask IoU" : k == std::string("pixel_precision") ? "pixel precision" : "pixel recall"),
           [&](const json& p) { return p["segmentation"].is_null() ? std::string("-") : fmt("%.3f", p["segmentation"][k]); });
   }
+  // The pipeline's own time on a frame first (its nodes' process() times: the same whatever else runs beside it
+  // and in whatever order the pipelines are listed), then end to end in the shared graph (with the waits for the
+  // cores behind the other pipelines' nodes).
+  for (const char* k : {"median", "p95", "p99", "max"})
+    row(std::string("pipeline ms ") + k, [&](const json& p) { return ms(p["latency_ms"]["pipeline"][k]); });
   for (const char* k : {"median", "p95", "p99", "max"})
     row(std::string("e2e ms ") + k, [&](const json& p) { return ms(p["latency_ms"]["e2e"][k]); });
-  row("pipeline ms median", [](const json& p) { return ms(p["latency_ms"]["pipeline"]["median"]); });
   row("fps (1 core)", [](const json& p) { return fmt("%.0f", p["fps"]); });
   row("model", model_cell);
   row("failed frames", [](const json& p) { return std::to_string(p["failed_frames"].size()); });

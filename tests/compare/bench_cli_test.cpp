@@ -34,6 +34,9 @@ TEST(BenchCli, ASmallRunReportsEveryVariantAgainstTheReference) {
     SCOPED_TRACE(run["pipeline"].get<std::string>() + " " + std::to_string(run["width"].get<int>()));
     ASSERT_EQ(run["variants"].size(), 3u);  // reference, threads 0, threads 2
     EXPECT_EQ(run["variants"][0]["variant"], "reference");
+    // The counting allocator sees images: the reference allocates its masks every frame.
+    const double ref_images = run["variants"][0]["image_allocations_per_frame"].get<double>();
+    EXPECT_GT(ref_images, 0.5);
     for (const json& v : run["variants"]) {
       EXPECT_GT(v["ms_per_frame"]["median"].get<double>(), 0);
       EXPECT_LE(v["ms_per_frame"]["min"].get<double>(), v["ms_per_frame"]["max"].get<double>());
@@ -48,8 +51,48 @@ TEST(BenchCli, ASmallRunReportsEveryVariantAgainstTheReference) {
       EXPECT_GE(v["agreement_with_reference"].get<double>(), 0.4);
       // Each stage of the graph is one of the pipeline's nodes, with its median and p99.
       for (const auto& [name, s] : v["stages"].items()) EXPECT_LE(s["median_ms"].get<double>(), s["p99_ms"].get<double>() + 1e-9) << name;
-      // Every frame allocates (the frame's masks): the counting allocator sees the nodes' images.
-      EXPECT_GT(v["image_allocations_per_frame"].get<double>(), 0.5);
+      // The nodes reuse their images (pools, kept scratch): fewer than the reference even in these short runs,
+      // where filling the pools is a good part of the count (SteadyState.* checks 0 once warm). One thread only:
+      // with more, how many frames are in flight at once (so how many buffers a pool needs) is the scheduler's.
+      if (v["threads"] == 0) {
+        EXPECT_LT(v["image_allocations_per_frame"].get<double>(), ref_images);
+      }
+    }
+  }
+}
+
+TEST(BenchCli, LiveRunsLoseNoComputedResultAndBoundTheLatency) {
+  // A camera at 120 and at 1000 frames/s into P1 and into both pipelines side by side, 2 threads, 640x480: at 1000
+  // the graph is slower than the camera, so the `latest` stream drops frames; every gesture computed must still
+  // reach the sink beside its frame (where a results writer sits).
+  TempDir dir("gf_bench_live");
+  std::string out;
+  ASSERT_EQ(shell(bench_cmd("--live 120,1000 --quick --threads 2 --pipelines p1,side_by_side --scenes 6 --json " +
+                            q(dir.str("live.json"))),
+                  out),
+            0)
+      << out;
+  EXPECT_NE(out.find("side_by_side at 640x480, live"), std::string::npos) << out;
+  EXPECT_NE(out.find("lost results: 0"), std::string::npos) << out;
+  const json j = json::parse(read_file(dir.str("live.json")));
+  ASSERT_EQ(j["runs"].size(), 2u);
+  for (const json& run : j["runs"]) {
+    SCOPED_TRACE(run["pipeline"].get<std::string>());
+    ASSERT_EQ(run["live"].size(), 2u);
+    for (const json& r : run["live"]) {
+      const double fps = r["fps"].get<double>();
+      SCOPED_TRACE(fps);
+      EXPECT_EQ(r["captured"].get<int>(), static_cast<int>(1.5 * fps));
+      EXPECT_GT(r["computed"].get<int>(), 10);
+      EXPECT_EQ(r["lost"].get<int>(), 0);
+      EXPECT_EQ(r["joined"].get<int>(), r["computed"].get<int>());
+      EXPECT_LE(r["frames_max_depth"].get<int>(), 2);
+      EXPECT_GT(r["latency_ms"]["median"].get<double>(), 0);
+      EXPECT_LE(r["latency_ms"]["median"].get<double>(), r["latency_ms"]["p99"].get<double>());
+      EXPECT_GT(r["compute_ms"].get<double>(), 0);
+      if (fps == 1000) {
+        EXPECT_GT(r["dropped"].get<int>(), 0) << "the camera outran the graph";
+      }
     }
   }
 }
@@ -62,6 +105,8 @@ TEST(BenchCli, BadArgumentsAreNamed) {
   EXPECT_NE(out.find("error: --threads: 'many' is not a thread count (0 = the calling thread) or 'all'"), std::string::npos) << out;
   EXPECT_EQ(shell(bench_cmd("--pipelines p3"), out), 2) << out;
   EXPECT_NE(out.find("error: --pipelines: 'p3' is not one of p1, p2, side_by_side"), std::string::npos) << out;
+  EXPECT_EQ(shell(bench_cmd("--live 30,fast"), out), 2) << out;
+  EXPECT_NE(out.find("error: --live: 'fast' is not a frame rate (1 to 1000 frames/s), e.g. --live 30,60,120"), std::string::npos) << out;
   EXPECT_EQ(shell(std::string(GF_CLI) + " bench --dir /nonexistent 2>&1", out), 2) << out;
   EXPECT_NE(out.find("error: /nonexistent/include/p1_tips_core.yaml: not found"), std::string::npos) << out;
 }

@@ -90,8 +90,8 @@ TEST(Readme, EveryGestureflowCommandRunsAsWritten) {
       cmd = std::regex_replace(cmd, std::regex("--sequences 100"), "--sequences 2");
       what = "short version";
     }
-    if (cmd == "gestureflow bench") {  // the full run takes ~8 min; --quick is the same code on 2 sizes
-      cmd += " --quick";
+    if (cmd == "gestureflow bench" || cmd.rfind("gestureflow bench --live", 0) == 0) {
+      cmd += " --quick";  // the full runs take ~8 and ~5 min; --quick is the same code on fewer sizes and threads
       what = "short version";
     }
     // The soak's own ctest (soak_short: 2 minutes, warm-up 40 s) makes its memory and latency checks. Here the line
@@ -137,6 +137,7 @@ TEST(Readme, EveryGestureflowCommandRunsAsWritten) {
     if (has(cmd, "--show")) { EXPECT_TRUE(has(out, "no display")) << out; }
     if (has(cmd, "--watch")) { EXPECT_TRUE(has(out, "watching ")) << out; }
     if (has(cmd, "bench --quick")) { EXPECT_TRUE(has(out, "side_by_side at 640x480")) << out; }
+    if (has(cmd, "bench --live")) { EXPECT_TRUE(has(out, "side_by_side at 640x480, live") && has(out, "lost results: 0")) << out; }
     if (has(cmd, "--stats")) { EXPECT_TRUE(has(out, "median_us")) << out; }
     if (has(cmd, "synth --out data/synth")) { EXPECT_TRUE(fs::exists(work / "data/synth/manifest.csv")); }
     if (has(cmd, "--html out/compare.html")) { EXPECT_TRUE(fs::exists(work / "out/compare.html")); }

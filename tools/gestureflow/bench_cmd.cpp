@@ -15,6 +15,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -41,8 +42,9 @@ namespace {
 
 struct BenchArgs {
   std::string sizes = "320x240,640x480,1280x720,1920x1080", threads = "0,1,all", pipelines = "p1,p2,side_by_side";
-  std::string dir = "pipelines", json;
+  std::string dir = "pipelines", json, live;
   int frames = 300, reps = 5, scenes = 24;
+  double seconds = 5;
   unsigned seed = 11;
   bool quick = false;
 };
@@ -246,6 +248,107 @@ bool run_graph(const GraphConfig& cfg, const PipelineDef& def, int count, Rep& r
   return true;
 }
 
+std::string fmt(double v, int prec = 2) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f", prec, v);
+  return b;
+}
+
+// ---- live: a paced camera ---------------------------------------------------------------------------------
+
+struct LiveRun {
+  int threads = 0;
+  double rate = 0;
+  std::uint64_t captured = 0, computed = 0, joined = 0, lost = 0;
+  double latency_median_ms = 0, latency_p99_ms = 0, compute_ms = 0, drift = 0;
+  double real_fps = 0;  // frames captured over the run's wall time: below the rate where the camera waited
+  std::size_t max_depth = 0;  // the deepest queue of the camera's stream
+};
+
+// The pipeline on a camera paced at `rate` frames/s for `seconds`: the camera's stream `latest` (as a live camera's
+// is), and per gesture stream a sink that pairs it with the frame, where a results writer sits.
+bool run_live(const PipelineDef& def, const std::string& dir, int threads, double rate, double seconds, LiveRun& out,
+              std::string& error) {
+  const int count = std::max(1, static_cast<int>(std::lround(rate * seconds)));
+  std::string yaml = "name: bench_live_" + def.name + "\nthreads: " + std::to_string(threads) + "\ninclude: [";
+  for (std::size_t i = 0; i < def.includes.size(); ++i)
+    yaml += (i ? ", " : "") + (fs::absolute(fs::path(dir) / "include" / def.includes[i])).string();
+  yaml += "]\nstreams:\n  frames: {policy: latest}\nnodes:\n  - {id: src, type: " + gf::bench::ReplaySource::camera_spec().type +
+          ", params: {count: " + std::to_string(count) + ", fps: " + fmt(rate, 3) + "}, outputs: {FRAME: frames}}\n";
+  for (std::size_t k = 0; k < def.gestures.size(); ++k)
+    yaml += "  - {id: sink" + std::to_string(k) + ", type: " + gf::bench::ResultSink::spec().type + ", params: {slot: " +
+            std::to_string(k) + "}, inputs: {FRAME: frames, GESTURE: " + def.gestures[k] + "}}\n";
+  Diagnostics d;
+  GraphConfig cfg = parse_graph_string(yaml, "<bench live " + def.name + ">", d);
+  validate_graph(cfg, Registry::global(), d);
+  auto g = d.empty() ? Graph::create(cfg, Registry::global(), d) : nullptr;
+  if (!g) {
+    error = d.str();
+    return false;
+  }
+  auto& arrivals = gf::bench::ResultSink::arrivals();
+  for (auto& a : arrivals) a.clear();
+  std::vector<std::vector<std::uint64_t>> computed(def.gestures.size());
+  for (std::size_t k = 0; k < def.gestures.size(); ++k) {
+    computed[k].reserve(static_cast<std::size_t>(count));
+    g->observe(def.gestures[k], [&c = computed[k]](const Packet& p) { c.push_back(p.seq()); });
+  }
+  const double t0 = steady_seconds();
+  const RunResult r = g->run();
+  const double wall = steady_seconds() - t0;
+  if (!r.ok) {
+    error = r.stop_reason;
+    return false;
+  }
+  const GraphStats st = g->stats();
+  out.real_fps = wall > 0 ? count / wall : 0;
+  out.threads = threads;
+  out.rate = rate;
+  out.captured = static_cast<std::uint64_t>(count);
+  std::vector<double> lat;
+  for (std::size_t k = 0; k < def.gestures.size(); ++k) {
+    out.computed += computed[k].size();
+    out.joined += arrivals[k].size();
+    std::set<std::uint64_t> arrived;
+    for (const auto& a : arrivals[k]) {
+      arrived.insert(a.seq);
+      lat.push_back(a.latency_s * 1000);
+    }
+    for (std::uint64_t s : computed[k]) out.lost += arrived.count(s) ? 0 : 1;
+  }
+  if (!lat.empty()) {
+    out.latency_median_ms = median_of(lat);
+    out.latency_p99_ms = metrics::quantile(lat, 0.99);
+    // Backlog shows as latency that grows over the run: the last quarter's median against the first quarter's.
+    const std::size_t q = std::max<std::size_t>(1, lat.size() / 4);
+    std::vector<double> first(lat.begin(), lat.begin() + static_cast<std::ptrdiff_t>(q));
+    std::vector<double> last(lat.end() - static_cast<std::ptrdiff_t>(q), lat.end());
+    out.drift = median_of(first) > 0 ? median_of(last) / median_of(first) : 0;
+  }
+  for (const NodeStats& n : st.nodes)
+    if (n.id != "src" && n.id.rfind("sink", 0) != 0) out.compute_ms += n.latency.median_us / 1000;
+  for (const StreamStats& q : st.streams)
+    if (q.stream == "frames") out.max_depth = std::max(out.max_depth, q.max_depth);
+  return true;
+}
+
+bool parse_rates(const std::string& s, std::vector<double>& out) {
+  std::stringstream ss(s);
+  for (std::string item; std::getline(ss, item, ',');) {
+    try {
+      std::size_t used = 0;
+      const double v = std::stod(item, &used);
+      if (used != item.size() || !(v >= 1 && v <= 1000)) throw std::invalid_argument(item);
+      out.push_back(v);
+    } catch (...) {
+      std::cerr << "error: --live: '" << item << "' is not a frame rate (1 to 1000 frames/s), e.g. --live 30,60,120\n";
+      return false;
+    }
+  }
+  if (out.empty()) std::cerr << "error: --live: no frame rate given, e.g. --live 30,60,120\n";
+  return !out.empty();
+}
+
 bool parse_sizes(const std::string& s, std::vector<cv::Size>& out) {
   std::stringstream ss(s);
   for (std::string item; std::getline(ss, item, ',');) {
@@ -284,14 +387,99 @@ bool parse_threads(const std::string& s, std::vector<int>& out) {
   return !out.empty();
 }
 
-std::string fmt(double v, int prec = 2) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*f", prec, v);
-  return b;
+// The frames of one size: `scenes` medium synthetic scenes of six persons, into replay_frames().
+void render_frames(cv::Size size, int scenes, unsigned seed) {
+  frames().clear();
+  synth::Renderer r(seed);
+  synth::Options o;
+  o.difficulty = synth::Difficulty::Medium;
+  o.width = size.width;
+  o.height = size.height;
+  std::vector<synth::Person> persons;
+  for (int i = 0; i < 6; ++i) persons.push_back(r.sample_person(o));
+  for (int i = 0; i < scenes; ++i) frames().push_back(r.render(r.sample_scene(persons[static_cast<std::size_t>(i) % 6], i % 6, o)).bgr);
+}
+
+int run_live_bench(const BenchArgs& a, const std::vector<cv::Size>& sizes, const std::vector<int>& threads,
+                   const std::vector<double>& rates, const std::vector<PipelineDef>& defs) {
+  std::printf("gestureflow bench --live: %zu size(s) x %zu pipeline(s); graph with threads %s; a camera paced at %s "
+              "frames/s for %.1f s each, its stream `latest`; %u cores; malloc: %s\n",
+              sizes.size(), defs.size(), a.threads.c_str(), a.live.c_str(), a.seconds,
+              std::max(1u, std::thread::hardware_concurrency()), malloc_tuning().c_str());
+  nlohmann::json out = nlohmann::json::array();
+  std::uint64_t lost_total = 0;
+  for (const cv::Size& size : sizes) {
+    render_frames(size, a.scenes, a.seed);
+    for (const PipelineDef& def : defs) {
+      std::printf("\n%s at %dx%d, live\n", def.name.c_str(), size.width, size.height);
+      std::printf("  %-11s %7s %8s %9s %9s %8s %7s %5s %11s %9s %11s %12s %7s %6s\n", "variant", "fps in", "fps real", "captured",
+                  "computed", "dropped", "joined", "lost", "median ms", "p99 ms", "compute ms", "p99/compute", "drift",
+                  "depth");
+      nlohmann::json jr = nlohmann::json::array();
+      for (int t : threads)
+        for (double rate : rates) {
+          LiveRun lr;
+          std::string err;
+          if (!run_live(def, a.dir, t, rate, a.seconds, lr, err)) {
+            std::cerr << "error: the live " << def.name << " graph: " << err << "\n";
+            return 1;
+          }
+          lost_total += lr.lost;
+          const std::uint64_t streams = def.gestures.size();
+          const std::uint64_t dropped = lr.captured * streams - std::min(lr.captured * streams, lr.computed);
+          const double ratio = lr.compute_ms > 0 ? lr.latency_p99_ms / lr.compute_ms : 0;
+          std::printf("  %-11s %7.0f %8.1f %9llu %9llu %8llu %7llu %5llu %11s %9s %11s %12s %7s %6zu\n",
+                      ("threads: " + std::to_string(t)).c_str(), rate, lr.real_fps, static_cast<unsigned long long>(lr.captured),
+                      static_cast<unsigned long long>(lr.computed), static_cast<unsigned long long>(dropped),
+                      static_cast<unsigned long long>(lr.joined), static_cast<unsigned long long>(lr.lost),
+                      fmt(lr.latency_median_ms, 2).c_str(), fmt(lr.latency_p99_ms, 2).c_str(), fmt(lr.compute_ms, 2).c_str(),
+                      fmt(ratio, 2).c_str(), fmt(lr.drift, 2).c_str(), lr.max_depth);
+          jr.push_back({{"threads", t},
+                        {"fps", rate},
+                        {"real_fps", lr.real_fps},
+                        {"captured", lr.captured},
+                        {"computed", lr.computed},
+                        {"dropped", dropped},
+                        {"joined", lr.joined},
+                        {"lost", lr.lost},
+                        {"latency_ms", {{"median", lr.latency_median_ms}, {"p99", lr.latency_p99_ms}}},
+                        {"compute_ms", lr.compute_ms},
+                        {"p99_to_compute", ratio},
+                        {"latency_drift", lr.drift},
+                        {"frames_max_depth", lr.max_depth}});
+        }
+      out.push_back({{"pipeline", def.name}, {"width", size.width}, {"height", size.height}, {"seconds", a.seconds}, {"live", jr}});
+    }
+  }
+  std::printf("\nfps in: the camera's rate; fps real: the frames it made over the run's wall time (with threads 0 the "
+              "camera is read by the graph's one thread, so it waits for the graph instead of dropping: the rate "
+              "falls). captured: frames it made; computed: gestures computed (per gesture stream, "
+              "summed); dropped: frames the `latest` stream let go because the graph was busy; joined: gestures that "
+              "reached the sink beside their frame, where a results writer sits; lost: computed but never joined. "
+              "median/p99 ms: capture to the sink. compute ms: a frame's compute (the sum of the nodes' medians). "
+              "drift: the last quarter's median latency over the first quarter's (backlog grows it). depth: the "
+              "deepest queue of the camera's stream.\n");
+  std::printf("lost results: %llu\n", static_cast<unsigned long long>(lost_total));
+  if (!a.json.empty()) {
+    nlohmann::json doc = {{"command", "gestureflow bench --live"},
+                          {"cores", std::max(1u, std::thread::hardware_concurrency())},
+                          {"malloc", malloc_tuning()},
+                          {"seed", a.seed},
+                          {"runs", out}};
+    write_file_atomic(a.json, doc.dump(2) + "\n", "the bench's JSON");
+    std::printf("bench: wrote %s\n", a.json.c_str());
+  }
+  return lost_total == 0 ? 0 : 1;
 }
 
 int run_bench(BenchArgs a) {
-  if (a.quick) {
+  const bool live = !a.live.empty();
+  if (a.quick && live) {
+    a.sizes = "640x480";
+    a.threads = "all";
+    a.seconds = 1.5;
+    a.scenes = 12;
+  } else if (a.quick) {
     a.sizes = "320x240,640x480";
     a.threads = "0,all";
     a.frames = 60;
@@ -300,7 +488,9 @@ int run_bench(BenchArgs a) {
   }
   std::vector<cv::Size> sizes;
   std::vector<int> threads;
+  std::vector<double> rates;
   if (!parse_sizes(a.sizes, sizes) || !parse_threads(a.threads, threads)) return 2;
+  if (live && !parse_rates(a.live, rates)) return 2;
   std::vector<PipelineDef> defs;
   {
     const auto known = known_pipelines();
@@ -324,6 +514,14 @@ int run_bench(BenchArgs a) {
   if (!Registry::global().find(gf::bench::ReplaySource::spec().type))
     Registry::global().add(gf::bench::ReplaySource::spec(), [] { return std::make_unique<gf::bench::ReplaySource>(); },
                            "<gestureflow bench>");
+  if (live && !Registry::global().find(gf::bench::ResultSink::spec().type)) {
+    Registry::global().add(gf::bench::ResultSink::spec(), [] { return std::make_unique<gf::bench::ResultSink>(); },
+                           "<gestureflow bench>");
+    Registry::global().add(gf::bench::ReplaySource::camera_spec(), [] { return std::make_unique<gf::bench::ReplaySource>(); },
+                           "<gestureflow bench>");
+  }
+  if (live) return run_live_bench(a, sizes, threads, rates, defs);
+  cv::MatAllocator* const allocator_before = cv::Mat::getDefaultAllocator();
   cv::Mat::setDefaultAllocator(&counter());
   cv::setNumThreads(1);  // OpenCV's own threads off: the graph's threads are what is measured
   const bool peak_ok = reset_peak_rss();
@@ -335,16 +533,7 @@ int run_bench(BenchArgs a) {
               std::max(1u, std::thread::hardware_concurrency()), malloc_tuning().c_str());
   nlohmann::json out = nlohmann::json::array();
   for (const cv::Size& size : sizes) {
-    // The frames of this size.
-    frames().clear();
-    synth::Renderer r(a.seed);
-    synth::Options o;
-    o.difficulty = synth::Difficulty::Medium;
-    o.width = size.width;
-    o.height = size.height;
-    std::vector<synth::Person> persons;
-    for (int i = 0; i < 6; ++i) persons.push_back(r.sample_person(o));
-    for (int i = 0; i < a.scenes; ++i) frames().push_back(r.render(r.sample_scene(persons[static_cast<std::size_t>(i) % 6], i % 6, o)).bgr);
+    render_frames(size, a.scenes, a.seed);
     counter().image_bytes = static_cast<std::size_t>(size.area()) / 4;
 
     for (const PipelineDef& def : defs) {
@@ -466,7 +655,7 @@ int run_bench(BenchArgs a) {
     write_file_atomic(a.json, doc.dump(2) + "\n", "the bench's JSON");
     std::printf("bench: wrote %s\n", a.json.c_str());
   }
-  cv::Mat::setDefaultAllocator(nullptr);
+  cv::Mat::setDefaultAllocator(allocator_before);  // OpenCV 4.6 has no null default: the one before comes back
   return 0;
 }
 
@@ -483,11 +672,16 @@ std::function<int()> add_bench_command(CLI::App& app) {
   c->add_option("--scenes", a->scenes, "distinct rendered scenes the frames cycle through (default 24)")->check(CLI::Range(1, 10000));
   c->add_option("--seed", a->seed, "the scenes' seed (default 11)");
   c->add_option("--dir", a->dir, "the folder of the shipped pipelines (default 'pipelines': run from the source tree)");
-  c->add_flag("--quick", a->quick, "the short run CI does: 320x240 and 640x480, threads 0 and all, 60 frames x 2");
+  c->add_option("--live", a->live, "instead: live runs, a camera paced at these frames/s (e.g. 30,60,120) into a "
+                 "`latest` stream; capture-to-result latency, dropped frames and lost results");
+  c->add_option("--seconds", a->seconds, "seconds per live run (default 5)")->check(CLI::Range(0.1, 3600.0));
+  c->add_flag("--quick", a->quick, "the short run CI does: 320x240 and 640x480, threads 0 and all, 60 frames x 2 "
+              "(with --live: 640x480, all threads, 1.5 s per rate)");
   c->add_option("--json", a->json, "write every figure as JSON");
   c->footer("P1 is the shipped P1 through its fingertip count (include/p1_tips_core.yaml), P2 as published "
-            "(include/p2_core.yaml), side_by_side both on one stream. Figures are printed, not checked: targets and "
-            "measured tables are in docs/benchmarks.md.");
+            "(include/p2_core.yaml), side_by_side both on one stream. Timings are printed, not checked: targets and "
+            "measured tables are in docs/benchmarks.md. With --live a lost result (a gesture computed that never "
+            "reached the sink beside its frame) is an error: exit 1.");
   return [a, c]() -> int {
     if (!*c) return -1;
     return guarded([&] { return run_bench(*a); });

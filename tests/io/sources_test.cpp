@@ -55,6 +55,7 @@ struct Seen {
   std::vector<std::uint64_t> seq;
   std::vector<std::string> labels, sources;
   std::vector<cv::Size> sizes;
+  std::vector<std::uint64_t> sums;  // a checksum of each frame's pixels
   int masks = 0;
 };
 
@@ -67,6 +68,7 @@ Seen run_folder(const std::string& yaml, RunResult* result = nullptr) {
                                                       s.sources.push_back(f.source);
                                                       s.sizes.push_back(f.bgr.size());
                                                       s.masks += !f.truth_mask.empty();
+                                                      s.sums.push_back(static_cast<std::uint64_t>(cv::sum(f.bgr)[0] + 7 * cv::sum(f.bgr)[2]));
                                                     }}});
   EXPECT_TRUE(r.ok) << r.stop_reason;
   if (result) *result = r;
@@ -98,24 +100,8 @@ TEST(ImageFolderSource, ParallelDecodingGivesTheSameFramesInTheSameOrder) {
     cv::imwrite((d.path / "2" / ("IMG_2" + std::to_string(100 + i) + ".png")).string(),
                 solid(i % 5 == 0 ? 1200 : 20 + i, 30 + (i % 7) * 40, 5 * i));
   std::vector<Seen> runs;
-  std::vector<std::vector<std::uint64_t>> pixels;  // a checksum of each frame's pixels
-  for (const char* threads : {"1", "3", "0"}) {
-    std::vector<std::uint64_t> sums;
-    Seen s;
-    RunResult r = gf::test::run_yaml(folder_graph(d.str(), std::string(", decode_threads: ") + threads), nullptr,
-                                     {{"frames", [&](const Packet& p) {
-                                         const Frame& f = p.get<Frame>();
-                                         s.seq.push_back(p.seq());
-                                         s.labels.push_back(f.label.value_or("?"));
-                                         s.sources.push_back(f.source);
-                                         s.sizes.push_back(f.bgr.size());
-                                         s.masks += !f.truth_mask.empty();
-                                         sums.push_back(static_cast<std::uint64_t>(cv::sum(f.bgr)[0] + 7 * cv::sum(f.bgr)[2]));
-                                       }}});
-    ASSERT_TRUE(r.ok) << r.stop_reason;
-    runs.push_back(s);
-    pixels.push_back(sums);
-  }
+  for (const char* threads : {"1", "3", "0"})
+    runs.push_back(run_folder(folder_graph(d.str(), std::string(", decode_threads: ") + threads)));
   ASSERT_EQ(runs[0].seq.size(), 60u) << "61 image files, one corrupt";
   for (std::size_t k = 1; k < runs.size(); ++k) {
     SCOPED_TRACE(k);
@@ -124,7 +110,7 @@ TEST(ImageFolderSource, ParallelDecodingGivesTheSameFramesInTheSameOrder) {
     EXPECT_EQ(runs[k].labels, runs[0].labels);
     EXPECT_EQ(runs[k].sizes, runs[0].sizes);
     EXPECT_EQ(runs[k].masks, runs[0].masks);
-    EXPECT_EQ(pixels[k], pixels[0]);
+    EXPECT_EQ(runs[k].sums, runs[0].sums);
   }
   // A limit stops the decoding ahead too: exactly that many frames.
   Seen lim = run_folder(folder_graph(d.str(), ", decode_threads: 4, limit: 7"));

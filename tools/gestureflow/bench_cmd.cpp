@@ -254,6 +254,14 @@ std::string fmt(double v, int prec = 2) {
   return b;
 }
 
+// The pipeline's include files, comma-separated absolute paths (for a graph's `include: [...]`).
+std::string include_list(const PipelineDef& def, const std::string& dir) {
+  std::string out;
+  for (std::size_t i = 0; i < def.includes.size(); ++i)
+    out += (i ? ", " : "") + (fs::absolute(fs::path(dir) / "include" / def.includes[i])).string();
+  return out;
+}
+
 // ---- live: a paced camera ---------------------------------------------------------------------------------
 
 struct LiveRun {
@@ -271,8 +279,7 @@ bool run_live(const PipelineDef& def, const std::string& dir, int threads, doubl
               std::string& error) {
   const int count = std::max(1, static_cast<int>(std::lround(rate * seconds)));
   std::string yaml = "name: bench_live_" + def.name + "\nthreads: " + std::to_string(threads) + "\ninclude: [";
-  for (std::size_t i = 0; i < def.includes.size(); ++i)
-    yaml += (i ? ", " : "") + (fs::absolute(fs::path(dir) / "include" / def.includes[i])).string();
+  yaml += include_list(def, dir);
   yaml += "]\nstreams:\n  frames: {policy: latest}\nnodes:\n  - {id: src, type: " + gf::bench::ReplaySource::camera_spec().type +
           ", params: {count: " + std::to_string(count) + ", fps: " + fmt(rate, 3) + "}, outputs: {FRAME: frames}}\n";
   for (std::size_t k = 0; k < def.gestures.size(); ++k)
@@ -305,17 +312,22 @@ bool run_live(const PipelineDef& def, const std::string& dir, int threads, doubl
   out.threads = threads;
   out.rate = rate;
   out.captured = static_cast<std::uint64_t>(count);
-  std::vector<double> lat;
+  std::vector<std::pair<std::uint64_t, double>> by_frame;  // (frame, latency ms) of every sink
   for (std::size_t k = 0; k < def.gestures.size(); ++k) {
     out.computed += computed[k].size();
     out.joined += arrivals[k].size();
     std::set<std::uint64_t> arrived;
     for (const auto& a : arrivals[k]) {
       arrived.insert(a.seq);
-      lat.push_back(a.latency_s * 1000);
+      by_frame.emplace_back(a.seq, a.latency_s * 1000);
     }
     for (std::uint64_t s : computed[k]) out.lost += arrived.count(s) ? 0 : 1;
   }
+  // In frame order, so the drift's first and last quarters are early and late frames of every gesture stream.
+  std::stable_sort(by_frame.begin(), by_frame.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+  std::vector<double> lat;
+  lat.reserve(by_frame.size());
+  for (const auto& f : by_frame) lat.push_back(f.second);
   if (!lat.empty()) {
     out.latency_median_ms = median_of(lat);
     out.latency_p99_ms = metrics::quantile(lat, 0.99);
@@ -542,8 +554,7 @@ int run_bench(BenchArgs a) {
       std::vector<GraphConfig> cfgs;
       for (int t : threads) {
         std::string yaml = "name: bench_" + def.name + "\nthreads: " + std::to_string(t) + "\ninclude: [";
-        for (std::size_t i = 0; i < def.includes.size(); ++i)
-          yaml += (i ? ", " : "") + (fs::absolute(fs::path(a.dir) / "include" / def.includes[i])).string();
+        yaml += include_list(def, a.dir);
         yaml += "]\nnodes:\n  - {id: src, type: " + gf::bench::ReplaySource::spec().type + ", params: {count: " + std::to_string(a.frames) +
                 "}, outputs: {FRAME: frames}}\n";
         Diagnostics d;

@@ -579,8 +579,6 @@ class Drawer {
     cv_.notify_one();
     if (thread_.joinable()) thread_.join();
   }
-  std::size_t drawn() const { return drawn_; }
-  std::size_t skipped() const { return skipped_; }
 
  private:
   static constexpr std::size_t kMaxQueued = 64;
@@ -606,12 +604,7 @@ class Drawer {
         std::lock_guard blk(buckets_mu_);
         in_gallery = member(*j.buckets, j.w) != nullptr;
       }
-      if (in_gallery || !overlays_.empty()) {
-        draw_worst(j.w, j.frame, j.gs, j.part, overlays_, j.pipeline, in_gallery);
-        ++drawn_;
-      } else {
-        ++skipped_;
-      }
+      if (in_gallery || !overlays_.empty()) draw_worst(j.w, j.frame, j.gs, j.part, overlays_, j.pipeline, in_gallery);
       if (in_gallery) {
         std::lock_guard blk(buckets_mu_);
         if (Worst* m = member(*j.buckets, j.w)) {
@@ -628,7 +621,6 @@ class Drawer {
   std::condition_variable cv_, room_;
   std::deque<Job> q_;
   bool done_ = false;
-  std::size_t drawn_ = 0, skipped_ = 0;
   std::thread thread_;
 };
 

@@ -135,8 +135,9 @@ add_dependencies(pipeline_tests gestureflow gf_basic gf_sources gf_synth gf_sink
 gtest_discover_tests(pipeline_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # gestureflow compare end to end (and its HTML page in headless Chromium, where installed).
-add_executable(compare_tests core/test_env.cpp io/io_env.cpp compare/compare_test.cpp compare/bench_cli_test.cpp)
-target_include_directories(compare_tests PRIVATE core io)
+add_executable(compare_tests core/test_env.cpp io/io_env.cpp compare/compare_test.cpp compare/bench_cli_test.cpp
+  compare/svg_plot_test.cpp ${PROJECT_SOURCE_DIR}/tools/gestureflow/svg_plot.cpp)
+target_include_directories(compare_tests PRIVATE core io ${PROJECT_SOURCE_DIR}/tools/gestureflow)
 target_link_libraries(compare_tests PRIVATE gestureflow_testing nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
 gf_test_definitions(compare_tests)
 add_dependencies(compare_tests gestureflow gf_basic gf_sources gf_synth gf_sinks gf_skin gf_gating gf_features

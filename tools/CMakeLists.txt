@@ -5,6 +5,7 @@ add_executable(gestureflow
   gestureflow/soak_cmd.cpp
   gestureflow/bench_cmd.cpp
   gestureflow/bench_reference.cpp
+  gestureflow/svg_plot.cpp
   gestureflow/train_cmd.cpp
   gestureflow/compare_cmd.cpp
   gestureflow/compare_report.cpp

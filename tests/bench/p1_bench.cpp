@@ -81,8 +81,8 @@ void BM_StraightLine(benchmark::State& state) {
   g_ms["reference"].push_back(1000 * secs / (static_cast<double>(state.iterations()) * g_count));
 }
 
-// ~1,000 rendered hands through the straight-line features, then the full grid search.
-double training_seconds(int images, gf::learn::SvmTrainReport& rep, std::size_t& used) {
+// ~1,000 rendered hands through the straight-line features: the training set.
+gf::learn::TrainSet training_set(int images) {
   gf::synth::Renderer r(23);
   gf::synth::Options o;
   o.difficulty = gf::synth::Difficulty::Medium;
@@ -106,8 +106,13 @@ double training_seconds(int images, gf::learn::SvmTrainReport& rep, std::size_t&
     set.x.push_back(f.values);
     set.y.push_back(i % 6);
   }
-  used = set.size();
-  gf::learn::SvmTrainOptions opt;  // grid.py's grid, 5 folds, every core
+  return set;
+}
+
+// The full grid search on `jobs` threads (0: every core); its wall time.
+double training_seconds(const gf::learn::TrainSet& set, int jobs, gf::learn::SvmTrainReport& rep) {
+  gf::learn::SvmTrainOptions opt;  // grid.py's grid, 5 folds
+  opt.jobs = jobs;
   auto model = gf::learn::SvmModel::train(set, opt, &rep);
   model.save(g_model);
   return rep.seconds;
@@ -127,8 +132,17 @@ int main(int argc, char** argv) {
 
   const int train_images = quick ? 300 : 1000;
   gf::learn::SvmTrainReport tr;
-  std::size_t used = 0;
-  const double train_s = training_seconds(train_images, tr, used);
+  const gf::learn::TrainSet set = training_set(train_images);
+  const std::size_t used = set.size();
+  // The grid search on every core and on one, interleaved (a noisy machine moves both); medians.
+  std::vector<double> all_s, one_s;
+  for (int k = 0; k < (quick ? 1 : 3); ++k) {
+    all_s.push_back(training_seconds(set, 0, tr));
+    gf::learn::SvmTrainReport tr1;
+    one_s.push_back(training_seconds(set, 1, tr1));
+  }
+  const double train_s = gf::bench::median(all_s), train_1 = gf::bench::median(one_s);
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
 
   gf::synth::Renderer r(11);
   gf::synth::Options o;
@@ -154,7 +168,10 @@ int main(int argc, char** argv) {
               graph <= 1.15 * ref ? "met" : "MISSED");
   std::printf("P1 training, %d rendered hands (%zu accepted), %zu grid points x 5 folds on %u threads: %.2f s  target <= 30 s: %s"
               " (C = %g, gamma = %g, cross-validated %.1f%%)\n",
-              train_images, used, tr.grid.size(), std::max(1u, std::thread::hardware_concurrency()), train_s,
-              train_s <= 30 ? "met" : "MISSED", tr.c, tr.gamma, 100 * tr.cv_accuracy);
+              train_images, used, tr.grid.size(), cores, train_s, train_s <= 30 ? "met" : "MISSED", tr.c, tr.gamma,
+              100 * tr.cv_accuracy);
+  std::printf("  the same on 1 thread: %.2f s; %u threads are %.2fx faster (medians of %zu)%s\n", train_1, cores,
+              train_s > 0 ? train_1 / train_s : 0.0, all_s.size(),
+              cores == 2 ? (train_1 >= 1.8 * train_s ? "  target >= 1.8x on 2 cores: met" : "  target >= 1.8x on 2 cores: MISSED") : "");
   return 0;
 }

@@ -23,7 +23,7 @@ TEST(BenchCli, ASmallRunReportsEveryVariantAgainstTheReference) {
   TempDir dir("gf_bench");
   std::string out;
   ASSERT_EQ(shell(bench_cmd("--sizes 320x240,160x120 --threads 0,2 --frames 24 --reps 2 --scenes 6 --json " +
-                            q(dir.str("bench.json"))),
+                            q(dir.str("bench.json")) + " --plots " + q(dir.str("plots"))),
                   out),
             0)
       << out;
@@ -59,6 +59,29 @@ TEST(BenchCli, ASmallRunReportsEveryVariantAgainstTheReference) {
       }
     }
   }
+  // --plots: a panel per pipeline in each picture; a line per variant against the frame size, a line per size
+  // against the thread count; the histogram at the size nearest 640x480 holds every frame of both repetitions of
+  // every variant (each graph frame's compute is read from its path).
+  const std::string by_size = read_file(dir.str("plots/bench_latency_vs_size.svg"));
+  const std::string by_threads = read_file(dir.str("plots/bench_throughput_vs_threads.svg"));
+  const std::string hist = read_file(dir.str("plots/bench_compute_histogram.svg"));
+  auto count = [](const std::string& s, const std::string& what) {
+    int n = 0;
+    for (std::size_t at = s.find(what); at != std::string::npos; at = s.find(what, at + 1)) ++n;
+    return n;
+  };
+  for (const std::string* svg : {&by_size, &by_threads, &hist}) {
+    EXPECT_EQ(svg->rfind("<svg xmlns=", 0), 0u);
+    EXPECT_EQ(svg->substr(svg->size() - 7), "</svg>\n");
+    EXPECT_EQ(svg->find("nan"), std::string::npos);
+    for (const char* p : {">p1", ">p2", ">side_by_side"}) EXPECT_NE(svg->find(p), std::string::npos) << p;
+  }
+  EXPECT_EQ(count(by_size, "<polyline"), 9);     // 3 pipelines x (reference, threads 0, threads 2)
+  EXPECT_EQ(count(by_threads, "<polyline"), 6);  // 3 pipelines x 2 sizes
+  EXPECT_NE(by_threads.find(">160x120 ("), std::string::npos);
+  EXPECT_EQ(count(hist, ">side_by_side at 320x240</text>"), 1);
+  EXPECT_EQ(count(hist, " (48 frames)</text>"), 9) << hist;
+  EXPECT_NE(out.find("bench: wrote " + dir.str("plots/bench_compute_histogram.svg")), std::string::npos) << out;
 }
 
 TEST(BenchCli, LiveRunsLoseNoComputedResultAndBoundTheLatency) {
@@ -68,7 +91,7 @@ TEST(BenchCli, LiveRunsLoseNoComputedResultAndBoundTheLatency) {
   TempDir dir("gf_bench_live");
   std::string out;
   ASSERT_EQ(shell(bench_cmd("--live 120,1000 --quick --threads 2 --pipelines p1,side_by_side --scenes 6 --json " +
-                            q(dir.str("live.json"))),
+                            q(dir.str("live.json")) + " --plots " + q(dir.str("plots"))),
                   out),
             0)
       << out;
@@ -95,6 +118,22 @@ TEST(BenchCli, LiveRunsLoseNoComputedResultAndBoundTheLatency) {
       }
     }
   }
+  // The latency histogram: a panel per pipeline (and thread count), an outline per rate holding every joined
+  // gesture.
+  const std::string hist = read_file(dir.str("plots/bench_live_latency_histogram.svg"));
+  EXPECT_NE(hist.find(">p1 at 640x480, threads 2</text>"), std::string::npos);
+  EXPECT_NE(hist.find(">side_by_side at 640x480, threads 2</text>"), std::string::npos);
+  EXPECT_NE(hist.find(">1000 fps: median "), std::string::npos);
+  const json& p1_120 = j["runs"][0]["live"][0];
+  EXPECT_NE(hist.find(">120 fps: median " + [&] {
+              char b[32];
+              std::snprintf(b, sizeof b, "%.2f", p1_120["latency_ms"]["median"].get<double>());
+              return std::string(b);
+            }() + ", "),
+            std::string::npos)
+      << hist;
+  EXPECT_NE(hist.find(" (" + std::to_string(p1_120["joined"].get<int>()) + " frames)</text>"), std::string::npos);
+  EXPECT_EQ(hist.find("nan"), std::string::npos);
 }
 
 TEST(BenchCli, BadArgumentsAreNamed) {
@@ -107,6 +146,11 @@ TEST(BenchCli, BadArgumentsAreNamed) {
   EXPECT_NE(out.find("error: --pipelines: 'p3' is not one of p1, p2, side_by_side"), std::string::npos) << out;
   EXPECT_EQ(shell(bench_cmd("--live 30,fast"), out), 2) << out;
   EXPECT_NE(out.find("error: --live: 'fast' is not a frame rate (1 to 1000 frames/s), e.g. --live 30,60,120"), std::string::npos) << out;
+  TempDir dir("gf_bench_bad");
+  std::ofstream(dir.str("taken")) << "a file";
+  EXPECT_EQ(shell(bench_cmd("--plots " + q(dir.str("taken"))), out), 2) << out;
+  EXPECT_NE(out.find("error: --plots: " + dir.str("taken") + ": not a folder"), std::string::npos) << out;
+  EXPECT_EQ(read_file(dir.str("taken")), "a file");
   EXPECT_EQ(shell(std::string(GF_CLI) + " bench --dir /nonexistent 2>&1", out), 2) << out;
   EXPECT_NE(out.find("error: /nonexistent/include/p1_tips_core.yaml: not found"), std::string::npos) << out;
 }

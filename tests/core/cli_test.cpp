@@ -9,6 +9,7 @@
 #include <fstream>
 #include <map>
 #include <set>
+#include <sstream>
 #include <thread>
 
 #include <nlohmann/json.hpp>
@@ -72,6 +73,40 @@ TEST(Cli, RunsTheDemoAndPrintsStats) {
   EXPECT_NE(out.find("count: 40 frames, seq 0..39, 0 skipped"), std::string::npos) << out;
   EXPECT_NE(out.find("median_us"), std::string::npos);
   EXPECT_NE(out.find("frames -> mix"), std::string::npos);
+}
+
+TEST(Cli, InFlightBoundsTheFramesTheGraphHoldsAtOnce) {
+  // P2 with its overlay video on 2 threads (the writer is the slow node): with --in-flight N no stream ever holds
+  // more than N packets, and every frame still reaches the results.
+  const std::string dir = std::filesystem::temp_directory_path().string() + "/gf_cli_in_flight_" + std::to_string(::getpid());
+  for (int n : {1, 2}) {
+    SCOPED_TRACE(n);
+    std::string out;
+    ASSERT_EQ(shell(cli() + "run " + GF_SOURCE_DIR + "/pipelines/p2_rules.yaml --set camera.count=30 --set overlay.path=" + dir +
+                        "/o.avi --set results.path=" + dir + "/r.jsonl --threads 2 --stats --in-flight " + std::to_string(n) +
+                        " 2>&1",
+                    out),
+              0)
+        << out;
+    std::istringstream lines(out.substr(out.find("stream -> consumer")));
+    std::string line;
+    std::getline(lines, line);
+    int streams = 0;
+    while (std::getline(lines, line) && line.find(" -> ") != std::string::npos) {
+      const int depth = std::stoi(line.substr(line.find_last_of(' ') + 1));
+      EXPECT_LE(depth, n) << line;
+      ++streams;
+    }
+    EXPECT_GE(streams, 10) << out;
+    std::ifstream results(dir + "/r.jsonl");
+    int records = 0;
+    for (std::string r; std::getline(results, r);) records += r.find("\"frame\":") != std::string::npos;
+    EXPECT_EQ(records, 30);
+  }
+  std::string out;
+  EXPECT_EQ(shell(cli() + "run " + GF_SOURCE_DIR + "/pipelines/p2_rules.yaml --in-flight -1 2>&1", out), 2) << out;
+  EXPECT_NE(out.find("--in-flight"), std::string::npos) << out;
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Cli, GlobalOptionsWorkAfterTheSubcommandAndLogLevelsComeFromFlagsOrTheEnvironment) {

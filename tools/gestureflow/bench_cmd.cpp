@@ -33,6 +33,7 @@
 #include "malloc_tuning.hpp"
 #include "prepare.hpp"
 #include "replay_source.hpp"
+#include "svg_plot.hpp"
 
 namespace fs = std::filesystem;
 
@@ -42,7 +43,7 @@ namespace {
 
 struct BenchArgs {
   std::string sizes = "320x240,640x480,1280x720,1920x1080", threads = "0,1,all", pipelines = "p1,p2,side_by_side";
-  std::string dir = "pipelines", json, live;
+  std::string dir = "pipelines", json, live, plots;
   int frames = 300, reps = 5, scenes = 24;
   double seconds = 5;
   unsigned seed = 11;
@@ -122,6 +123,7 @@ struct Rep {
   double faults_per_frame = 0, allocs_per_frame = 0, image_allocs_per_frame = 0;
   std::map<std::string, std::pair<double, double>> stages;  // median, p99 ms
   std::vector<int> fingers;                                  // per frame, the first gesture stream's
+  std::vector<double> frame_ms;  // per frame, its compute (reference: timed; graph: its nodes' process() times)
 };
 
 struct Variant {
@@ -213,6 +215,7 @@ Rep run_reference(const PipelineDef& def, int count) {
   meter.stop(rep, count);
   rep.median_ms = median_of(totals);
   rep.p99_ms = metrics::quantile(totals, 0.99);
+  rep.frame_ms = std::move(totals);
   for (std::size_t k = 0; k < names.size(); ++k) rep.stages[names[k]] = {median_of(stage[k]), metrics::quantile(stage[k], 0.99)};
   volatile double sink = hu;  // the moments are computed, not optimised away
   (void)sink;
@@ -231,9 +234,29 @@ bool run_graph(const GraphConfig& cfg, const PipelineDef& def, int count, Rep& r
   g->observe(def.gestures.front(), [&](const Packet& p) {
     if (p.seq() < rep.fingers.size()) rep.fingers[p.seq()] = finger_count(p.get<Gesture>());
   });
+  // Per gesture stream and frame, the process() times of the nodes on the frame's path to it (the source's left
+  // out): one vector per stream, as two streams' observers may run at once.
+  std::vector<std::vector<float>> path_us(def.gestures.size(), std::vector<float>(static_cast<std::size_t>(count), -1.0f));
+  for (std::size_t k = 0; k < def.gestures.size(); ++k)
+    g->observe(def.gestures[k], [&v = path_us[k]](const Packet& p) {
+      if (p.seq() >= v.size()) return;
+      float us = 0;
+      for (const TraceEntry& t : p.trace())
+        if (t.node != "src") us += t.process_us;
+      v[p.seq()] = us;
+    });
   Meter meter;
   g->run();
   meter.stop(rep, count);
+  for (std::size_t i = 0; i < static_cast<std::size_t>(count); ++i) {
+    double ms = 0;
+    bool all = true;
+    for (const auto& v : path_us) {
+      all = all && v[i] >= 0;
+      ms += v[i] / 1000.0;
+    }
+    if (all) rep.frame_ms.push_back(ms);
+  }
   const GraphStats st = g->stats();
   double sum_median = 0, sum_p99 = 0;
   for (const NodeStats& n : st.nodes) {
@@ -271,6 +294,7 @@ struct LiveRun {
   double latency_median_ms = 0, latency_p99_ms = 0, compute_ms = 0, drift = 0;
   double real_fps = 0;  // frames captured over the run's wall time: below the rate where the camera waited
   std::size_t max_depth = 0;  // the deepest queue of the camera's stream
+  std::vector<double> latencies_ms;  // capture to sink, every joined gesture, in frame order
 };
 
 // The pipeline on a camera paced at `rate` frames/s for `seconds`: the camera's stream `latest` (as a live camera's
@@ -337,6 +361,7 @@ bool run_live(const PipelineDef& def, const std::string& dir, int threads, doubl
     std::vector<double> last(lat.end() - static_cast<std::ptrdiff_t>(q), lat.end());
     out.drift = median_of(first) > 0 ? median_of(last) / median_of(first) : 0;
   }
+  out.latencies_ms = std::move(lat);
   for (const NodeStats& n : st.nodes)
     if (n.id != "src" && n.id.rfind("sink", 0) != 0) out.compute_ms += n.latency.median_us / 1000;
   for (const StreamStats& q : st.streams)
@@ -412,6 +437,146 @@ void render_frames(cv::Size size, int scenes, unsigned seed) {
   for (int i = 0; i < scenes; ++i) frames().push_back(r.render(r.sample_scene(persons[static_cast<std::size_t>(i) % 6], i % 6, o)).bgr);
 }
 
+// ---- plots (--plots DIR) ------------------------------------------------------------------------------------
+
+struct KeptRun {  // one pipeline at one size, every variant
+  std::string pipeline;
+  cv::Size size;
+  std::vector<Variant> vars;
+};
+struct KeptLive {
+  std::string pipeline;
+  cv::Size size;
+  std::vector<LiveRun> runs;
+};
+
+std::string size_text(cv::Size s) { return std::to_string(s.width) + "x" + std::to_string(s.height); }
+
+// The folder for --plots, made before the runs so a bad one fails at once; false (with the error printed) if not.
+bool make_plots_dir(const std::string& dir) {
+  if (dir.empty()) return true;
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
+    std::cerr << "error: --plots: " << dir << ": not a folder\n";
+    return false;
+  }
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) {
+    std::cerr << "error: --plots: " << dir << ": cannot make the folder (" << ec.message() << ")\n";
+    return false;
+  }
+  return true;
+}
+
+void write_plot(const std::string& dir, const std::string& name, const std::string& svg) {
+  const std::string path = (fs::path(dir) / name).string();
+  write_file_atomic(path, svg, "a bench plot");
+  std::printf("bench: wrote %s\n", path.c_str());
+}
+
+std::vector<std::string> pipeline_order(const std::vector<KeptRun>& kept) {
+  std::vector<std::string> names;
+  for (const KeptRun& k : kept)
+    if (std::find(names.begin(), names.end(), k.pipeline) == names.end()) names.push_back(k.pipeline);
+  return names;
+}
+
+// Latency vs frame size, throughput vs threads and the per-frame compute histogram, one panel per pipeline.
+void write_bench_plots(const std::string& dir, const std::vector<KeptRun>& kept) {
+  using namespace gf::cli::plot;
+  const std::vector<std::string> names = pipeline_order(kept);
+  std::vector<LinePanel> by_size, by_threads;
+  std::vector<HistPanel> hists;
+  for (const std::string& name : names) {
+    std::vector<const KeptRun*> runs;
+    for (const KeptRun& k : kept)
+      if (k.pipeline == name) runs.push_back(&k);
+    std::sort(runs.begin(), runs.end(), [](const KeptRun* x, const KeptRun* y) { return x->size.area() < y->size.area(); });
+    // 1. ms per frame against megapixels, a line per variant (a cost proportional to pixels is a straight line
+    // through the origin).
+    LinePanel ls{name, "megapixels per frame", "ms per frame (median, min-max)", {}, {}, 0, ""};
+    for (std::size_t v = 0; v < runs.front()->vars.size(); ++v) {
+      Series se{runs.front()->vars[v].label, {}, {}, {}, {}, runs.front()->vars[v].threads == -2};
+      for (const KeptRun* r : runs) {
+        const Spread ms = spread(r->vars[v].reps, [](const Rep& x) { return x.ms_per_frame; });
+        se.x.push_back(r->size.area() / 1e6);
+        se.y.push_back(ms.median);
+        se.lo.push_back(ms.min);
+        se.hi.push_back(ms.max);
+      }
+      ls.series.push_back(std::move(se));
+    }
+    by_size.push_back(std::move(ls));
+    // 2. frames/s against the graph's thread count, relative to the fewest threads, a line per size.
+    const Variant* base = nullptr;
+    for (const Variant& v : runs.front()->vars)
+      if (v.threads >= 0 && (!base || v.threads < base->threads)) base = &v;
+    if (base) {
+      LinePanel lt{name, "graph threads", "frames/s relative to threads: " + std::to_string(base->threads), {}, {}, 0, ""};
+      if (name == "side_by_side") {
+        lt.guide_y = 1.7;
+        lt.guide_label = "target on 2 cores: 1.7x";
+      }
+      for (const Variant& v : runs.front()->vars)
+        if (v.threads >= 0) lt.x_ticks.emplace_back(v.threads, std::to_string(v.threads));
+      for (const KeptRun* r : runs) {
+        double base_fps = 0;
+        for (const Variant& v : r->vars)
+          if (v.threads == base->threads) base_fps = spread(v.reps, [](const Rep& x) { return x.fps; }).median;
+        Series se{size_text(r->size) + " (" + fmt(base_fps, 0) + " frames/s at threads " + std::to_string(base->threads) + ")",
+                  {}, {}, {}, {}, false};
+        for (const Variant& v : r->vars) {
+          if (v.threads < 0 || base_fps <= 0) continue;
+          const Spread fps = spread(v.reps, [](const Rep& x) { return x.fps; });
+          se.x.push_back(v.threads);
+          se.y.push_back(fps.median / base_fps);
+          se.lo.push_back(fps.min / base_fps);
+          se.hi.push_back(fps.max / base_fps);
+        }
+        lt.series.push_back(std::move(se));
+      }
+      by_threads.push_back(std::move(lt));
+    }
+    // 3. the per-frame compute at the size nearest 640x480, every repetition's frames pooled.
+    const KeptRun* near = runs.front();
+    for (const KeptRun* r : runs)
+      if (std::abs(r->size.area() - 640 * 480) < std::abs(near->size.area() - 640 * 480)) near = r;
+    HistPanel h{name + " at " + size_text(near->size), "compute ms per frame", {}};
+    for (const Variant& v : near->vars) {
+      std::vector<double> all;
+      for (const Rep& r : v.reps) all.insert(all.end(), r.frame_ms.begin(), r.frame_ms.end());
+      h.samples.emplace_back(v.label, std::move(all));
+    }
+    hists.push_back(std::move(h));
+  }
+  write_plot(dir, "bench_latency_vs_size.svg",
+             line_chart_svg("gestureflow bench: time per frame against frame size (wall time over the run / frames)", by_size));
+  write_plot(dir, "bench_throughput_vs_threads.svg",
+             line_chart_svg("gestureflow bench: throughput against the graph's thread count (recorded input, lossless)", by_threads));
+  write_plot(dir, "bench_compute_histogram.svg",
+             histogram_svg("gestureflow bench: per-frame compute (reference: timed; graph: the process() times of the nodes "
+                           "on the frame's path)", hists));
+}
+
+// Capture-to-sink latency of every live run, one panel per pipeline, size and thread count, an outline per rate.
+void write_live_plots(const std::string& dir, const std::vector<KeptLive>& kept) {
+  using namespace gf::cli::plot;
+  std::vector<HistPanel> hists;
+  for (const KeptLive& k : kept) {
+    std::vector<int> threads;
+    for (const LiveRun& r : k.runs)
+      if (std::find(threads.begin(), threads.end(), r.threads) == threads.end()) threads.push_back(r.threads);
+    for (int t : threads) {
+      HistPanel h{k.pipeline + " at " + size_text(k.size) + ", threads " + std::to_string(t), "capture to sink, ms", {}};
+      for (const LiveRun& r : k.runs)
+        if (r.threads == t) h.samples.emplace_back(fmt(r.rate, 0) + " fps", r.latencies_ms);
+      hists.push_back(std::move(h));
+    }
+  }
+  write_plot(dir, "bench_live_latency_histogram.svg",
+             histogram_svg("gestureflow bench --live: capture-to-result latency of every joined gesture", hists));
+}
+
 int run_live_bench(const BenchArgs& a, const std::vector<cv::Size>& sizes, const std::vector<int>& threads,
                    const std::vector<double>& rates, const std::vector<PipelineDef>& defs) {
   std::printf("gestureflow bench --live: %zu size(s) x %zu pipeline(s); graph with threads %s; a camera paced at %s "
@@ -419,6 +584,7 @@ int run_live_bench(const BenchArgs& a, const std::vector<cv::Size>& sizes, const
               sizes.size(), defs.size(), a.threads.c_str(), a.live.c_str(), a.seconds,
               std::max(1u, std::thread::hardware_concurrency()), malloc_tuning().c_str());
   nlohmann::json out = nlohmann::json::array();
+  std::vector<KeptLive> kept;
   std::uint64_t lost_total = 0;
   for (const cv::Size& size : sizes) {
     render_frames(size, a.scenes, a.seed);
@@ -428,6 +594,7 @@ int run_live_bench(const BenchArgs& a, const std::vector<cv::Size>& sizes, const
                   "computed", "dropped", "joined", "lost", "median ms", "p99 ms", "compute ms", "p99/compute", "drift",
                   "depth");
       nlohmann::json jr = nlohmann::json::array();
+      kept.push_back({def.name, size, {}});
       for (int t : threads)
         for (double rate : rates) {
           LiveRun lr;
@@ -437,6 +604,7 @@ int run_live_bench(const BenchArgs& a, const std::vector<cv::Size>& sizes, const
             return 1;
           }
           lost_total += lr.lost;
+          kept.back().runs.push_back(lr);
           const std::uint64_t streams = def.gestures.size();
           const std::uint64_t dropped = lr.captured * streams - std::min(lr.captured * streams, lr.computed);
           const double ratio = lr.compute_ms > 0 ? lr.latency_p99_ms / lr.compute_ms : 0;
@@ -481,6 +649,7 @@ int run_live_bench(const BenchArgs& a, const std::vector<cv::Size>& sizes, const
     write_file_atomic(a.json, doc.dump(2) + "\n", "the bench's JSON");
     std::printf("bench: wrote %s\n", a.json.c_str());
   }
+  if (!a.plots.empty()) write_live_plots(a.plots, kept);
   return lost_total == 0 ? 0 : 1;
 }
 
@@ -503,6 +672,7 @@ int run_bench(BenchArgs a) {
   std::vector<double> rates;
   if (!parse_sizes(a.sizes, sizes) || !parse_threads(a.threads, threads)) return 2;
   if (live && !parse_rates(a.live, rates)) return 2;
+  if (!make_plots_dir(a.plots)) return 2;
   std::vector<PipelineDef> defs;
   {
     const auto known = known_pipelines();
@@ -544,6 +714,7 @@ int run_bench(BenchArgs a) {
               sizes.size(), defs.size(), a.threads.c_str(), a.frames, a.reps, a.scenes, a.seed,
               std::max(1u, std::thread::hardware_concurrency()), malloc_tuning().c_str());
   nlohmann::json out = nlohmann::json::array();
+  std::vector<KeptRun> kept;
   for (const cv::Size& size : sizes) {
     render_frames(size, a.scenes, a.seed);
     counter().image_bytes = static_cast<std::size_t>(size.area()) / 4;
@@ -647,6 +818,7 @@ int run_bench(BenchArgs a) {
       }
       out.push_back({{"pipeline", def.name}, {"width", size.width}, {"height", size.height}, {"frames", a.frames},
                      {"repetitions", a.reps}, {"variants", jv}});
+      if (!a.plots.empty()) kept.push_back({def.name, size, std::move(vars)});
     }
   }
   std::printf("\nms/frame: wall time over the run / frames (its median over repetitions, min-max). median/p99 ms: a "
@@ -666,6 +838,7 @@ int run_bench(BenchArgs a) {
     write_file_atomic(a.json, doc.dump(2) + "\n", "the bench's JSON");
     std::printf("bench: wrote %s\n", a.json.c_str());
   }
+  if (!a.plots.empty()) write_bench_plots(a.plots, kept);
   cv::Mat::setDefaultAllocator(allocator_before);  // OpenCV 4.6 has no null default: the one before comes back
   return 0;
 }
@@ -689,6 +862,8 @@ std::function<int()> add_bench_command(CLI::App& app) {
   c->add_flag("--quick", a->quick, "the short run CI does: 320x240 and 640x480, threads 0 and all, 60 frames x 2 "
               "(with --live: 640x480, all threads, 1.5 s per rate)");
   c->add_option("--json", a->json, "write every figure as JSON");
+  c->add_option("--plots", a->plots, "write SVG plots into this folder: time per frame against frame size, throughput "
+                "against threads, the per-frame compute histogram (with --live: the capture-to-result latency histogram)");
   c->footer("P1 is the shipped P1 through its fingertip count (include/p1_tips_core.yaml), P2 as published "
             "(include/p2_core.yaml), side_by_side both on one stream. Timings are printed, not checked: targets and "
             "measured tables are in docs/benchmarks.md. With --live a lost result (a gesture computed that never "

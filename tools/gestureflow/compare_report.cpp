@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "compare_cmd.hpp"
+#include "svg_plot.hpp"
 
 namespace gf::cli {
 
@@ -23,17 +24,7 @@ std::string pct(double v) { return fmt("%.1f%%", 100 * v); }
 std::string ms(const json& v) { return fmt("%.2f", v.get<double>()); }
 std::string pval(double p) { return p < 1e-4 ? fmt("%.1e", p) : fmt("%.4f", p); }
 
-std::string esc(const std::string& s) {
-  std::string o;
-  for (char c : s) switch (c) {
-      case '&': o += "&amp;"; break;
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '"': o += "&quot;"; break;
-      default: o += c;
-    }
-  return o;
-}
+std::string esc(const std::string& s) { return plot::xml_escape(s); }
 
 std::string base64(const std::string& in) {
   static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";

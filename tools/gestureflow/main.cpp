@@ -126,6 +126,11 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 256));
   run->add_option("--stall-timeout", run_stall, "seconds without progress before a running graph is reported stalled")
       ->check(CLI::PositiveNumber);
+  int run_in_flight = -1;
+  run->add_option("--in-flight", run_in_flight,
+                  "frames of a source anywhere in the graph at once (bounds memory on recorded input); 0 = as far "
+                  "ahead as the queues allow")
+      ->check(CLI::Range(0, 1000));
   std::string run_source;
   run->add_option("--source", run_source,
                   "replace the pipeline's frame source (same id) by whichever source opens it: synth-sequence, "
@@ -319,6 +324,7 @@ int main(int argc, char** argv) {
     gf::RunOptions opts;
     if (run_threads >= 0) opts.threads = run_threads;
     if (run_stall > 0) opts.stall_timeout_s = run_stall;
+    if (run_in_flight >= 0) opts.max_in_flight = run_in_flight;
     gf::RunResult r;
     {
       gf::cli::StopOnSignal on_signal(graph.get());

@@ -43,7 +43,7 @@ add_test(NAME robot_bench_quick COMMAND robot_bench --quick)
 set_tests_properties(robot_bench_quick PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "frame -> command")
 
 add_executable(robust_bench robust_bench.cpp)
-target_include_directories(robust_bench PRIVATE ${PROJECT_SOURCE_DIR}/plugins/classifiers)
+target_include_directories(robust_bench PRIVATE ${PROJECT_SOURCE_DIR}/plugins/classifiers ${PROJECT_SOURCE_DIR}/tools/gestureflow)
 target_link_libraries(robust_bench PRIVATE gestureflow_core gestureflow_render gf_robust_model gf_learn benchmark::benchmark)
 target_compile_definitions(robust_bench PRIVATE GF_PLUGIN_DIR="${GF_PLUGIN_OUTPUT_DIR}")
 add_dependencies(robust_bench gf_robust gf_skin gf_gating gf_features gf_classifiers)

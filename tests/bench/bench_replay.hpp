@@ -1,6 +1,7 @@
 #pragma once
 // Shared by the pipeline benchmarks: the timed run of a graph that reads the replay source (replay_source.hpp).
 #include <chrono>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -14,8 +15,10 @@
 namespace gf::bench {
 
 /// Builds and runs the graph `yaml` (its BenchReplaySource `src` set to `count` frames) once per benchmark
-/// iteration, timing run(); the mean ms per frame, or -1 after state.SkipWithError.
-inline double replay_graph_ms(benchmark::State& state, const std::string& yaml, const std::string& name, int count) {
+/// iteration, timing run(); the mean ms per frame, or -1 after state.SkipWithError. With `node_ms`, each node's
+/// median process() time (ms) of the last iteration is added to it under the node's id.
+inline double replay_graph_ms(benchmark::State& state, const std::string& yaml, const std::string& name, int count,
+                              std::map<std::string, std::vector<double>>* node_ms = nullptr) {
   gf::Diagnostics d;
   gf::GraphConfig cfg = gf::parse_graph_string(yaml, name, d);
   gf::apply_overrides(cfg, {"src.count=" + std::to_string(count)}, d);
@@ -34,6 +37,9 @@ inline double replay_graph_ms(benchmark::State& state, const std::string& yaml, 
     auto t0 = std::chrono::steady_clock::now();
     g->run();
     secs += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (node_ms)
+      for (const gf::NodeStats& n : g->stats().nodes)
+        if (n.id != "src") (*node_ms)[n.id].push_back(n.latency.median_us / 1000);
   }
   return 1000 * secs / (static_cast<double>(state.iterations()) * count);
 }

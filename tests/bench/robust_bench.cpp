@@ -3,7 +3,7 @@
 // Frames are synthetic scenes rendered once and replayed (decoding is not measured): medium difficulty, and the
 // same with the extras the papers exclude (face, desk, warm cast, sideways thumb).
 //   robust_bench            5 repetitions x 300 frames;   robust_bench --quick   what CI runs
-// Target (issue 17): robust <= 8 ms per 640x480 frame on one core.
+// Target (issue 17): robust <= 8 ms per 640x480 frame on one core. The heap is tuned as the command tunes it.
 #include <benchmark/benchmark.h>
 
 #include <unistd.h>
@@ -23,6 +23,7 @@
 #include "hand_renderer.hpp"
 #include "hand_select.hpp"
 #include "hand_shape_features_node.hpp"
+#include "malloc_tuning.hpp"
 #include "skin_bayes.hpp"
 #include "svm_model.hpp"
 
@@ -64,8 +65,10 @@ nodes:
   - {id: rule, type: FingerCountRule, inputs: {FEATURES: features}, outputs: {GESTURE: gesture}}
 )";
 
+std::map<std::string, std::map<std::string, std::vector<double>>> g_node_ms;  // graph -> node -> medians
+
 void BM_Graph(benchmark::State& state, const std::string& name, const char* yaml) {
-  const double ms = gf::bench::replay_graph_ms(state, yaml, name + ".yaml", g_count);
+  const double ms = gf::bench::replay_graph_ms(state, yaml, name + ".yaml", g_count, &g_node_ms[name]);
   if (ms >= 0) g_ms[name].push_back(ms);
 }
 
@@ -154,6 +157,8 @@ void render_frames(unsigned extras) {
 int main(int argc, char** argv) {
   std::vector<char*> args;
   const bool quick = gf::bench::take_quick(argc, argv, args);
+  // The heap as `gestureflow run` sets it up (tools/gestureflow/malloc_tuning.hpp), so the figure is what a run gets.
+  gf::cli::tune_malloc();
   cv::setNumThreads(1);
   gf::set_log_level("warn");
   auto rep = gf::load_plugins(gf::Registry::global(), {GF_PLUGIN_DIR});
@@ -192,7 +197,9 @@ int main(int argc, char** argv) {
       benchmark::RegisterBenchmark(("robust/stages" + s).c_str(), [use](benchmark::State& st) { use(); BM_Stages(st); })->Iterations(1);
     }
   benchmark::RunSpecifiedBenchmarks();
-  std::printf("\nrobust per frame, 640x480 synthetic scenes, one thread, %d frames x %d repetitions (medians)\n", g_count, reps);
+  std::printf("\nrobust per frame, 640x480 synthetic scenes, one thread, %d frames x %d repetitions (medians); malloc: %s "
+              "(as gestureflow run)\n",
+              g_count, reps, gf::cli::malloc_tuning().c_str());
   for (auto& [label, extras] : sets) {
     const double p1 = gf::bench::median(g_ms[label + "|p1"]), p2 = gf::bench::median(g_ms[label + "|p2"]),
                  rb = gf::bench::median(g_ms[label + "|robust"]);
@@ -201,6 +208,9 @@ int main(int argc, char** argv) {
     std::printf("  P2 graph (threads: 0):     %.3f ms\n", p2);
     std::printf("  robust graph (threads: 0): %.3f ms  = %.2f x P1, %.2f x P2  target <= 8 ms: %s\n", rb, p1 > 0 ? rb / p1 : 0.0,
                 p2 > 0 ? rb / p2 : 0.0, rb <= 8 ? "met" : "MISSED");
+    std::string nodes;
+    for (auto& [id, v] : g_node_ms[label + "|robust"]) nodes += "  " + id + " " + std::to_string(gf::bench::median(v)).substr(0, 5);
+    std::printf("    its nodes (median process() ms):%s\n", nodes.c_str());
     for (auto& [k, v] : g_stage_ms)
       if (k.rfind(label + "|", 0) == 0)
         std::printf("    stage %-18s %.3f ms (straight line)\n", k.substr(label.size() + 1).c_str(), gf::bench::median(v));

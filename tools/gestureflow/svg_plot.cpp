@@ -212,23 +212,30 @@ std::string line_chart_svg(const std::string& title, const std::vector<LinePanel
 
 std::string histogram_svg(const std::string& title, const std::vector<HistPanel>& panels, int bins, int per_row) {
   bins = std::max(1, bins);
-  // Each series' legend: its median and p99 (what the longest line needs decides the panels' width).
-  std::vector<std::vector<std::string>> legends;
+  // Per series, once: its finite values, median and legend line (the longest line decides the panels' width).
+  struct Stats {
+    std::vector<double> v;
+    double median = 0;
+    std::string legend;
+  };
+  std::vector<std::vector<Stats>> stats;
   std::vector<int> rows;
   std::size_t longest = 0;
   for (const auto& p : panels) {
     rows.push_back(static_cast<int>(p.samples.size()));
-    legends.emplace_back();
+    stats.emplace_back();
     for (const auto& [name, values] : p.samples) {
-      std::vector<double> v;
+      Stats st;
       for (double x : values)
-        if (finite(x)) v.push_back(x);
-      std::string text = name + ": no samples";
-      if (!v.empty())
-        text = name + ": median " + num(metrics::quantile(v, 0.5), 2) + ", p99 " + num(metrics::quantile(v, 0.99), 2) + " (" +
-               std::to_string(v.size()) + " frames)";
-      longest = std::max(longest, text.size());
-      legends.back().push_back(std::move(text));
+        if (finite(x)) st.v.push_back(x);
+      st.legend = name + ": no samples";
+      if (!st.v.empty()) {
+        st.median = metrics::quantile(st.v, 0.5);
+        st.legend = name + ": median " + num(st.median, 2) + ", p99 " + num(metrics::quantile(st.v, 0.99), 2) + " (" +
+                    std::to_string(st.v.size()) + " frames)";
+      }
+      longest = std::max(longest, st.legend.size());
+      stats.back().push_back(std::move(st));
     }
   }
   const Layout lay = layout(rows, per_row, longest);
@@ -236,28 +243,23 @@ std::string histogram_svg(const std::string& title, const std::vector<HistPanel>
   s << open_svg(lay.w, lay.h, title);
   for (std::size_t pi = 0; pi < panels.size(); ++pi) {
     const HistPanel& p = panels[pi];
+    const std::vector<Stats>& ps = stats[pi];
     std::vector<double> all;
-    for (const auto& [name, v] : p.samples)
-      for (double x : v)
-        if (finite(x)) all.push_back(x);
+    for (const Stats& st : ps) all.insert(all.end(), st.v.begin(), st.v.end());
     double top = all.empty() ? 1 : metrics::quantile(all, 0.995);
     if (!(top > 0)) top = all.empty() ? 1 : std::max(1e-9, *std::max_element(all.begin(), all.end()));
     const double xstep = nice_step(top);
     top = std::max(xstep, std::ceil(top / xstep - 1e-9) * xstep);  // bins end on a tick
     const double bw = top / bins;
-    std::vector<std::vector<double>> share(p.samples.size(), std::vector<double>(static_cast<std::size_t>(bins), 0.0));
+    std::vector<std::vector<double>> share(ps.size(), std::vector<double>(static_cast<std::size_t>(bins), 0.0));
     bool clipped = false;
     double ymax = 0;
-    for (std::size_t k = 0; k < p.samples.size(); ++k) {
-      std::size_t n = 0;
-      for (double x : p.samples[k].second)
-        if (finite(x)) ++n;
-      for (double x : p.samples[k].second) {
-        if (!finite(x)) continue;
+    for (std::size_t k = 0; k < ps.size(); ++k) {
+      for (double x : ps[k].v) {
         int b = static_cast<int>(std::floor(std::max(0.0, x) / bw));
         if (b >= bins) clipped = true;
         b = std::clamp(b, 0, bins - 1);
-        share[k][static_cast<std::size_t>(b)] += 1.0 / static_cast<double>(n);
+        share[k][static_cast<std::size_t>(b)] += 1.0 / static_cast<double>(ps[k].v.size());
       }
       for (double v : share[k]) ymax = std::max(ymax, v);
     }
@@ -266,7 +268,7 @@ std::string histogram_svg(const std::string& title, const std::vector<HistPanel>
     const Frame f{0, top, y1, lay.corner[pi].first, lay.corner[pi].second, lay.plot_w()};
     axes(s, f, ystep, p.title, p.x_label + (clipped ? " (the last bin holds everything above)" : ""), "share of frames");
     for (double x = 0; x <= top + xstep * 1e-6; x += xstep) x_tick(s, f, x, tick_text(x, xstep));
-    for (std::size_t k = 0; k < p.samples.size(); ++k) {
+    for (std::size_t k = 0; k < ps.size(); ++k) {
       const char* col = kColors[k % 8];
       std::ostringstream d;
       d << "M" << num(f.px(0)) << " " << num(f.py(0));
@@ -277,17 +279,13 @@ std::string histogram_svg(const std::string& title, const std::vector<HistPanel>
       d << "L" << num(f.px(top)) << " " << num(f.py(0)) << "Z";
       s << "<path d=\"" << d.str() << "\" fill=\"" << col << "\" fill-opacity=\"0.12\" stroke=\"" << col
         << "\" stroke-width=\"1.4\"/>";
-      std::vector<double> v;
-      for (double x : p.samples[k].second)
-        if (finite(x)) v.push_back(x);
-      if (!v.empty()) {
-        const double med = metrics::quantile(v, 0.5);
-        const double xx = f.px(std::min(med, top));
+      if (!ps[k].v.empty()) {
+        const double xx = f.px(std::min(ps[k].median, top));
         s << "<line x1=\"" << num(xx) << "\" y1=\"" << f.top << "\" x2=\"" << num(xx) << "\" y2=\"" << f.top + f.h
           << "\" stroke=\"" << col << "\" stroke-dasharray=\"4,3\"><title>" << esc(p.samples[k].first) << " median "
-          << num(med, 3) << "</title></line>";
+          << num(ps[k].median, 3) << "</title></line>";
       }
-      legend(s, f, static_cast<int>(k), legends[pi][k], false);
+      legend(s, f, static_cast<int>(k), ps[k].legend, false);
     }
   }
   s << "</svg>\n";

@@ -3,6 +3,7 @@
 #include "gf/crash.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <chrono>
 #include <condition_variable>
@@ -200,6 +201,12 @@ struct Graph::Impl : std::enable_shared_from_this<Graph::Impl> {
   RunResult result;
   double wall_s = 0;
   bool over = false;  // run() has returned
+  // The caller's observers are never called once run() has returned: a node stuck past the stall timeout that comes
+  // back later would call them on state the caller may have freed. Lock-free (the observers run outside `mu`): a
+  // thread counts itself in `observing` and then reads `observers_closed`; run() sets `observers_closed` and then
+  // waits for `observing` to reach 0 (sequentially consistent: one of the two sees the other).
+  std::atomic<bool> observers_closed{false};
+  std::atomic<int> observing{0};
 
   // Observers by stream name, kept so a reconfigured graph can attach them to its new producers.
   struct Observer {
@@ -754,14 +761,32 @@ struct Graph::Impl : std::enable_shared_from_this<Graph::Impl> {
       auto& outs = n.ctx->outputs();
       std::shared_ptr<const std::vector<TraceEntry>> trace;
       double origin = 0;
+      bool observed = false;
       for (std::size_t k = 0; k < outs.size(); ++k)
         if (!outs[k].empty()) {
           if (!trace) trace = make_trace(n, origin);
           outs[k].set_trace(trace, origin);
-          for (auto& fn : n.observers[k]) fn(outs[k]);
+          observed = observed || !n.observers[k].empty();
         }
+      if (observed) {
+        observing.fetch_add(1);
+        if (!observers_closed.load())
+          for (std::size_t k = 0; k < outs.size(); ++k)
+            if (!outs[k].empty())
+              for (auto& fn : n.observers[k]) fn(outs[k]);
+        observing.fetch_sub(1);
+      }
     }
     return st;
+  }
+
+  // run() is returning: no observer starts any more, and one under way (a stuck node's, back just now) is waited
+  // for, up to 2 s (an observer that blocks longer is the caller's bug: a warning, and run() returns).
+  void close_observers() {
+    observers_closed.store(true);
+    const auto deadline = Clock::now() + std::chrono::seconds(2);
+    while (observing.load() > 0 && Clock::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    if (observing.load() > 0) log().warn("graph: an observer is still running 2 s after the run ended");
   }
 
   void worker(int thread_class) {
@@ -1012,6 +1037,7 @@ RunResult Graph::run(const RunOptions& opts) {
   else
     I.run_threads(threads, stall);
   I.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  I.close_observers();
   std::lock_guard lk(I.mu);
   I.over = true;
   I.end_swap("the run ended before the graph could be swapped");

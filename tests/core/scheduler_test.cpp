@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
 #include <functional>
 #include <memory>
@@ -341,6 +342,46 @@ nodes:
   g.reset();
   registry.reset();
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // the node comes back, emits, and its thread ends
+}
+
+// The same node, back after run() returned, does not call the caller's observers: their captured state may be gone
+// (here it is: a plain pointer to a freed int, which ASan and TSan report when touched). Before this was guarded the
+// observer ran once more, ~0.6 s after run() returned.
+TEST_P(StuckNodeAfterRun, NeverCallsTheCallersObserversAgain) {
+  auto registry = std::make_unique<Registry>();
+  const auto rep = load_plugins(*registry, {GF_PLUGIN_DIR});
+  ASSERT_TRUE(rep.errors.empty());
+  Diagnostics d;
+  GraphConfig cfg = parse_graph_string(std::string("threads: ") + GetParam() + R"(
+stall_timeout: 0.2
+nodes:
+  - {id: src, type: SyntheticSource, params: {count: 5, width: 32, height: 32}, outputs: {FRAME: a}}
+  - {id: stuck, type: Identity, params: {sleep_ms: 800}, inputs: {IN: a}, outputs: {OUT: b}}
+)", "stuck.yaml", d);
+  validate_graph(cfg, *registry, d);
+  ASSERT_TRUE(d.empty()) << d.str();
+  auto g = Graph::create(cfg, *registry, d);
+  ASSERT_TRUE(g) << d.str();
+  auto returned = std::make_shared<std::atomic<bool>>(false);
+  auto calls_after = std::make_shared<std::atomic<int>>(0);
+  auto callers_state = std::make_unique<int>(0);
+  ASSERT_TRUE(g->observe("b", [returned, calls_after, state = callers_state.get()](const Packet&) {
+    if (returned->load())
+      ++*calls_after;  // not *state: it is gone by then
+    else
+      ++*state;
+  }));
+  const auto t0 = Clock::now();
+  const RunResult r = g->run();
+  returned->store(true);
+  EXPECT_TRUE(r.stalled) << r.stop_reason;
+  EXPECT_LT(std::chrono::duration<double>(Clock::now() - t0).count(), 0.8) << "run() returned before the node did";
+  EXPECT_EQ(*callers_state, 0) << "the stuck node's first frame is its only one, and it came back too late";
+  g.reset();
+  registry.reset();
+  callers_state.reset();
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // the node comes back, emits, and its thread ends
+  EXPECT_EQ(calls_after->load(), 0) << "an observer was called after run() returned";
 }
 
 INSTANTIATE_TEST_SUITE_P(Threads, StuckNodeAfterRun, ::testing::Values("0", "2"),

@@ -81,7 +81,8 @@ class GF_API Graph {
   Graph(const Graph&) = delete;
   Graph& operator=(const Graph&) = delete;
 
-  /// Calls `fn` with every packet on `stream`, on the producer's thread, in order. Before run().
+  /// Calls `fn` with every packet on `stream`, on the producer's thread, in order. Before run(). Never after run()
+  /// has returned: a node stuck past the stall timeout that comes back later emits to no observer.
   bool observe(const std::string& stream, std::function<void(const Packet&)> fn);
 
   /// Runs to the end of every source (or an error, or stop()). Closes every node. Call once.

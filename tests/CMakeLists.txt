@@ -2,6 +2,13 @@ find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 include(GoogleTest)
 
+# In the sanitizer builds (tools/san_configure.sh, tools/sanitize.sh --thread) the tests' own code is compiled at -O0:
+# half the compile time of -O1, on the longest path of a CI run. What the sanitizers are there to check, the core,
+# the plugins and the command, keeps the build's -O1. (The fuzz targets are not in this folder.)
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
+  add_compile_options(-O0)
+endif()
+
 set(GF_TEST_PLUGIN_DIR ${CMAKE_CURRENT_BINARY_DIR}/plugins)
 set(GF_BROKEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/broken_plugins)
 
@@ -282,11 +289,17 @@ add_test(NAME soak_short COMMAND gestureflow soak --minutes 2 --sample 20 --warm
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(soak_short PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "soak: passed")
 
-# ThreadSanitizer over the scheduler's tests (tools/sanitize.sh --thread), in build/tsan: one fixture builds it. Started
-# early too (COST), like the ASan chain.
+# ThreadSanitizer (tools/sanitize.sh --thread) over the scheduler's, the robots' and compare's threaded tests (the
+# filters are in tests/tsan_suites.txt), in build/tsan: one fixture builds the three suites, the command
+# and the plugins, then a test per suite. Started early too (COST), like the ASan chain.
 add_test(NAME tsan_build COMMAND bash tools/sanitize.sh --thread --build-only WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties(tsan_build PROPERTIES FIXTURES_SETUP tsan TIMEOUT 2400 COST 8000
+set_tests_properties(tsan_build PROPERTIES FIXTURES_SETUP tsan TIMEOUT 3000 COST 8000
   ENVIRONMENT "SANITIZE_BUILD_DIR=${CMAKE_BINARY_DIR}/tsan;CI=true")
-add_test(NAME tsan_scheduler COMMAND bash tools/sanitize.sh --thread WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties(tsan_scheduler PROPERTIES FIXTURES_REQUIRED tsan TIMEOUT 900 COST 4000
-  ENVIRONMENT "SANITIZE_BUILD_DIR=${CMAKE_BINARY_DIR}/tsan;CI=true" PASS_REGULAR_EXPRESSION "sanitize: thread: clean")
+foreach(s scheduler:core_tests robot_tests:robot_tests compare_tests:compare_tests)
+  string(REPLACE ":" ";" pair ${s})
+  list(GET pair 0 name)
+  list(GET pair 1 suite)
+  add_test(NAME tsan_${name} COMMAND bash tools/sanitize.sh --thread --no-build ${suite} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(tsan_${name} PROPERTIES FIXTURES_REQUIRED tsan TIMEOUT 1500 COST 4000
+    ENVIRONMENT "SANITIZE_BUILD_DIR=${CMAKE_BINARY_DIR}/tsan;CI=true" PASS_REGULAR_EXPRESSION "sanitize: thread: clean")
+endforeach()

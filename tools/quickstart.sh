@@ -13,7 +13,11 @@ JOBS=${JOBS:-$(nproc)}
 case "$what" in demo|test|build) ;; *) echo "usage: $0 demo|test|build" >&2; exit 2;; esac
 
 bash tools/install_deps.sh
-cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGF_WERROR=ON >/dev/null
+# CI (CI=true) builds with line tables only (-g1: file:line in backtraces and sanitizer reports, no variable info):
+# a quarter less compile time than RelWithDebInfo's -g, and the same code (GCC's output does not depend on -g).
+debug_info=()
+[ "${CI:-}" = true ] && debug_info=(-DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG")
+cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGF_WERROR=ON "${debug_info[@]}" >/dev/null
 cmake --build "$BUILD_DIR" -j "$JOBS"
 
 case "$what" in

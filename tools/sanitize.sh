@@ -5,7 +5,9 @@
 #   bash tools/sanitize.sh SUITE[:FILTER] ...     ASan + UBSan on those suites (gtest filter after the colon)
 #   bash tools/sanitize.sh --thread [SUITE[:FILTER] ...]
 #                                                 ThreadSanitizer (build-tsan/); default (what CI runs): the
-#                                                 scheduler's tests (TSAN_DEFAULT below)
+#                                                 scheduler's, the robots' and compare's threaded tests
+#                                                 (tests/tsan_suites.txt); a suite named without a filter gets its
+#                                                 filter from there, SUITE:'*' the whole suite
 #   --build-only (after the mode) configures and builds, runs nothing; --no-build runs what is built (ctest's
 #   asan_* tests, one per suite, after asan_build).
 # ASan + UBSan builds in the fuzzers' build (FUZZ_BUILD_DIR, default build-fuzz/: clang, one configure, written by
@@ -33,17 +35,28 @@ QUICK_SKIP_robot_tests='NaoMotion.ShortSweepOfRandomSequencesWithPreemptionNever
 ALL_SUITES=(core_tests io_tests pipeline_tests robot_tests compare_tests robust_tests expectations_tests bad_input_tests
             sdk_tests readme_tests ros_tests ros_twist_tests ros2_tests)
 
-# ThreadSanitizer's default (what CI runs): the scheduler's tests, the parameterised ones over thread counts too
-# (Threads/...). The robots' stop and policy tests and compare's CLI tests are clean under it by hand
-# (docs/reliability.md); a TSan build of every plugin does not fit CI's budget beside the ASan one.
-TSAN_DEFAULT='core_tests:Scheduler.*:Reconfigure.*:Threads/*:Latency.*'
+# ThreadSanitizer's default (what CI runs, one ctest per suite): the suites and filters of tests/tsan_suites.txt.
+TSAN_LIST=tests/tsan_suites.txt
+tsan_filter() { grep -v '^#' "$TSAN_LIST" | grep "^$1:" | head -1 | cut -d: -f2- || true; }
 
 if [ $mode = thread ]; then
   BUILD=${SANITIZE_BUILD_DIR:-build-tsan}
-  suites=("${@:-$TSAN_DEFAULT}")
-  FLAGS="-fsanitize=thread -fno-omit-frame-pointer -O1 -g"
+  if [ $# -gt 0 ]; then
+    suites=("$@")
+  else
+    mapfile -t suites < <(grep -v -e '^#' -e '^$' "$TSAN_LIST" | cut -d: -f1)
+  fi
+  for i in "${!suites[@]}"; do
+    if [[ ${suites[$i]} != *:* ]]; then
+      f=$(tsan_filter "${suites[$i]}")
+      [ -n "$f" ] && suites[$i]="${suites[$i]}:$f"
+    fi
+  done
+  # Line tables only (-g1: file:line in every report, no variable info): a quarter less compile time than -g.
+  FLAGS="-fsanitize=thread -fno-omit-frame-pointer -O1"
   LINK="-fsanitize=thread"
   [ $no_build = 1 ] || cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS="$FLAGS" \
+    -DCMAKE_CXX_FLAGS_DEBUG=-g1 -DCMAKE_C_FLAGS_DEBUG=-g1 \
     -DCMAKE_EXE_LINKER_FLAGS="$LINK" -DCMAKE_SHARED_LINKER_FLAGS="$LINK" -DCMAKE_MODULE_LINKER_FLAGS="$LINK" >/dev/null
 else
   BUILD=${SANITIZE_BUILD_DIR:-${FUZZ_BUILD_DIR:-build-fuzz}}
@@ -63,13 +76,10 @@ for s in "${suites[@]}"; do
   [ $quick = 1 ] && [ "${!skip_var:-}" = '*' ] && continue  # not run: not built
   targets+=("${s%%:*}")
 done
-# Suites that load plugins or run the command need them built too; the scheduler's tests need only core_tests.
-for t in "${targets[@]}"; do
-  if [ $mode = address ] || [ "$t" != core_tests ]; then
-    targets+=(gestureflow gf_plugins_all)
-    break
-  fi
-done
+# ASan runs every suite: the command and every plugin are built beside them. A TSan run builds only its suites: each
+# suite depends on the plugins it loads and on the command (add_dependencies in tests/CMakeLists.txt), so the robust,
+# ROS and rosbag plugins, which the TSan filters do not reach, are not compiled a second time.
+[ $mode = address ] && [ ${#targets[@]} -gt 0 ] && targets+=(gestureflow gf_plugins_all)
 if [ $no_build = 0 ]; then
   echo "sanitize: building ${targets[*]} in $BUILD"
   cmake --build "$BUILD" --target "${targets[@]}" -- -j "${JOBS:-$(nproc)}" | tail -1

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "gf/image_pool.hpp"
 #include "io_env.hpp"
 #include "test_env.hpp"
 
@@ -54,7 +55,8 @@ TEST(BenchCli, ASmallRunReportsEveryVariantAgainstTheReference) {
       // The nodes reuse their images (pools, kept scratch): fewer than the reference even in these short runs,
       // where filling the pools is a good part of the count (SteadyState.* checks 0 once warm). One thread only:
       // with more, how many frames are in flight at once (so how many buffers a pool needs) is the scheduler's.
-      if (v["threads"] == 0) {
+      // (Not in a ThreadSanitizer build, where the pools allocate every buffer: gf::ImagePool::reuses().)
+      if (v["threads"] == 0 && gf::ImagePool::reuses()) {
         EXPECT_LT(v["image_allocations_per_frame"].get<double>(), ref_images);
       }
     }

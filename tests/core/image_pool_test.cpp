@@ -9,7 +9,12 @@
 
 using gf::ImagePool;
 
+namespace {
+const char* kNoReuse = "a ThreadSanitizer build: the pool allocates every buffer (core/src/image_pool.cpp)";
+}  // namespace
+
 TEST(ImagePool, ABufferIsReusedOnlyWhenNoOneElseHoldsIt) {
+  if (!ImagePool::reuses()) GTEST_SKIP() << kNoReuse;
   ImagePool pool(4);
   cv::Mat a = pool.get({64, 48}, CV_8UC1);
   const uchar* da = a.data;
@@ -29,6 +34,7 @@ TEST(ImagePool, ABufferIsReusedOnlyWhenNoOneElseHoldsIt) {
 }
 
 TEST(ImagePool, SizesAndTypesAreKeptApart) {
+  if (!ImagePool::reuses()) GTEST_SKIP() << kNoReuse;
   ImagePool pool(8);
   cv::Mat a = pool.get({64, 48}, CV_8UC1);
   const uchar* da = a.data;
@@ -43,6 +49,7 @@ TEST(ImagePool, SizesAndTypesAreKeptApart) {
 }
 
 TEST(ImagePool, PastItsCapacityItAllocatesWithoutKeepingAndAFreeBufferMakesRoom) {
+  if (!ImagePool::reuses()) GTEST_SKIP() << kNoReuse;
   ImagePool pool(2);
   cv::Mat a = pool.get({16, 16}, CV_8UC1), b = pool.get({16, 16}, CV_8UC1);
   cv::Mat c = pool.get({16, 16}, CV_8UC1);  // both kept ones are held
@@ -57,6 +64,7 @@ TEST(ImagePool, PastItsCapacityItAllocatesWithoutKeepingAndAFreeBufferMakesRoom)
 }
 
 TEST(ImagePool, ABufferLetGoOnAnotherThreadComesBackAfterItsReaderIsDone) {
+  if (!ImagePool::reuses()) GTEST_SKIP() << kNoReuse;
   // A consumer on another thread reads the image and lets go; the pool hands the buffer out again only after.
   ImagePool pool(2);
   for (int round = 0; round < 200; ++round) {
@@ -73,4 +81,18 @@ TEST(ImagePool, ABufferLetGoOnAnotherThreadComesBackAfterItsReaderIsDone) {
   }
   EXPECT_LE(pool.allocated(), 2u);
   EXPECT_GE(pool.reused(), 198u);
+}
+
+TEST(ImagePool, EveryBufferIsNewInAThreadSanitizerBuildAndReusedOtherwise) {
+  ImagePool pool(2);
+  cv::Mat a = pool.get({16, 16}, CV_8UC1);
+  const uchar* da = a.data;
+  cv::Mat keep = pool.get({16, 16}, CV_8UC1);  // held, so the next buffer cannot land on it
+  a.release();
+  cv::Mat b = pool.get({16, 16}, CV_8UC1);
+  if (ImagePool::reuses()) {
+    EXPECT_EQ(b.data, da);
+  }
+  EXPECT_EQ(pool.reused(), ImagePool::reuses() ? 1u : 0u);
+  EXPECT_EQ(pool.allocated(), ImagePool::reuses() ? 2u : 3u);
 }

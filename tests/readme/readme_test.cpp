@@ -3,7 +3,8 @@
 // do what its line says. A few cannot do that on a CI machine, and what they do instead is checked:
 //   - a camera source where no camera is present: the clear error naming the missing device, in under 2 s;
 //   - lines that read ../shared where it is absent: skipped with a visible message (a user's clone has none);
-//   - the NAO sweep of 100 sequences per mode (about 19 min): run with --sequences 2, its short version.
+//   - the NAO sweep of 100 sequences per mode (about 19 min): run with --sequences 2, its short version; likewise
+//     bench (--quick), the 30-minute soak (30 s) and the robust pipeline's training (the coarse grid).
 // Lines joined where they end in a backslash; the comment after "  #" cut.
 #include <gtest/gtest.h>
 
@@ -88,6 +89,12 @@ TEST(Readme, EveryGestureflowCommandRunsAsWritten) {
     }
     if (has(cmd, "nao-sweep --sequences 100")) {
       cmd = std::regex_replace(cmd, std::regex("--sequences 100"), "--sequences 2");
+      what = "short version";
+    }
+    if (has(cmd, "train pipelines/robust.yaml") && !has(cmd, "--opt grid=")) {
+      // The full grid takes 2.5-8 min here; the coarse one is the same trainer on a quarter of the (C, gamma) points.
+      // RobustPipelines.* train with the full grid.
+      cmd += " --opt grid=coarse";
       what = "short version";
     }
     if (cmd == "gestureflow bench" || cmd.rfind("gestureflow bench --live", 0) == 0) {

@@ -37,6 +37,10 @@ class GF_API ImagePool {
   std::uint64_t reused() const { return reused_; }
   std::size_t kept() const { return bufs_.size(); }
 
+  /// False in a ThreadSanitizer build of the core: there every get() allocates (TSan cannot see OpenCV's reference
+  /// counting, so a reused buffer would be reported as a race).
+  static bool reuses();
+
  private:
   std::size_t capacity_;
   std::vector<cv::Mat> bufs_;

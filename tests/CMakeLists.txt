@@ -290,8 +290,8 @@ add_test(NAME soak_short COMMAND gestureflow soak --minutes 2 --sample 20 --warm
 set_tests_properties(soak_short PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "soak: passed")
 
 # ThreadSanitizer (tools/sanitize.sh --thread) over the scheduler's, the robots' and compare's threaded tests (the
-# filters are in tests/tsan_suites.txt), in build/tsan: one fixture builds the three suites, the command
-# and the plugins, then a test per suite. Started early too (COST), like the ASan chain.
+# filters are in tests/tsan_suites.txt), in build/tsan: one fixture builds the three suites, the command and the
+# plugins they load, then a test per suite. Started early too (COST), like the ASan chain.
 add_test(NAME tsan_build COMMAND bash tools/sanitize.sh --thread --build-only WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(tsan_build PROPERTIES FIXTURES_SETUP tsan TIMEOUT 3000 COST 8000
   ENVIRONMENT "SANITIZE_BUILD_DIR=${CMAKE_BINARY_DIR}/tsan;CI=true")

@@ -31,17 +31,11 @@ std::vector<std::string> default_plugin_dirs(const std::string& exe_path) {
   return dirs;
 }
 
-// Files already loaded into each registry (loading a file twice into one registry is a no-op).
-static std::set<std::pair<const Registry*, std::string>>& loaded_files() {
-  static std::set<std::pair<const Registry*, std::string>> s;
-  return s;
-}
-
 std::string load_plugin_file(Registry& registry, const std::string& path, PluginReport& report) {
   std::error_code ec;
   std::string canon = fs::weakly_canonical(path, ec).string();
   if (canon.empty()) canon = path;
-  if (loaded_files().count({&registry, canon})) return {};
+  if (registry.has_loaded(canon)) return {};  // loading a file twice into one registry is a no-op
 
   // RTLD_LOCAL: a plugin's symbols stay private; core is a shared dependency, so there is one registry.
   void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
@@ -88,7 +82,7 @@ std::string load_plugin_file(Registry& registry, const std::string& path, Plugin
     pi.types.push_back(info.spec.type);
     registry.add(std::move(info.spec), std::move(info.factory), path);
   }
-  loaded_files().insert({&registry, canon});
+  registry.mark_loaded(canon);
   report.loaded.push_back(std::move(pi));
   log().debug("loaded plugin {} ({} node types)", path, report.loaded.back().types.size());
   return {};

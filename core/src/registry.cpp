@@ -29,7 +29,10 @@ std::vector<std::string> Registry::types() const {
   return v;
 }
 
-void Registry::clear() { types_.clear(); }
+void Registry::clear() {
+  types_.clear();
+  loaded_files_.clear();
+}
 
 void Registrar::add(NodeSpec spec, NodeFactory factory) {
   staged_.push_back(NodeTypeInfo{std::move(spec), std::move(factory), library_});

@@ -39,6 +39,35 @@ TEST(Loader, LoadsBasicPluginWithExplicitTypes) {
   for (auto& p : again.loaded) EXPECT_NE(p.path, kBasic);
 }
 
+TEST(Loader, ANewRegistryAtAFreedOnesAddressLoadsItsOwnTypes) {
+  // Registries built one after another often land where the last one was freed; placement new makes it certain.
+  alignas(Registry) unsigned char storage[sizeof(Registry)];
+  auto* first = new (storage) Registry();
+  PluginReport rep1;
+  ASSERT_EQ(load_plugin_file(*first, kBasic, rep1), "");
+  ASSERT_NE(first->find("SyntheticSource"), nullptr);
+  first->~Registry();
+  auto* second = new (storage) Registry();
+  ASSERT_EQ(static_cast<void*>(second), static_cast<void*>(first));
+  PluginReport rep2;
+  ASSERT_EQ(load_plugin_file(*second, kBasic, rep2), "");
+  EXPECT_EQ(rep2.loaded.size(), 1u) << "the file was taken as already loaded into the new registry";
+  EXPECT_NE(second->find("SyntheticSource"), nullptr);
+  second->~Registry();
+}
+
+TEST(Loader, ClearForgetsTheLoadedFilesSoTheyLoadAgain) {
+  Registry r;
+  PluginReport rep;
+  ASSERT_EQ(load_plugin_file(r, kBasic, rep), "");
+  r.clear();
+  EXPECT_EQ(r.find("Identity"), nullptr);
+  PluginReport again;
+  ASSERT_EQ(load_plugin_file(r, kBasic, again), "");
+  EXPECT_EQ(again.loaded.size(), 1u);
+  EXPECT_NE(r.find("Identity"), nullptr);
+}
+
 TEST(Loader, RejectsWrongAbiVersion) {
   Registry r;
   PluginReport rep = load_plugins(r, {std::string(GF_BROKEN_DIR) + "/wrong_abi"});

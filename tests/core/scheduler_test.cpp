@@ -317,30 +317,40 @@ TEST(Scheduler, HungNodeIsReportedWithinTheStallTimeoutWithThreads0) {
 // the caller freed its registry. ThreadSanitizer found it reading its ports from the registry's freed spec (at the
 // process's exit, in CI); each node now holds its own copy. Under ASan and TSan (asan_core_tests, tsan_scheduler)
 // this test fails on the old code with a heap-use-after-free.
-class StuckNodeAfterRun : public ::testing::TestWithParam<const char*> {};
-
-TEST_P(StuckNodeAfterRun, ReadsItsPortsFromTheGraphNotTheRegistry) {
-  auto registry = std::make_unique<Registry>();
-  const auto rep = load_plugins(*registry, {GF_PLUGIN_DIR});
-  ASSERT_TRUE(rep.errors.empty());
-  Diagnostics d;
-  GraphConfig cfg = parse_graph_string(std::string("threads: ") + GetParam() + R"(
+class StuckNodeAfterRun : public ::testing::TestWithParam<const char*> {
+ protected:
+  // A source, then a node that sleeps 800 ms on its first frame (stall timeout 0.2 s), then `rest` (YAML node lines);
+  // built from registry_, which a test frees while the node sleeps. Null (with the failure reported) if it cannot be.
+  std::unique_ptr<Graph> stuck_graph(const std::string& rest = "") {
+    registry_ = std::make_unique<Registry>();
+    const auto rep = load_plugins(*registry_, {GF_PLUGIN_DIR});
+    EXPECT_TRUE(rep.errors.empty());
+    Diagnostics d;
+    GraphConfig cfg = parse_graph_string(std::string("threads: ") + GetParam() + R"(
 stall_timeout: 0.2
 nodes:
   - {id: src, type: SyntheticSource, params: {count: 5, width: 32, height: 32}, outputs: {FRAME: a}}
   - {id: stuck, type: Identity, params: {sleep_ms: 800}, inputs: {IN: a}, outputs: {OUT: b}}
-  - {id: sink, type: FrameCounter, inputs: {FRAME: b}}
-)", "stuck.yaml", d);
-  validate_graph(cfg, *registry, d);
-  ASSERT_TRUE(d.empty()) << d.str();
-  auto g = Graph::create(cfg, *registry, d);
-  ASSERT_TRUE(g) << d.str();
+)" + rest, "stuck.yaml", d);
+    validate_graph(cfg, *registry_, d);
+    EXPECT_TRUE(d.empty()) << d.str();
+    if (!d.empty()) return nullptr;
+    auto g = Graph::create(cfg, *registry_, d);
+    EXPECT_TRUE(g) << d.str();
+    return g;
+  }
+  std::unique_ptr<Registry> registry_;
+};
+
+TEST_P(StuckNodeAfterRun, ReadsItsPortsFromTheGraphNotTheRegistry) {
+  auto g = stuck_graph("  - {id: sink, type: FrameCounter, inputs: {FRAME: b}}\n");
+  ASSERT_TRUE(g);
   const auto t0 = Clock::now();
   const RunResult r = g->run();
   EXPECT_TRUE(r.stalled) << r.stop_reason;
   EXPECT_LT(std::chrono::duration<double>(Clock::now() - t0).count(), 0.8) << "run() returned before the node did";
   g.reset();
-  registry.reset();
+  registry_.reset();
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // the node comes back, emits, and its thread ends
 }
 
@@ -348,20 +358,8 @@ nodes:
 // (here it is: a plain pointer to a freed int, which ASan and TSan report when touched). Before this was guarded the
 // observer ran once more, ~0.6 s after run() returned.
 TEST_P(StuckNodeAfterRun, NeverCallsTheCallersObserversAgain) {
-  auto registry = std::make_unique<Registry>();
-  const auto rep = load_plugins(*registry, {GF_PLUGIN_DIR});
-  ASSERT_TRUE(rep.errors.empty());
-  Diagnostics d;
-  GraphConfig cfg = parse_graph_string(std::string("threads: ") + GetParam() + R"(
-stall_timeout: 0.2
-nodes:
-  - {id: src, type: SyntheticSource, params: {count: 5, width: 32, height: 32}, outputs: {FRAME: a}}
-  - {id: stuck, type: Identity, params: {sleep_ms: 800}, inputs: {IN: a}, outputs: {OUT: b}}
-)", "stuck.yaml", d);
-  validate_graph(cfg, *registry, d);
-  ASSERT_TRUE(d.empty()) << d.str();
-  auto g = Graph::create(cfg, *registry, d);
-  ASSERT_TRUE(g) << d.str();
+  auto g = stuck_graph();
+  ASSERT_TRUE(g);
   auto returned = std::make_shared<std::atomic<bool>>(false);
   auto calls_after = std::make_shared<std::atomic<int>>(0);
   auto callers_state = std::make_unique<int>(0);
@@ -378,7 +376,7 @@ nodes:
   EXPECT_LT(std::chrono::duration<double>(Clock::now() - t0).count(), 0.8) << "run() returned before the node did";
   EXPECT_EQ(*callers_state, 0) << "the stuck node's first frame is its only one, and it came back too late";
   g.reset();
-  registry.reset();
+  registry_.reset();
   callers_state.reset();
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // the node comes back, emits, and its thread ends
   EXPECT_EQ(calls_after->load(), 0) << "an observer was called after run() returned";

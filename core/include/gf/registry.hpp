@@ -4,6 +4,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -28,10 +29,17 @@ class GF_API Registry {
   void add(NodeSpec spec, NodeFactory factory, const std::string& library);
   const NodeTypeInfo* find(const std::string& type) const;
   std::vector<std::string> types() const;
+  /// Removes every type and forgets which plugin files were loaded, so they can be loaded again.
   void clear();
+
+  /// Plugin files (canonical paths) whose types this registry holds; the loader loads a file once per registry.
+  /// The record lives in the registry, so a new registry never inherits an old one's (even at a reused address).
+  bool has_loaded(const std::string& canonical_path) const { return loaded_files_.count(canonical_path) > 0; }
+  void mark_loaded(const std::string& canonical_path) { loaded_files_.insert(canonical_path); }
 
  private:
   std::map<std::string, NodeTypeInfo> types_;
+  std::set<std::string> loaded_files_;
 };
 
 /// What a plugin's registration function receives: one `add<NodeClass>()` line per node type.

@@ -714,7 +714,6 @@ using Producers = std::map<std::string, Producer>;
 // Ids, types, params and ports of every node; each stream's producer (two producers are an error).
 void check_nodes(const GraphConfig& cfg, const Registry& registry, Diagnostics& diag, Producers& producers,
                  std::vector<const NodeSpec*>& specs) {
-  const auto all_types = registry.types();
   std::map<std::string, SourceLoc> ids;
   specs.assign(cfg.nodes.size(), nullptr);
   for (std::size_t i = 0; i < cfg.nodes.size(); ++i) {
@@ -725,7 +724,7 @@ void check_nodes(const GraphConfig& cfg, const Registry& registry, Diagnostics& 
     }
     const NodeTypeInfo* info = n.type.empty() ? nullptr : registry.find(n.type);
     if (!n.type.empty() && !info)
-      diag.error(n.type_loc, "node '" + n.id + "': unknown node type '" + n.type + "'" + did_you_mean(n.type, all_types));
+      diag.error(n.type_loc, "node '" + n.id + "': unknown node type '" + n.type + "'" + did_you_mean(n.type, registry.types()));  // listing every type loads every plugin: only on a miss
     const NodeSpec* spec = info ? &info->spec : nullptr;
     specs[i] = spec;
     const std::string who = "node '" + n.id + "' (" + n.type + ")";

@@ -361,6 +361,51 @@ TEST(Cli, InspectPrintsFromTheSpec) {
   EXPECT_EQ(trim(out), "error: unknown node type 'Blnd'; did you mean 'Blend'? (gestureflow plugins lists them)");
 }
 
+// The built-in plugins (lib/gestureflow/plugins/gf_*.so) the dynamic loader reports opening, by file name.
+static std::set<std::string> plugins_opened(const std::string& ld_debug_output) {
+  std::set<std::string> names;
+  std::istringstream in(ld_debug_output);
+  const std::string folder = "/lib/gestureflow/plugins/";
+  for (std::string line; std::getline(in, line);) {
+    const std::size_t f = line.find("file=");
+    const std::size_t d = line.find(folder);
+    if (f == std::string::npos || d == std::string::npos || line.find("dynamically loaded") == std::string::npos) continue;
+    const std::size_t name = d + folder.size();
+    names.insert(line.substr(name, line.find(' ', name) - name));
+  }
+  return names;
+}
+
+TEST(Cli, RunAndValidateLoadOnlyThePluginsTheirPipelineNames) {
+  const std::string index = (fs::temp_directory_path() / ("gf_cli_plugin_index_" + std::to_string(::getpid()))).string();
+  fs::remove(index);
+  const std::string env = "GESTUREFLOW_PLUGIN_INDEX=" + index + " LD_DEBUG=files ";
+  const std::string p2 = std::string(GF_SOURCE_DIR) + "/pipelines/p2_rules.yaml";
+  std::string out;
+  ASSERT_EQ(shell(env + cli() + "validate " + p2 + " 2>&1", out), 0) << out;
+  const auto first = plugins_opened(out);  // no index yet: every plugin, and the index is written
+  EXPECT_TRUE(first.count("gf_turtlebot.so")) << out;
+  ASSERT_TRUE(fs::exists(index));
+  ASSERT_EQ(shell(env + cli() + "validate " + p2 + " 2>&1", out), 0) << out;
+  const std::set<std::string> p2_plugins = {"gf_synth.so", "gf_skin.so",        "gf_gating.so",
+                                            "gf_features.so", "gf_classifiers.so", "gf_sinks.so"};
+  EXPECT_EQ(plugins_opened(out), p2_plugins) << out;
+  ASSERT_EQ(shell(env + cli() + "run " + p2 + " --set camera.count=3 --set results.path=" + index +
+                      ".jsonl --set overlay.path=" + index + ".avi 2>&1", out), 0) << out;
+  EXPECT_EQ(plugins_opened(out), p2_plugins) << out;
+  // A misspelt type loads everything, so the error can suggest the right one.
+  const std::string typo = index + ".yaml";
+  {
+    std::ofstream(typo) << "name: typo\nnodes:\n  - id: a\n    type: TurtlebotBulet\n";
+  }
+  EXPECT_EQ(shell(env + cli() + "validate " + typo + " 2>&1", out), 2) << out;
+  EXPECT_NE(out.find("unknown node type 'TurtlebotBulet'; did you mean 'TurtlebotBullet'?"), std::string::npos) << out;
+  // Other commands still load and list every plugin.
+  ASSERT_EQ(shell("GESTUREFLOW_PLUGIN_INDEX=" + index + " " + cli() + "plugins 2>&1", out), 0) << out;
+  EXPECT_NE(out.find("gf_turtlebot.so"), std::string::npos) << out;
+  for (const auto& f : {index, index + ".jsonl", index + ".avi", typo}) fs::remove(f);
+}
+
 TEST(Cli, RejectedPluginStopsBeforeAnythingStarts) {
   std::string out;
   std::string env = std::string("GESTUREFLOW_PLUGIN_PATH=") + GF_BROKEN_DIR + "/wrong_abi:" + GF_BROKEN_DIR +

@@ -1,5 +1,12 @@
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
 #include "gf/plugin.hpp"
 #include "test_env.hpp"
 
@@ -8,6 +15,15 @@ using namespace gf;
 namespace {
 const std::string kBasic = std::string(GF_PLUGIN_DIR) + "/gf_basic.so";
 std::string broken(const std::string& name) { return std::string(GF_BROKEN_DIR) + "/" + name + "/gf_" + name + ".so"; }
+namespace fs = std::filesystem;
+std::string canon(const std::string& p) { return fs::weakly_canonical(p).string(); }
+// A fresh folder of its own for each test (ctest runs tests in parallel).
+std::string scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("gf_lazy_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d.string();
+}
 }  // namespace
 
 TEST(Registry, DuplicateTypeNamesBothLibraries) {
@@ -150,4 +166,140 @@ TEST(Loader, SearchPathPutsEnvironmentFirst) {
   auto dirs = default_plugin_dirs("/opt/gf/bin/gestureflow");
   unsetenv("GESTUREFLOW_PLUGIN_PATH");
   EXPECT_EQ(dirs, (std::vector<std::string>{"/a", "/b", "/c", "/opt/gf/lib/gestureflow/plugins"}));
+}
+
+// ---- Lazy loading through the plugin index ----------------------------------------------------------------------
+
+TEST(LazyLoading, TheFirstRunIndexesEveryPluginTheNextLoadsOnlyTheTypesItLooksUp) {
+  const std::string dir = scratch("first"), index = dir + "/index";
+  Registry a;
+  PluginReport r1 = load_plugins_lazily(a, {GF_PLUGIN_DIR}, index);
+  EXPECT_TRUE(r1.errors.empty());
+  ASSERT_GT(r1.loaded.size(), 3u);  // no index yet: everything loads, as load_plugins does
+  EXPECT_TRUE(fs::exists(index));
+  EXPECT_FALSE(a.has_resolver());
+
+  Registry b;
+  PluginReport r2 = load_plugins_lazily(b, {GF_PLUGIN_DIR}, index);
+  EXPECT_TRUE(r2.errors.empty());
+  EXPECT_TRUE(r2.loaded.empty()) << r2.loaded.front().path;
+  EXPECT_EQ(r2.searched, r1.searched);
+  EXPECT_FALSE(b.has_loaded(canon(kBasic)));
+  ASSERT_NE(b.find("Identity"), nullptr);  // loads gf_basic.so, and only it
+  EXPECT_EQ(b.find("Identity")->library, kBasic);
+  EXPECT_TRUE(b.has_loaded(canon(kBasic)));
+  for (const auto& p : r1.loaded) {
+    if (p.path != kBasic) {
+      EXPECT_FALSE(b.has_loaded(canon(p.path))) << p.path;
+    }
+  }
+  EXPECT_NE(b.find("FrameCounter"), nullptr);  // the same file's other types need no more loading
+  // Every type: the rest load, and then the registry holds what the eager one does.
+  EXPECT_EQ(b.types(), a.types());
+  EXPECT_FALSE(b.has_resolver());
+  fs::remove_all(dir);
+}
+
+TEST(LazyLoading, ATypeNoIndexEntryNamesLoadsEveryPlugin) {
+  const std::string dir = scratch("unknown"), index = dir + "/index";
+  Registry a;
+  load_plugins_lazily(a, {GF_PLUGIN_DIR}, index);
+  Registry b;
+  PluginReport r = load_plugins_lazily(b, {GF_PLUGIN_DIR}, index);
+  ASSERT_TRUE(b.has_resolver());
+  EXPECT_EQ(b.find("NoSuchNodeType"), nullptr);
+  EXPECT_TRUE(b.has_loaded(canon(kBasic)));
+  EXPECT_EQ(b.types(), a.types());  // so an "unknown node type" error can list and suggest every type
+  EXPECT_FALSE(b.has_resolver());
+  fs::remove_all(dir);
+}
+
+TEST(LazyLoading, AChangedPluginIsLoadedAndIndexedAgain) {
+  const std::string dir = scratch("changed"), index = dir + "/index", plugins = dir + "/plugins";
+  fs::create_directories(plugins);
+  const std::string copy = plugins + "/gf_basic.so";
+  fs::copy_file(kBasic, copy);
+  Registry a, b, c, d;
+  EXPECT_EQ(load_plugins_lazily(a, {plugins}, index).loaded.size(), 1u);
+  EXPECT_EQ(load_plugins_lazily(b, {plugins}, index).loaded.size(), 0u);
+  fs::last_write_time(copy, fs::last_write_time(copy) + std::chrono::hours(1));  // a rebuilt plugin
+  PluginReport rc = load_plugins_lazily(c, {plugins}, index);
+  ASSERT_EQ(rc.loaded.size(), 1u);
+  EXPECT_EQ(rc.loaded[0].path, copy);
+  EXPECT_NE(c.find("Identity"), nullptr);
+  EXPECT_EQ(load_plugins_lazily(d, {plugins}, index).loaded.size(), 0u);  // indexed again
+  EXPECT_NE(d.find("Identity"), nullptr);
+  fs::remove_all(dir);
+}
+
+TEST(LazyLoading, ARejectedPluginIsReportedOnEveryRunWithTheSameError) {
+  const std::string dir = scratch("rejected"), index = dir + "/index";
+  const std::vector<std::string> dirs = {std::string(GF_BROKEN_DIR) + "/not_a_library", std::string(GF_BROKEN_DIR) + "/no_entry"};
+  Registry eager;
+  const PluginReport want = load_plugins(eager, dirs);
+  ASSERT_EQ(want.errors.size(), 2u);
+  for (int run = 0; run < 3; ++run) {
+    Registry r;
+    EXPECT_EQ(load_plugins_lazily(r, dirs, index).errors, want.errors) << "run " << run;
+  }
+  fs::remove_all(dir);
+}
+
+TEST(LazyLoading, TwoPluginsWithOneTypeAreReportedAsWithoutTheIndex) {
+  const std::string dir = scratch("dup"), index = dir + "/index", plugins = dir + "/plugins";
+  fs::create_directories(plugins);
+  fs::copy_file(kBasic, plugins + "/gf_basic.so");
+  const std::vector<std::string> dirs = {plugins, std::string(GF_BROKEN_DIR) + "/dup_type"};
+  Registry eager;
+  const PluginReport want = load_plugins(eager, dirs);
+  ASSERT_EQ(want.errors.size(), 1u);
+  for (int run = 0; run < 3; ++run) {  // no index, then the basic plugin indexed, then both
+    Registry r;
+    const PluginReport got = load_plugins_lazily(r, dirs, index);
+    EXPECT_EQ(got.errors, want.errors) << "run " << run;
+    EXPECT_EQ(r.types(), eager.types()) << "run " << run;
+  }
+  fs::remove_all(dir);
+}
+
+TEST(LazyLoading, ACorruptOrForeignIndexIsIgnoredAndRewritten) {
+  const std::string dir = scratch("corrupt"), index = dir + "/index", plugins = dir + "/plugins";
+  fs::create_directories(plugins);
+  fs::copy_file(kBasic, plugins + "/gf_basic.so");
+  for (const std::string& junk : {std::string("not an index\n"), std::string("gestureflow-plugin-index 1\n") + canon(plugins + "/gf_basic.so") + "\tx\ty\n",
+                                  std::string("\0\1\2", 3)}) {
+    {
+      std::ofstream(index, std::ios::binary) << junk;
+    }
+    Registry a, b;
+    EXPECT_EQ(load_plugins_lazily(a, {plugins}, index).loaded.size(), 1u);  // as if there were no index
+    EXPECT_EQ(load_plugins_lazily(b, {plugins}, index).loaded.size(), 0u);  // rewritten
+    EXPECT_NE(b.find("Identity"), nullptr);
+  }
+  fs::remove_all(dir);
+}
+
+TEST(LazyLoading, AnIndexWrittenForAnotherCoreIsIgnored) {
+  const std::string dir = scratch("core"), index = dir + "/index", plugins = dir + "/plugins";
+  fs::create_directories(plugins);
+  fs::copy_file(kBasic, plugins + "/gf_basic.so");
+  Registry a, b, c;
+  EXPECT_EQ(load_plugins_lazily(a, {plugins}, index).loaded.size(), 1u);
+  std::stringstream text;
+  text << std::ifstream(index).rdbuf();
+  std::string s = text.str();
+  const std::size_t l2 = s.find('\n') + 1, l2_end = s.find('\n', l2);
+  ASSERT_EQ(s.substr(l2, 5), "core\t");
+  s.replace(l2, l2_end - l2, "core\t1\tanother build");  // the entries were checked by another core
+  std::ofstream(index, std::ios::trunc) << s;
+  EXPECT_EQ(load_plugins_lazily(b, {plugins}, index).loaded.size(), 1u);  // checked again by this one
+  EXPECT_EQ(load_plugins_lazily(c, {plugins}, index).loaded.size(), 0u);
+  fs::remove_all(dir);
+}
+
+TEST(LazyLoading, NoIndexPathMeansLoadEverything) {
+  Registry a;
+  PluginReport r = load_plugins_lazily(a, {GF_PLUGIN_DIR}, "");
+  EXPECT_GT(r.loaded.size(), 3u);
+  EXPECT_FALSE(a.has_resolver());
 }

@@ -46,11 +46,13 @@ struct Env {
   gf::PluginReport report;
 };
 
-// Loads plugins; prints rejections. Returns false when any plugin was rejected.
-bool load(Env& env, const std::string& exe, const std::vector<std::string>& extra) {
+// Loads plugins; prints rejections. Returns false when any plugin was rejected. `lazily`: through the plugin
+// index, so only the plugins whose node types the pipeline names are loaded (gf/plugin.hpp).
+bool load(Env& env, const std::string& exe, const std::vector<std::string>& extra, bool lazily) {
   env.plugin_dirs = extra;
   for (auto& d : gf::default_plugin_dirs(exe)) env.plugin_dirs.push_back(d);
-  env.report = gf::load_plugins(gf::Registry::global(), env.plugin_dirs);
+  env.report = lazily ? gf::load_plugins_lazily(gf::Registry::global(), env.plugin_dirs, gf::default_plugin_index_path())
+                      : gf::load_plugins(gf::Registry::global(), env.plugin_dirs);
   for (auto& e : env.report.errors) std::cerr << "error: " << e << "\n";
   return env.report.errors.empty();
 }
@@ -64,6 +66,21 @@ std::vector<std::string> plugin_dirs_in(int argc, char** argv) {
     else if (a.rfind("--plugin-dir=", 0) == 0) dirs.push_back(a.substr(13));
   }
   return dirs;
+}
+
+// The subcommand, read before parsing like --plugin-dir: the first word that is neither an option nor the value
+// of a global option that takes one.
+std::string subcommand_in(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--plugin-dir" || a == "--log-level" || a == "--log-file") {
+      ++i;
+      continue;
+    }
+    if (!a.empty() && a[0] == '-') continue;
+    return a;
+  }
+  return "";
 }
 
 // External commands: `gestureflow NAME ...` runs `gestureflow-NAME ...` from the folder of this binary (like git),
@@ -180,9 +197,12 @@ int main(int argc, char** argv) {
   auto* new_plugin = app.get_subcommand("new-plugin");
   Env env;
   const std::string exe = exe_path(argv[0]);
-  // Plugins first: trainers declare their options' flags and their command aliases (e.g. fit-skin).
-  const bool plugins_ok = load(env, exe, plugin_dirs_in(argc, argv));
-  auto run_train = gf::cli::add_train_commands(app);
+  // Plugins first: trainers declare their options' flags and their command aliases (e.g. fit-skin). `run` and
+  // `validate` add no plugin flags: they load a plugin when their pipeline names one of its node types.
+  const std::string sub = subcommand_in(argc, argv);
+  const bool lazily = sub == "run" || sub == "validate";
+  const bool plugins_ok = load(env, exe, plugin_dirs_in(argc, argv), lazily);
+  auto run_train = gf::cli::add_train_commands(app, !lazily);
   auto run_compare = gf::cli::add_compare_command(app, [&] { return plugins_ok; });
   auto* compare = app.get_subcommand("compare");
   auto run_soak = gf::cli::add_soak_command(app);

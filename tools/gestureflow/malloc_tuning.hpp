@@ -4,6 +4,10 @@
 // threshold adapts upward only so far), and free memory at the top of the heap is trimmed: every frame then faults
 // its buffers back in, thousands of minor page faults a frame at 1920x1080 with two threads (`gestureflow bench`
 // shows them). With blocks up to 32 MiB from the heap and trimming only past 256 MiB free, the buffers are reused.
+// One arena for all threads: glibc otherwise gives threads arenas of their own (up to 8 per core), and with
+// trimming this lax each keeps its own free buffers; the main job (side_by_side.yaml, both robots) peaked 35 MB
+// higher so (227-230 MB against 192-195 MB, 2026-12-21), with no difference in time (the nodes take their
+// buffers from pools, so they rarely call malloc) nor in `gestureflow bench`'s side by side on 2 cores.
 // A user's own GLIBC_TUNABLES malloc settings or MALLOC_*_ variables win; GESTUREFLOW_MALLOC=system turns this off.
 #include <malloc.h>
 
@@ -32,8 +36,9 @@ inline void tune_malloc() {
     return;
   }
 #ifdef M_MMAP_THRESHOLD
-  if (mallopt(M_MMAP_THRESHOLD, 32 << 20) == 1 && mallopt(M_TRIM_THRESHOLD, 256 << 20) == 1)
-    malloc_tuning() = "mmap threshold 32 MiB, trim threshold 256 MiB";
+  if (mallopt(M_MMAP_THRESHOLD, 32 << 20) == 1 && mallopt(M_TRIM_THRESHOLD, 256 << 20) == 1 &&
+      mallopt(M_ARENA_MAX, 1) == 1)
+    malloc_tuning() = "mmap threshold 32 MiB, trim threshold 256 MiB, one arena";
 #endif
 }
 

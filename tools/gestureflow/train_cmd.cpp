@@ -564,7 +564,7 @@ int train(const TrainArgs& a) {
   return guarded([&] { return run_train(a); });
 }
 
-std::function<std::function<int()>()> add_train_commands(CLI::App& app) {
+std::function<std::function<int()>()> add_train_commands(CLI::App& app, bool plugin_flags) {
   auto a = std::make_shared<TrainArgs>();
   auto* c = app.add_subcommand("train", "Train a pipeline's trainable node (any node type that declares a trainer)");
   c->footer(
@@ -595,7 +595,7 @@ std::function<std::function<int()>()> add_train_commands(CLI::App& app) {
   c->add_flag("--no-evaluate", a->no_evaluate, "do not run the held-out part");
   c->add_option("--jobs", a->jobs, "threads the trainer may use (0 = every core)")->default_val(0)->check(CLI::Range(0, 256));
   // The trainers' own flags (e.g. --folds of the SVM's), kept as aliases of --opt.
-  for (auto& [flag, owners] : trainer_flags()) {
+  for (auto& [flag, owners] : plugin_flags ? trainer_flags() : std::map<std::string, std::vector<std::string>>{}) {
     auto* o = c->add_option_function<std::string>("--" + flag, [a, f = flag](const std::string& v) { a->legacy[f] = v; },
                                                   "alias of --opt for " + join(owners));
     o->allow_extra_args(false);
@@ -607,7 +607,7 @@ std::function<std::function<int()>()> add_train_commands(CLI::App& app) {
     std::shared_ptr<TrainArgs> args;
   };
   auto aliases = std::make_shared<std::vector<Alias>>();
-  for (auto& type : Registry::global().types()) {
+  for (auto& type : plugin_flags ? Registry::global().types() : std::vector<std::string>{}) {
     const NodeSpec& s = Registry::global().find(type)->spec;
     if (!s.trainer) continue;
     for (auto& name : s.trainer->command_aliases) {

@@ -24,7 +24,9 @@ struct TrainArgs {
 /// Adds `gestureflow train` (and every trainer's command aliases, e.g. `fit-skin`) to `app`, with the flag aliases
 /// the registered trainers declare; the plugins are loaded before. Returns a function that runs whichever of them
 /// was parsed (exit code), or null when none was.
-std::function<std::function<int()>()> add_train_commands(CLI::App& app);
+/// `plugin_flags`: also the registered trainers' flags and command aliases (which lists every node type, so loads
+/// every plugin); `run` and `validate`, which load plugins lazily, leave them out.
+std::function<std::function<int()>()> add_train_commands(CLI::App& app, bool plugin_flags = true);
 
 /// Runs `gestureflow train` with these arguments, the plugins being loaded (compare trains through it). Prints
 /// what train prints; returns its exit code.

@@ -75,4 +75,20 @@ GF_API PluginReport load_plugins(Registry& registry, const std::vector<std::stri
 /// Loads one file; returns an error sentence, or empty on success.
 GF_API std::string load_plugin_file(Registry& registry, const std::string& path, PluginReport& report);
 
+/// Where the plugin index lives: GESTUREFLOW_PLUGIN_INDEX (a file; `off` turns the index off), else
+/// `$XDG_CACHE_HOME/gestureflow/plugin-index`, else `$HOME/.cache/gestureflow/plugin-index`; empty = off.
+GF_API std::string default_plugin_index_path();
+
+/// Loads only the plugins a pipeline uses. The index (a text file at `index_path`) records, for each plugin file,
+/// its size, modification time and inode and the node types it registered, and the core's ABI version and build
+/// id it was checked against (another core ignores the index). Every file of `dirs` that the index
+/// does not know, or that changed since, is loaded now, exactly as load_plugins would (so a rejected file is
+/// reported every time, and the index is rewritten with what loaded); a file the index knows is loaded the first
+/// time one of its types is looked up (Registry::find), and every remaining one when a type is not in the index or
+/// all types are listed (Registry::types). Where two files register the same type, everything is loaded in order
+/// as load_plugins does, so the duplicate is reported as before. With an empty `index_path` it is load_plugins.
+/// The report lists the files loaded now; later loads are logged (debug), their rejections as errors.
+GF_API PluginReport load_plugins_lazily(Registry& registry, const std::vector<std::string>& dirs,
+                                        const std::string& index_path);
+
 }  // namespace gf

@@ -27,7 +27,9 @@ class GF_API Registry {
 
   /// Adds a type; throws std::runtime_error naming both libraries when the type exists.
   void add(NodeSpec spec, NodeFactory factory, const std::string& library);
+  /// The type, or nullptr. With a resolver set (lazy plugin loading), a miss first asks it to load the type.
   const NodeTypeInfo* find(const std::string& type) const;
+  /// Every type; with a resolver set, it first loads every plugin it has not loaded yet.
   std::vector<std::string> types() const;
   /// Removes every type and forgets which plugin files were loaded, so they can be loaded again.
   void clear();
@@ -37,9 +39,18 @@ class GF_API Registry {
   bool has_loaded(const std::string& canonical_path) const { return loaded_files_.count(canonical_path) > 0; }
   void mark_loaded(const std::string& canonical_path) { loaded_files_.insert(canonical_path); }
 
+  /// Lazy loading (load_plugins_lazily): called with the type on a find() miss, with nullptr when every type is
+  /// wanted; it loads plugins into this registry. Never called again while it runs. An empty function removes it.
+  using Resolver = std::function<void(const std::string* type)>;
+  void set_resolver(Resolver resolver) { resolver_ = std::move(resolver); }
+  bool has_resolver() const { return static_cast<bool>(resolver_); }
+
  private:
+  void resolve(const std::string* type) const;
   std::map<std::string, NodeTypeInfo> types_;
   std::set<std::string> loaded_files_;
+  Resolver resolver_;
+  mutable bool resolving_ = false;
 };
 
 /// What a plugin's registration function receives: one `add<NodeClass>()` line per node type.

@@ -39,10 +39,17 @@ std::vector<std::string> default_plugin_dirs(const std::string& exe_path) {
   return dirs;
 }
 
-std::string load_plugin_file(Registry& registry, const std::string& path, PluginReport& report) {
+namespace {
+// The key a loaded file is known by (Registry::has_loaded, the plugin index).
+std::string canonical_of(const std::string& path) {
   std::error_code ec;
   std::string canon = fs::weakly_canonical(path, ec).string();
-  if (canon.empty()) canon = path;
+  return canon.empty() ? path : canon;
+}
+}  // namespace
+
+std::string load_plugin_file(Registry& registry, const std::string& path, PluginReport& report) {
+  const std::string canon = canonical_of(path);
   if (registry.has_loaded(canon)) return {};  // loading a file twice into one registry is a no-op
 
   // RTLD_LOCAL: a plugin's symbols stay private; core is a shared dependency, so there is one registry.
@@ -218,12 +225,6 @@ void write_index(const std::string& path, const std::map<std::string, IndexEntry
   }
 }
 
-std::string canonical_of(const std::string& path) {
-  std::error_code ec;
-  std::string canon = fs::weakly_canonical(path, ec).string();
-  return canon.empty() ? path : canon;
-}
-
 // What the registry's resolver loads from: the indexed files not loaded yet, in load order.
 struct Deferred {
   Registry* registry = nullptr;
@@ -256,7 +257,6 @@ PluginReport load_plugins_lazily(Registry& registry, const std::vector<std::stri
   PluginReport report;
   const std::vector<std::string> files = plugin_files(dirs, report);
   std::map<std::string, IndexEntry> idx = read_index(index_path);
-  const std::size_t read_count = idx.size();
   bool changed = false;
   auto deferred = std::make_shared<Deferred>();
   deferred->registry = &registry;
@@ -267,10 +267,11 @@ PluginReport load_plugins_lazily(Registry& registry, const std::vector<std::stri
     const std::string canon = canonical_of(f);
     if (registry.has_loaded(canon)) continue;
     IndexEntry now;
-    const bool statted = stat_entry(canon, now);
+    // A path with a tab or newline cannot be written as an index line: such a file always loads at start-up.
+    const bool indexable = stat_entry(canon, now) && canon.find_first_of("\t\n") == std::string::npos;
     auto it = idx.find(canon);
     std::vector<std::string> types;
-    if (statted && it != idx.end() && it->second.same_file(now) && canon.find_first_of("\t\n") == std::string::npos) {
+    if (indexable && it != idx.end() && it->second.same_file(now)) {
       types = it->second.types;
       deferred->files.push_back(f);
       for (const auto& t : types) deferred->type_file.emplace(t, f);
@@ -287,7 +288,7 @@ PluginReport load_plugins_lazily(Registry& registry, const std::vector<std::stri
       }
       if (report.loaded.size() > before) {
         types = report.loaded.back().types;
-        if (statted && canon.find_first_of("\t\n") == std::string::npos) {
+        if (indexable) {
           now.types = types;
           idx[canon] = now;
           changed = true;
@@ -307,7 +308,7 @@ PluginReport load_plugins_lazily(Registry& registry, const std::vector<std::stri
       ++it;
     }
   }
-  if (changed || idx.size() != read_count) write_index(index_path, idx);
+  if (changed) write_index(index_path, idx);
   if (duplicate) {
     // Loading in order names the same two files, in the same order, as load_plugins does.
     log().debug("plugin index: two plugins register the same node type; loading every plugin in order");

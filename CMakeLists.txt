@@ -13,6 +13,9 @@ endif()
 set(CMAKE_CXX_VISIBILITY_PRESET hidden)
 set(CMAKE_VISIBILITY_INLINES_HIDDEN ON)
 add_compile_options(-Wall -Wextra)
+# Only the libraries a binary uses become its dependencies (Debian's gcc does this by default, clang does not): the
+# core and the command then do not load OpenCV's codec, video and GUI modules (gf/media.hpp loads them on use).
+add_link_options(LINKER:--as-needed)
 option(GF_WERROR "Treat warnings as errors" OFF)
 if(GF_WERROR)
   add_compile_options(-Werror)

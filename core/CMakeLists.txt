@@ -15,6 +15,7 @@ add_library(gestureflow_core SHARED
   src/image_decode.cpp
   src/crash.cpp
   src/image_pool.cpp
+  src/media.cpp
 )
 target_include_directories(gestureflow_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
@@ -27,6 +28,23 @@ set_target_properties(gestureflow_core PROPERTIES OUTPUT_NAME gestureflow_core V
 # Consumers of the installed SDK get C++20 with the target (the in-tree ROS 1 plugins build as C++17).
 target_compile_features(gestureflow_core INTERFACE $<INSTALL_INTERFACE:cxx_std_20>)
 add_library(gestureflow::core ALIAS gestureflow_core)
+
+# The media modules (gf/media.hpp): OpenCV's imgcodecs, videoio and highgui, each behind a module the core loads
+# on first use from <libdir>/gestureflow/media, so neither the core nor the command links them (start-up and
+# resident memory: docs/benchmarks.md). They link OpenCV only, not the core; the core depends on them being built.
+set(GF_MEDIA_SUBDIR ${CMAKE_INSTALL_LIBDIR}/gestureflow/media)
+foreach(part image:imgcodecs video:videoio window:highgui)
+  string(REPLACE ":" ";" pair ${part})
+  list(GET pair 0 kind)
+  list(GET pair 1 cvmod)
+  add_library(gf_media_${kind} MODULE media/media_${kind}.cpp)
+  target_include_directories(gf_media_${kind} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_include_directories(gf_media_${kind} SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  target_link_libraries(gf_media_${kind} PRIVATE opencv_core opencv_${cvmod})
+  set_target_properties(gf_media_${kind} PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${GF_MEDIA_SUBDIR})
+  install(TARGETS gf_media_${kind} LIBRARY DESTINATION ${GF_MEDIA_SUBDIR})
+  add_dependencies(gestureflow_core gf_media_${kind})
+endforeach()
 install(TARGETS gestureflow_core EXPORT gestureflowTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/gf DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 

@@ -3,8 +3,9 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include <opencv2/highgui.hpp>
 #include <opencv2/imgproc.hpp>
+
+#include "gf/media.hpp"
 
 namespace gf {
 
@@ -33,8 +34,7 @@ bool display_available() {
 }
 
 bool show_in_window(const std::string& title, const cv::Mat& img) {
-  cv::imshow(title, img);
-  const int key = cv::waitKey(1);
+  const int key = media::show(title, img, 1);
   return key == 'q' || key == 'Q' || key == 27;
 }
 

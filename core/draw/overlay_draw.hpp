@@ -43,7 +43,8 @@ OverlayInputs overlay_inputs(const ProcessContext& ctx);
 /// A display to open windows on: DISPLAY or WAYLAND_DISPLAY is set.
 bool display_available();
 /// cv::imshow of `img` in window `title`, then polls the keyboard: true when q, Q or Esc was pressed (the caller
-/// stops the graph). Throws cv::Exception when no window can be created.
+/// stops the graph). Through gf/media.hpp (highgui loads on the first call). Throws cv::Exception when no window can
+/// be created, gf::media::MediaUnavailable when the window module is missing.
 bool show_in_window(const std::string& title, const cv::Mat& img);
 
 /// Frames per second from frame timestamps (smoothed).

@@ -4,7 +4,7 @@
 #include <cstdlib>
 #include <cstring>
 
-#include <opencv2/imgcodecs.hpp>
+#include "gf/media.hpp"
 
 namespace gf {
 
@@ -76,9 +76,11 @@ DecodedImage decode_image(const std::vector<unsigned char>& bytes, double max_pi
     return r;
   }
   try {
-    r.bgr = cv::imdecode(bytes, cv::IMREAD_COLOR);
+    r.bgr = media::decode(bytes, media::kReadColor);
   } catch (const cv::Exception& e) {
     r.bgr.release();
+    r.error = e.what();
+  } catch (const media::MediaUnavailable& e) {
     r.error = e.what();
   }
   return r;

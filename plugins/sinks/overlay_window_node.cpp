@@ -40,7 +40,7 @@ Status OverlayWindowNode::process(ProcessContext& ctx) {
   in.show_truth = show_truth_;
   try {
     if (show_in_window(title_, draw_overlay(in))) ctx.request_stop();
-  } catch (const cv::Exception& e) {
+  } catch (const std::exception& e) {  // cv::Exception, or media::MediaUnavailable
     log().warn("OverlayWindow: cannot open a window ({}); the window is skipped", e.what());
     enabled_ = false;
   }

@@ -2,7 +2,6 @@
 
 #include <filesystem>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "gf/log.hpp"
@@ -68,7 +67,7 @@ Status OverlayWriterNode::process(ProcessContext& ctx) {
   if (show_) {
     try {
       if (show_in_window(title_, img)) ctx.request_stop();
-    } catch (const cv::Exception& e) {
+    } catch (const std::exception& e) {  // cv::Exception, or media::MediaUnavailable
       log().warn("--show: cannot open a window ({}); {} is still written", e.what(), path_);
       show_ = false;
     }
@@ -77,17 +76,18 @@ Status OverlayWriterNode::process(ProcessContext& ctx) {
     char name[64];
     std::snprintf(name, sizeof name, "frame_%06llu.png", static_cast<unsigned long long>(ctx.seq()));
     const std::string file = (fs::path(path_) / name).string();
-    if (!cv::imwrite(file, img)) return Status::error("cannot write " + file);
+    if (!media::write(file, img)) return Status::error("cannot write " + file);
     ++written_;
     return Status::ok();
   }
-  if (!writer_.isOpened()) {
+  if (!writer_) {
     double fps = fps_ > 0 ? fps_ : (in.fps > 0 ? in.fps : 30.0);
     const std::string ext = fs::path(path_).extension().string();
-    const int fourcc = ext == ".avi" ? cv::VideoWriter::fourcc('M', 'J', 'P', 'G')
-                       : ext == ".mp4" ? cv::VideoWriter::fourcc('m', 'p', '4', 'v')
-                                       : cv::VideoWriter::fourcc('X', 'V', 'I', 'D');
-    if (!writer_.open(path_, fourcc, fps, img.size()))
+    const int fourcc = ext == ".avi" ? media::fourcc('M', 'J', 'P', 'G')
+                       : ext == ".mp4" ? media::fourcc('m', 'p', '4', 'v')
+                                       : media::fourcc('X', 'V', 'I', 'D');
+    writer_ = media::open_video_writer(path_, fourcc, fps, img.size());
+    if (!writer_)
       return Status::error("cannot write video " + path_ + " (no encoder for it? .avi always works)");
     frame_size_ = img.size();
   }
@@ -96,13 +96,14 @@ Status OverlayWriterNode::process(ProcessContext& ctx) {
     cv::resize(img, scaled, frame_size_);
     img = scaled;
   }
-  writer_.write(img);
+  writer_->write(img);
   ++written_;
   return Status::ok();
 }
 
 Status OverlayWriterNode::close() {
-  if (writer_.isOpened()) writer_.release();
+  if (writer_) writer_->release();
+  writer_.reset();
   if (written_) log().info("overlay: {} frames in {}", written_, path_);
   return Status::ok();
 }

@@ -12,7 +12,9 @@
 //     type: OverlayWriter
 //     params: {path: out/overlay.avi}
 //     inputs: {FRAME: frames, MASK: mask, GESTURE: gesture}
-#include <opencv2/videoio.hpp>
+#include <memory>
+
+#include "gf/media.hpp"
 
 #include "gf/param_schema.hpp"
 #include "overlay_draw.hpp"
@@ -40,7 +42,7 @@ class OverlayWriterNode : public Node {
   bool video_ = false, show_truth_ = true, annotate_ = true, show_ = false;
   std::string title_;
   double fps_ = 0, first_ts_ = -1;
-  cv::VideoWriter writer_;
+  std::unique_ptr<media::VideoWriter> writer_;
   cv::Size frame_size_;
   FpsMeter meter_;
   std::uint64_t written_ = 0;

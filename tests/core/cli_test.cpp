@@ -406,6 +406,94 @@ TEST(Cli, RunAndValidateLoadOnlyThePluginsTheirPipelineNames) {
   for (const auto& f : {index, index + ".jsonl", index + ".avi", typo}) fs::remove(f);
 }
 
+// The shared objects the dynamic loader reports opening whose name contains `part` (LD_DEBUG=files output).
+static std::size_t opened_matching(const std::string& ld_debug_output, const std::string& part) {
+  std::size_t n = 0;
+  std::istringstream in(ld_debug_output);
+  for (std::string line; std::getline(in, line);) {
+    const std::size_t f = line.find("file=");
+    if (f != std::string::npos && line.find(part, f) != std::string::npos) ++n;
+  }
+  return n;
+}
+
+TEST(Cli, OpenCvsCodecsLoadOnlyWhenAPipelineWritesOrDecodesMedia) {
+  const std::string base = (fs::temp_directory_path() / ("gf_cli_media_" + std::to_string(::getpid()))).string();
+  const std::string yaml = base + ".yaml";
+  {
+    std::ofstream(yaml) << "name: media\ninclude: [" << GF_SOURCE_DIR << "/pipelines/include/p2_core.yaml]\nnodes:\n"
+                        << "  - {id: camera, type: SynthSource, params: {count: 2}, outputs: {FRAME: frames}}\n"
+                        << "  - {id: results, type: ResultsWriter, params: {path: " << base << ".jsonl},\n"
+                        << "     inputs: {FRAME: frames, GESTURE: p2.gesture}}\n";
+  }
+  // With the plugin index only the plugins the pipeline names are opened (the first run writes the index).
+  const std::string env = "GESTUREFLOW_PLUGIN_INDEX=" + base + ".index LD_DEBUG=files ";
+  std::string out;
+  ASSERT_EQ(shell(env + cli() + "validate " + yaml + " 2>&1", out), 0) << out;
+  // Skin, gating, features, a classifier and a results file: no image, video or window module, no OpenCV codec.
+  ASSERT_EQ(shell(env + cli() + "run " + yaml + " 2>&1", out), 0) << out;
+  for (const char* lib : {"gf_media_", "libopencv_imgcodecs", "libopencv_videoio", "libopencv_highgui"})
+    EXPECT_EQ(opened_matching(out, lib), 0u) << lib << "\n" << out;
+  EXPECT_GE(opened_matching(out, "libopencv_core"), 1u) << out;  // the check sees what the loader opens
+  // An overlay video: the video module (videoio and the codecs under it) loads, the window module does not.
+  {
+    std::ofstream(yaml, std::ios::app) << "  - {id: overlay, type: OverlayWriter, params: {path: " << base
+                                       << ".avi}, inputs: {FRAME: frames, GESTURE: p2.gesture}}\n";
+  }
+  ASSERT_EQ(shell(env + cli() + "run " + yaml + " 2>&1", out), 0) << out;
+  EXPECT_GE(opened_matching(out, "gf_media_video.so"), 1u) << out;
+  EXPECT_GE(opened_matching(out, "libopencv_videoio"), 1u) << out;
+  EXPECT_EQ(opened_matching(out, "gf_media_window.so"), 0u) << out;
+  EXPECT_EQ(opened_matching(out, "libopencv_highgui"), 0u) << out;
+  EXPECT_GT(fs::file_size(base + ".avi"), 0u);
+  // --version needs no plugin.
+  ASSERT_EQ(shell("LD_DEBUG=files " + cli() + "--version 2>&1", out), 0) << out;
+  EXPECT_EQ(plugins_opened(out), std::set<std::string>{}) << out;
+  for (const auto& f : {yaml, base + ".jsonl", base + ".avi", base + ".index"}) fs::remove(f);
+}
+
+TEST(Cli, BenchStartupMeasuresEachProcessOnItsOwn) {
+  const std::string json = (fs::temp_directory_path() / ("gf_cli_startup_" + std::to_string(::getpid()) + ".json")).string();
+  std::string out;
+  ASSERT_EQ(shell("cd " + std::string(GF_SOURCE_DIR) + " && " + cli() + "bench --startup --reps 1 --json " + json +
+                      " 2>&1", out), 0) << out;
+  EXPECT_NE(out.find("run p2_results.yaml, 1 frame"), std::string::npos) << out;
+  const auto doc = nlohmann::json::parse(read_file(json));
+  ASSERT_EQ(doc["cases"].size(), 5u) << doc.dump(2);
+  std::map<std::string, double> mb;
+  for (const auto& c : doc["cases"]) mb[c["case"].get<std::string>()] = c["peak_mb"]["median"].get<double>();
+  if (doc["peak_is_the_childs_own"].get<bool>()) {
+    // Each child's own peak, not the bench's: a bare process is far below the command, and the run that writes a
+    // video (the video module and OpenCV's videoio) above the one that does not.
+    EXPECT_LT(mb["bare process (/bin/true)"], 0.5 * mb["gestureflow --version"]) << doc.dump(2);
+    EXPECT_LT(mb["run p2_results.yaml, 1 frame"], mb["run p2_rules.yaml (+ overlay video), 1 frame"]) << doc.dump(2);
+  } else {
+    // Under ASan the children's leak check ptraces them itself, so they run untraced (or ptrace is refused here).
+    std::cout << "[ SKIPPED part ] the children could not be traced: bench --startup reports upper bounds\n";
+  }
+  fs::remove(json);
+}
+
+TEST(Cli, AMissingMediaModuleIsNamedAndTheResultsBeforeItAreKept) {
+  const std::string base = (fs::temp_directory_path() / ("gf_cli_nomedia_" + std::to_string(::getpid()))).string();
+  const std::string p2 = std::string(GF_SOURCE_DIR) + "/pipelines/p2_rules.yaml";
+  const std::string env = "GESTUREFLOW_MEDIA_DIR=" + base + "_missing ";
+  const std::string video = base + "_missing/gf_media_video.so";
+  std::string out;
+  EXPECT_EQ(shell(env + cli() + "run " + p2 + " --set camera.count=3 --set results.path=" + base +
+                      ".jsonl --set overlay.path=" + base + ".avi 2>&1", out), 1) << out;
+  EXPECT_NE(out.find("error: node 'overlay' (OverlayWriter) failed on frame 0: exception: cannot load " + video +
+                     ", needed for video files (OpenCV videoio): "),
+            std::string::npos) << out;
+  EXPECT_NE(out.find("(is the install complete?)"), std::string::npos) << out;
+  EXPECT_TRUE(fs::exists(base + ".jsonl")) << out;  // the results file is closed as usual
+  EXPECT_EQ(shell(env + cli() + "synth --force --per-class 1 --classes 1 --out " + base + "_synth 2>&1", out), 1) << out;
+  EXPECT_NE(out.find("error: cannot load " + base + "_missing/gf_media_image.so, needed for image files (OpenCV imgcodecs)"),
+            std::string::npos) << out;
+  for (const auto& f : {base + ".jsonl", base + ".avi"}) fs::remove(f);
+  fs::remove_all(base + "_synth");
+}
+
 TEST(Cli, RejectedPluginStopsBeforeAnythingStarts) {
   std::string out;
   std::string env = std::string("GESTUREFLOW_PLUGIN_PATH=") + GF_BROKEN_DIR + "/wrong_abi:" + GF_BROKEN_DIR +

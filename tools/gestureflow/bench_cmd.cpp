@@ -5,10 +5,17 @@
 // repetitions with their min-max spread. The Google Benchmark suites (build/bin/*_bench) time single stages.
 #include "bench_cmd.hpp"
 
+#include <fcntl.h>
+#include <sys/ptrace.h>
 #include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
+#include <csignal>
+#include <cstdlib>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -44,6 +51,7 @@ namespace {
 struct BenchArgs {
   std::string sizes = "320x240,640x480,1280x720,1920x1080", threads = "0,1,all", pipelines = "p1,p2,side_by_side";
   std::string dir = "pipelines", json, live, plots;
+  bool startup = false;
   int frames = 300, reps = 5, scenes = 24;
   double seconds = 5;
   unsigned seed = 11;
@@ -653,7 +661,166 @@ int run_live_bench(const BenchArgs& a, const std::vector<cv::Size>& sizes, const
   return lost_total == 0 ? 0 : 1;
 }
 
+// ---- start-up: whole processes of the command, each running one frame -----------------------------------------
+
+struct ProcessCost {
+  double seconds = 0;
+  double peak_mb = 0;
+  int status = 0;
+  bool traced = true;  // peak_mb is the child's own (else wait4's, which includes this process's)
+};
+
+// The VmHWM line of /proc/PID/status in MB (the peak resident memory of the process's current image); 0 if none.
+double vm_hwm_mb(pid_t pid) {
+  std::ifstream f("/proc/" + std::to_string(pid) + "/status");
+  for (std::string line; std::getline(f, line);)
+    if (line.rfind("VmHWM:", 0) == 0) return std::strtod(line.c_str() + 6, nullptr) / 1024.0;  // kB
+  return 0;
+}
+
+// Runs argv to its end with stdout and stderr to /dev/null: wall time and the child's peak resident memory. The
+// peak is read from /proc at the child's exit (it is traced, stopping only at its exec and its exit), because
+// wait4's ru_maxrss of a child counts the memory of the process it was forked from: this one's.
+ProcessCost run_process(const std::vector<std::string>& argv, bool trace) {
+  std::vector<char*> args;
+  for (const auto& s : argv) args.push_back(const_cast<char*>(s.c_str()));
+  args.push_back(nullptr);
+  ProcessCost c;
+  const auto t0 = std::chrono::steady_clock::now();
+  const pid_t pid = fork();
+  if (pid < 0) {
+    c.status = -1;
+    return c;
+  }
+  if (pid == 0) {
+    if (trace) ptrace(PTRACE_TRACEME, 0, nullptr, nullptr);
+    const int null = open("/dev/null", O_WRONLY);
+    if (null >= 0) {
+      dup2(null, 1);
+      dup2(null, 2);
+    }
+    execv(args[0], args.data());
+    _exit(127);
+  }
+  int st = 0;
+  struct rusage ru{};
+  bool first = true;
+  for (;;) {
+    if (wait4(pid, &st, 0, &ru) < 0) {
+      if (errno == EINTR) continue;
+      c.status = -1;
+      return c;
+    }
+    if (WIFEXITED(st) || WIFSIGNALED(st)) break;
+    if (!WIFSTOPPED(st)) continue;
+    int deliver = WSTOPSIG(st);
+    if (trace && first && deliver == SIGTRAP) {  // the stop at exec: from now on, stop once more at the exit
+      ptrace(PTRACE_SETOPTIONS, pid, nullptr, reinterpret_cast<void*>(PTRACE_O_TRACEEXIT | PTRACE_O_EXITKILL));
+      deliver = 0;
+    } else if ((st >> 8) == (SIGTRAP | (PTRACE_EVENT_EXIT << 8))) {
+      c.peak_mb = vm_hwm_mb(pid);
+      deliver = 0;
+    }
+    first = false;
+    ptrace(PTRACE_CONT, pid, nullptr, reinterpret_cast<void*>(static_cast<long>(deliver)));
+  }
+  c.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  c.status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+  if (c.peak_mb == 0) {  // not traced (or ptrace refused): the figure that includes this process's, an upper bound
+    c.peak_mb = static_cast<double>(ru.ru_maxrss) / 1024.0;
+    c.traced = false;
+  }
+  return c;
+}
+
+// `gestureflow bench --startup`: the command's start-up as a user meets it. Each case is a whole process (the
+// command at /proc/self/exe, so the one being measured is this build), run once to warm the page cache and the
+// plugin index, then --reps times. A one-frame run's wall time and peak memory bound the start-up to its first
+// frame from above (they include that frame and the exit). The reference is a bare process (/bin/true).
+int run_startup_bench(const BenchArgs& a) {
+  std::error_code ec;
+  const std::string exe = fs::read_symlink("/proc/self/exe", ec).string();
+  if (exe.empty()) {
+    std::cerr << "error: cannot find this program's path (/proc/self/exe)\n";
+    return 1;
+  }
+  const fs::path tmp = fs::temp_directory_path() / ("gf_bench_startup_" + std::to_string(::getpid()));
+  fs::create_directories(tmp);
+  // Shipped pipelines cut to one frame, their outputs moved into a folder of the bench's own.
+  auto pipeline = [&](const std::string& file, bool video) {
+    std::vector<std::string> v = {exe, "run", (fs::path(a.dir) / file).string(), "--set", "camera.count=1", "--set",
+                                  "results.path=" + (tmp / (file + ".jsonl")).string()};
+    if (video) v.insert(v.end(), {"--set", "overlay.path=" + (tmp / (file + ".avi")).string()});
+    return v;
+  };
+  struct Case {
+    std::string name;
+    std::vector<std::string> argv;
+    bool target;  // a run to its first frame: the targets apply
+  };
+  const std::vector<Case> cases = {
+      {"bare process (/bin/true)", {"/bin/true"}, false},
+      {"gestureflow --version", {exe, "--version"}, false},
+      {"run p2_results.yaml, 1 frame", pipeline("p2_results.yaml", false), true},
+      {"run p1_results.yaml, 1 frame", pipeline("p1_results.yaml", false), true},
+      {"run p2_rules.yaml (+ overlay video), 1 frame", pipeline("p2_rules.yaml", true), false},
+  };
+  const int reps = a.quick ? 3 : a.reps;
+  std::printf("start-up: %d runs per case after one warm-up, %s\n\n", reps, exe.c_str());
+  std::printf("%-44s %22s %22s %9s\n", "case", "seconds median (min-max)", "peak MB median (min-max)", "time/bare");
+  nlohmann::json jcases = nlohmann::json::array();
+  double bare = 0;
+  bool failed = false, met = true, traced = true;
+  bool trace = true;
+  for (const Case& c : cases) {
+    // A child that fails when traced (a sanitizer's leak check ptraces its own process) runs untraced from then on.
+    if (trace && run_process(c.argv, true).status != 0 && run_process(c.argv, false).status == 0) trace = false;
+    if (run_process(c.argv, trace).status != 0) {
+      std::string cmd;
+      for (const auto& w : c.argv) cmd += (cmd.empty() ? "" : " ") + w;
+      std::cerr << "error: bench --startup: '" << c.name << "' failed; run it by hand: " << cmd << "\n";
+      failed = true;
+      continue;
+    }
+    std::vector<double> secs, mb;
+    for (int r = 0; r < reps; ++r) {
+      const ProcessCost pc = run_process(c.argv, trace);
+      secs.push_back(pc.seconds);
+      mb.push_back(pc.peak_mb);
+      traced = traced && pc.traced;
+    }
+    const double ms = median_of(secs), mm = median_of(mb);
+    if (bare == 0) bare = ms;
+    const auto [smin, smax] = std::minmax_element(secs.begin(), secs.end());
+    const auto [mmin, mmax] = std::minmax_element(mb.begin(), mb.end());
+    std::printf("%-44s %7.3f (%.3f-%.3f) %9.1f (%.1f-%.1f) %9.1f%s\n", c.name.c_str(), ms, *smin, *smax, mm, *mmin,
+                *mmax, ms / std::max(1e-6, bare), c.target ? "  *" : "");
+    if (c.target && (ms > 0.15 || mm > 30)) met = false;
+    jcases.push_back({{"case", c.name}, {"argv", c.argv}, {"seconds", {{"median", ms}, {"min", *smin}, {"max", *smax}}},
+                      {"peak_mb", {{"median", mm}, {"min", *mmin}, {"max", *mmax}}}, {"target", c.target}});
+  }
+  std::printf("\nseconds: the process's wall time from fork to exit; peak MB: its peak resident memory (VmHWM at its "
+              "exit). "
+              "For a one-frame run both bound the start-up to the first frame from above. * targets (start-up "
+              "<= 0.15 s, <= 30 MB before the first frame): %s. An overlay video loads OpenCV's videoio when it "
+              "writes its first frame (docs/architecture.md, media modules).\n",
+              met ? "met" : "NOT met");
+  if (!traced)
+    std::printf("peak MB: the children could not be traced (ptrace refused, or a sanitizer build whose leak check "
+                "traces them itself), so the figures are wait4's, "
+                "which include the memory of this process at the fork: upper bounds.\n");
+  if (!a.json.empty()) {
+    nlohmann::json doc = {{"command", "gestureflow bench --startup"}, {"repetitions", reps}, {"cases", jcases},
+                          {"targets_met", met}, {"peak_is_the_childs_own", traced}};
+    write_file_atomic(a.json, doc.dump(2) + "\n", "the bench's JSON");
+    std::printf("bench: wrote %s\n", a.json.c_str());
+  }
+  fs::remove_all(tmp, ec);
+  return failed ? 1 : 0;
+}
+
 int run_bench(BenchArgs a) {
+  if (a.startup) return run_startup_bench(a);
   const bool live = !a.live.empty();
   if (a.quick && live) {
     a.sizes = "640x480";
@@ -858,6 +1025,9 @@ std::function<int()> add_bench_command(CLI::App& app) {
   c->add_option("--dir", a->dir, "the folder of the shipped pipelines (default 'pipelines': run from the source tree)");
   c->add_option("--live", a->live, "instead: live runs, a camera paced at these frames/s (e.g. 30,60,120) into a "
                  "`latest` stream; capture-to-result latency, dropped frames and lost results");
+  c->add_flag("--startup", a->startup, "instead: the command's start-up, as whole processes each running one "
+              "synthetic frame (P1, P2, with and without an overlay video) against a bare process: wall time and "
+              "peak resident memory, --reps runs each");
   c->add_option("--seconds", a->seconds, "seconds per live run (default 5)")->check(CLI::Range(0.1, 3600.0));
   c->add_flag("--quick", a->quick, "the short run CI does: 320x240 and 640x480, threads 0 and all, 60 frames x 2 "
               "(with --live: 640x480, all threads, 1.5 s per rate)");

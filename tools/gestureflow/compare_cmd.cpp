@@ -18,15 +18,14 @@
 #include <set>
 #include <thread>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
 
 #include "gf/dataset.hpp"
 #include "gf/text.hpp"
 #include "gf/files.hpp"
 #include "gf/graph.hpp"
 #include "gf/log.hpp"
+#include "gf/media.hpp"
 #include "gf/metrics.hpp"
 #include "gf/results.hpp"
 #include "gf/graph_model.hpp"
@@ -500,11 +499,11 @@ void draw_worst(Worst& w, const Frame& frame, const Gesture& gs, const Partial& 
   cv::Mat img = draw_overlay(oi);
   std::vector<uchar> buf;
   if (jpeg) {
-    cv::imencode(".jpg", img, buf, {cv::IMWRITE_JPEG_QUALITY, 90});
+    media::encode(".jpg", img, buf, {media::kJpegQuality, 90});
     w.jpeg.assign(buf.begin(), buf.end());
   }
   if (overlays.empty()) return;
-  cv::imencode(".png", img, buf);
+  media::encode(".png", img, buf);
   const ResultRecord& r = w.rec;
   char name[96];
   std::snprintf(name, sizeof name, "%06llu_%s_as_%s.png", static_cast<unsigned long long>(r.frame), truth_of(r).c_str(),
@@ -648,8 +647,7 @@ RunOutcome run_live(const SourcePlan& sp, std::vector<Entry*>& live, const Compa
   const long long total = sp.folder ? static_cast<long long>(sp.ds.items.size()) : [&]() -> long long {
     std::error_code ec;  // a video file: its frame count, where OpenCV can tell
     if (!fs::is_regular_file(sp.path, ec) || lower_ext(sp.path) == ".bag") return 0;
-    cv::VideoCapture cap(sp.path);
-    return cap.isOpened() ? static_cast<long long>(cap.get(cv::CAP_PROP_FRAME_COUNT)) : 0;
+    return media::video_frame_count(sp.path);
   }();
   Progress bar("compare", total);
   const bool want_images = a.gallery > 0 || !a.overlays.empty();
@@ -1118,12 +1116,12 @@ void write_outputs(const CompareArgs& a, const json& rep, const std::vector<Entr
       for (const Worst& w : gallery_of(e, classes, a.gallery)) {
         GalleryImage gi;
         if (!w.jpeg.empty()) {
-          const cv::Mat full = cv::imdecode(std::vector<uchar>(w.jpeg.begin(), w.jpeg.end()), cv::IMREAD_COLOR);
+          const cv::Mat full = media::decode(std::vector<uchar>(w.jpeg.begin(), w.jpeg.end()), media::kReadColor);
           cv::Mat small;
           const int tw = std::min(full.cols, kThumbWidth);
           cv::resize(full, small, {tw, std::max(1, full.rows * tw / std::max(1, full.cols))}, 0, 0, cv::INTER_AREA);
           std::vector<uchar> buf;
-          cv::imencode(".jpg", small, buf, {cv::IMWRITE_JPEG_QUALITY, 72});
+          media::encode(".jpg", small, buf, {media::kJpegQuality, 72});
           gi.thumb.assign(buf.begin(), buf.end());
           const ResultRecord& r = w.rec;
           char name[160];

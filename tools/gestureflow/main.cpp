@@ -2,6 +2,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <functional>
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
@@ -17,6 +18,7 @@
 #include "gf/graph.hpp"
 #include "gf/log.hpp"
 #include "gf/plugin.hpp"
+#include "gf/media.hpp"
 #include "gf/version.hpp"
 #include "compare_cmd.hpp"
 #include "inspect.hpp"
@@ -200,7 +202,15 @@ int main(int argc, char** argv) {
   // Plugins first: trainers declare their options' flags and their command aliases (e.g. fit-skin). `run` and
   // `validate` add no plugin flags: they load a plugin when their pipeline names one of its node types.
   const std::string sub = subcommand_in(argc, argv);
-  const bool lazily = sub == "run" || sub == "validate";
+  // `gestureflow --version` alone needs no plugin either.
+  const bool version_only = sub.empty() && std::any_of(argv + 1, argv + argc, [](const char* a) {
+    return std::string(a) == "--version";
+  });
+  // Nor does `bench --startup`: its children are the command's own runs.
+  const bool startup_bench = sub == "bench" && std::any_of(argv + 1, argv + argc, [](const char* a) {
+    return std::string(a) == "--startup";
+  });
+  const bool lazily = sub == "run" || sub == "validate" || version_only || startup_bench;
   const bool plugins_ok = load(env, exe, plugin_dirs_in(argc, argv), lazily);
   auto run_train = gf::cli::add_train_commands(app, !lazily);
   auto run_compare = gf::cli::add_compare_command(app, [&] { return plugins_ok; });
@@ -253,9 +263,18 @@ int main(int argc, char** argv) {
       std::cerr << "error: --log-file: " << e << "\n";
       return kExitInvalid;
     }
-  if (*synth) return run_synth();  // needs no plugins
+  // A media module (gf/media.hpp) missing from a broken install: say which, instead of terminating.
+  auto media_guard = [](const std::function<int()>& fn) {
+    try {
+      return fn();
+    } catch (const gf::media::MediaUnavailable& e) {
+      std::cerr << "error: " << e.what() << "\n";
+      return kExitRuntime;
+    }
+  };
+  if (*synth) return media_guard(run_synth);  // needs no plugins
   if (*new_plugin) return run_new_plugin();
-  if (*compare) return run_compare();
+  if (*compare) return media_guard(run_compare);
   if (auto train_fn = run_train()) {
     if (!plugins_ok) {
       std::cerr << "error: plugins were rejected (above); nothing was started\n";

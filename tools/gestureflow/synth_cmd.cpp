@@ -7,10 +7,9 @@
 #include <iostream>
 #include <sstream>
 
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/videoio.hpp>
 
 #include "gf/dataset.hpp"
+#include "gf/media.hpp"
 #include "hand_renderer.hpp"
 #include "progress.hpp"
 
@@ -83,7 +82,7 @@ int write_dataset(const SynthArgs& a) {
       const fs::path dir = root / std::to_string(k);
       const std::string ext = a.format == "jpg" ? ".jpg" : ".png";
       const fs::path ip = dir / (std::string(name) + ext), mp = dir / (std::string(name) + ".mask.png");
-      if (!cv::imwrite(ip.string(), img.bgr) || !cv::imwrite(mp.string(), img.mask)) {
+      if (!media::write(ip.string(), img.bgr) || !media::write(mp.string(), img.mask)) {
         std::cerr << "error: cannot write " << ip.string() << "\n";
         return 1;
       }
@@ -115,9 +114,9 @@ int write_video(const SynthArgs& a) {
   }
   if (vp.has_parent_path()) fs::create_directories(vp.parent_path());
   const std::string ext = vp.extension().string();
-  const int fourcc = ext == ".mp4" ? cv::VideoWriter::fourcc('m', 'p', '4', 'v') : cv::VideoWriter::fourcc('M', 'J', 'P', 'G');
-  cv::VideoWriter w(a.video, fourcc, a.fps, cv::Size(a.width, a.height));
-  if (!w.isOpened()) {
+  const int fourcc = ext == ".mp4" ? media::fourcc('m', 'p', '4', 'v') : media::fourcc('M', 'J', 'P', 'G');
+  const std::unique_ptr<media::VideoWriter> w = media::open_video_writer(a.video, fourcc, a.fps, cv::Size(a.width, a.height));
+  if (!w) {
     std::cerr << "error: cannot write video " << a.video << " (use .avi for MJPG, or .mp4)\n";
     return 1;
   }
@@ -129,7 +128,7 @@ int write_video(const SynthArgs& a) {
   for (long long n = 0; n < gen.total_frames(); ++n) {
     int fingers = 0;
     synth::Rendered r = gen.frame(n, fingers);
-    w.write(r.bgr);
+    w->write(r.bgr);
     labels << n << "," << fingers << "\n";
     bar.update(n + 1);
   }

@@ -1,5 +1,6 @@
 add_subdirectory(basic)
 add_subdirectory(sources)
+add_subdirectory(video)
 add_subdirectory(synth)
 add_subdirectory(sinks)
 add_subdirectory(skin)

@@ -87,7 +87,7 @@ add_executable(io_tests
 target_include_directories(io_tests PRIVATE core)
 target_link_libraries(io_tests PRIVATE gestureflow_testing gestureflow_render GTest::gtest GTest::gtest_main)
 gf_test_definitions(io_tests)
-add_dependencies(io_tests gestureflow gf_basic gf_sources gf_synth gf_sinks gf_test_nodes)
+add_dependencies(io_tests gestureflow gf_basic gf_sources gf_video gf_synth gf_sinks gf_test_nodes)
 gtest_discover_tests(io_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # RosbagSource, where ROS 1 is installed (tools/install_deps.sh --with-ros; CI installs it).
@@ -97,7 +97,7 @@ if(GF_ROS_FOUND)
   target_link_libraries(ros_tests PRIVATE gestureflow_core gf_ros_deps GTest::gtest GTest::gtest_main)
   target_compile_definitions(ros_tests PRIVATE GF_PLUGIN_DIR="${GF_PLUGIN_OUTPUT_DIR}"
     GF_CLI="$<TARGET_FILE:gestureflow>" GF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  add_dependencies(ros_tests gf_rosbag gestureflow gf_sources gf_synth gf_skin gf_gating gf_features gf_classifiers)
+  add_dependencies(ros_tests gf_rosbag gestureflow gf_sources gf_video gf_synth gf_skin gf_gating gf_features gf_classifiers)
   gtest_discover_tests(ros_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 else()
   message(STATUS "ROS 1 not found: the RosbagSource tests are not built (tools/install_deps.sh --with-ros)")
@@ -137,7 +137,7 @@ target_include_directories(pipeline_tests PRIVATE core io ${PROJECT_SOURCE_DIR}/
 target_link_libraries(pipeline_tests PRIVATE gestureflow_testing gf_skin_model gestureflow_render gf_learn
   nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
 gf_test_definitions(pipeline_tests)
-add_dependencies(pipeline_tests gestureflow gf_basic gf_sources gf_synth gf_sinks gf_skin gf_gating gf_features
+add_dependencies(pipeline_tests gestureflow gf_basic gf_sources gf_video gf_synth gf_sinks gf_skin gf_gating gf_features
   gf_classifiers gf_test_nodes)
 gtest_discover_tests(pipeline_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
@@ -147,7 +147,7 @@ add_executable(compare_tests core/test_env.cpp io/io_env.cpp compare/compare_tes
 target_include_directories(compare_tests PRIVATE core io ${PROJECT_SOURCE_DIR}/tools/gestureflow)
 target_link_libraries(compare_tests PRIVATE gestureflow_testing nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
 gf_test_definitions(compare_tests)
-add_dependencies(compare_tests gestureflow gf_basic gf_sources gf_synth gf_sinks gf_skin gf_gating gf_features
+add_dependencies(compare_tests gestureflow gf_basic gf_sources gf_video gf_synth gf_sinks gf_skin gf_gating gf_features
   gf_classifiers)
 gtest_discover_tests(compare_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
@@ -158,7 +158,7 @@ target_include_directories(robot_tests PRIVATE core io ${PROJECT_SOURCE_DIR}/rob
 target_link_libraries(robot_tests PRIVATE gestureflow_testing gf_diff_drive gf_nao_sim GTest::gtest GTest::gtest_main)
 gf_test_definitions(robot_tests)
 add_dependencies(robot_tests gestureflow gf_basic gf_policy gf_turtlebot gf_nao gf_test_nodes gf_synth gf_skin gf_gating gf_features
-  gf_classifiers gf_sinks gf_sources gestureflow-nao-sweep)
+  gf_classifiers gf_sinks gf_sources gf_video gestureflow-nao-sweep)
 gtest_discover_tests(robot_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # The robust plugin: its model code directly, its nodes through the registry, its pipelines end to end.
@@ -168,7 +168,7 @@ target_include_directories(robust_tests PRIVATE core io pipelines ${PROJECT_SOUR
 target_link_libraries(robust_tests PRIVATE gestureflow_testing gf_robust_model gestureflow_render nlohmann_json::nlohmann_json
   GTest::gtest GTest::gtest_main)
 gf_test_definitions(robust_tests)
-add_dependencies(robust_tests gestureflow gf_basic gf_sources gf_synth gf_sinks gf_skin gf_gating gf_features
+add_dependencies(robust_tests gestureflow gf_basic gf_sources gf_video gf_synth gf_sinks gf_skin gf_gating gf_features
   gf_classifiers gf_policy gf_turtlebot gf_robust)
 gtest_discover_tests(robust_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 
@@ -295,7 +295,8 @@ set_tests_properties(soak_short PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE PASS_REGU
 add_test(NAME tsan_build COMMAND bash tools/sanitize.sh --thread --build-only WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(tsan_build PROPERTIES FIXTURES_SETUP tsan TIMEOUT 3000 COST 8000
   ENVIRONMENT "SANITIZE_BUILD_DIR=${CMAKE_BINARY_DIR}/tsan;CI=true")
-foreach(s scheduler:core_tests robot_tests:robot_tests compare_tests:compare_tests)
+foreach(s scheduler:core_tests robot_tests:robot_tests compare_tests:compare_tests io_tests:io_tests
+          training:pipeline_tests)
   string(REPLACE ":" ";" pair ${s})
   list(GET pair 0 name)
   list(GET pair 1 suite)

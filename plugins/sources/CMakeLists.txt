@@ -1,5 +1,3 @@
 gf_add_plugin(gf_sources
   plugin.cpp
-  image_folder_source_node.cpp
-  video_file_source_node.cpp
-  camera_source_node.cpp)
+  image_folder_source_node.cpp)

@@ -12,10 +12,10 @@
 
 #include "gf/param_schema.hpp"
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "gf/log.hpp"
+#include "gf/media.hpp"
 
 namespace gf {
 
@@ -140,7 +140,7 @@ ImageFolderSourceNode::Loaded ImageFolderSourceNode::load(std::size_t i) const {
       return l;
     }
     if (!it.mask_path.empty()) {
-      f.truth_mask = cv::imread(it.mask_path, cv::IMREAD_GRAYSCALE);
+      f.truth_mask = media::read(it.mask_path, media::kReadGrayscale);
       if (f.truth_mask.empty() || f.truth_mask.size() != f.bgr.size()) {
         l.note = "mask " + it.mask_path + " is unreadable or of another size; frame kept without mask";
         f.truth_mask.release();

@@ -418,6 +418,7 @@ static std::size_t opened_matching(const std::string& ld_debug_output, const std
 }
 
 TEST(Cli, OpenCvsCodecsLoadOnlyWhenAPipelineWritesOrDecodesMedia) {
+  // (LD_DEBUG=files lists what the dynamic loader opens.)
   const std::string base = (fs::temp_directory_path() / ("gf_cli_media_" + std::to_string(::getpid()))).string();
   const std::string yaml = base + ".yaml";
   {
@@ -446,10 +447,20 @@ TEST(Cli, OpenCvsCodecsLoadOnlyWhenAPipelineWritesOrDecodesMedia) {
   EXPECT_EQ(opened_matching(out, "gf_media_window.so"), 0u) << out;
   EXPECT_EQ(opened_matching(out, "libopencv_highgui"), 0u) << out;
   EXPECT_GT(fs::file_size(base + ".avi"), 0u);
+  // An image dataset: the image module and imgcodecs, not the video plugin nor videoio.
+  ASSERT_EQ(shell(cli() + "synth --force --per-class 1 --classes 1,2 --out " + base + "_ds 2>&1", out), 0) << out;
+  ASSERT_EQ(shell(env + cli() + "run " + GF_SOURCE_DIR + "/pipelines/p2_rules_digits.yaml --set data.path=" + base +
+                      "_ds --set data.classes=[] --set results.path=" + base + "_ds.jsonl 2>&1", out), 0) << out;
+  EXPECT_GE(opened_matching(out, "gf_media_image.so"), 1u) << out;
+  EXPECT_GE(opened_matching(out, "libopencv_imgcodecs"), 1u) << out;
+  for (const char* lib : {"gf_video.so", "gf_media_video.so", "libopencv_videoio", "libopencv_highgui"})
+    EXPECT_EQ(opened_matching(out, lib), 0u) << lib << "\n" << out;
+  EXPECT_NE(read_file(base + "_ds.jsonl").find("\"pipeline\":\"p2\""), std::string::npos);
   // --version needs no plugin.
   ASSERT_EQ(shell("LD_DEBUG=files " + cli() + "--version 2>&1", out), 0) << out;
   EXPECT_EQ(plugins_opened(out), std::set<std::string>{}) << out;
-  for (const auto& f : {yaml, base + ".jsonl", base + ".avi", base + ".index"}) fs::remove(f);
+  for (const auto& f : {yaml, base + ".jsonl", base + ".avi", base + ".index", base + "_ds.jsonl"}) fs::remove(f);
+  fs::remove_all(base + "_ds");
 }
 
 TEST(Cli, BenchStartupMeasuresEachProcessOnItsOwn) {

@@ -83,7 +83,8 @@ add_executable(io_tests
   io/io_env.cpp
   io/sources_test.cpp
   io/synth_test.cpp
-  io/sinks_test.cpp)
+  io/sinks_test.cpp
+  io/media_test.cpp)
 target_include_directories(io_tests PRIVATE core)
 target_link_libraries(io_tests PRIVATE gestureflow_testing gestureflow_render GTest::gtest GTest::gtest_main)
 gf_test_definitions(io_tests)

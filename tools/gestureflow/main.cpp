@@ -202,16 +202,17 @@ int main(int argc, char** argv) {
   // Plugins first: trainers declare their options' flags and their command aliases (e.g. fit-skin). `run` and
   // `validate` add no plugin flags: they load a plugin when their pipeline names one of its node types.
   const std::string sub = subcommand_in(argc, argv);
-  // `gestureflow --version` alone needs no plugin either.
+  // `gestureflow --version` alone and `bench --startup` (its children are the command's own runs) load no plugin
+  // at all: not even a first run without a plugin index, which would load them all to write it.
   const bool version_only = sub.empty() && std::any_of(argv + 1, argv + argc, [](const char* a) {
     return std::string(a) == "--version";
   });
-  // Nor does `bench --startup`: its children are the command's own runs.
   const bool startup_bench = sub == "bench" && std::any_of(argv + 1, argv + argc, [](const char* a) {
     return std::string(a) == "--startup";
   });
-  const bool lazily = sub == "run" || sub == "validate" || version_only || startup_bench;
-  const bool plugins_ok = load(env, exe, plugin_dirs_in(argc, argv), lazily);
+  const bool no_plugins = version_only || startup_bench;
+  const bool lazily = sub == "run" || sub == "validate" || no_plugins;
+  const bool plugins_ok = no_plugins || load(env, exe, plugin_dirs_in(argc, argv), lazily);
   auto run_train = gf::cli::add_train_commands(app, !lazily);
   auto run_compare = gf::cli::add_compare_command(app, [&] { return plugins_ok; });
   auto* compare = app.get_subcommand("compare");

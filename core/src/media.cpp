@@ -24,7 +24,8 @@ constexpr ModuleInfo kModules[] = {
     {"gf_media_window.so", "gf_media_window_api", "windows (OpenCV highgui)"},
 };
 
-std::atomic<bool> g_loaded[3];
+// A module's table once it is loaded (what loaded() reports); null before, and for good if it cannot be.
+std::atomic<const void*> g_table[3];
 
 // <the folder this library is in>/gestureflow/media: build/lib/gestureflow/media in a build tree,
 // <libdir>/gestureflow/media installed (as plugins are in .../gestureflow/plugins).
@@ -40,7 +41,6 @@ std::string folder() {
 
 const void* load(Module m) {
   static std::once_flag once[3];
-  static const void* table[3] = {};
   static std::string error[3];
   const auto i = static_cast<std::size_t>(m);
   std::call_once(once[i], [&] {
@@ -61,11 +61,11 @@ const void* load(Module m) {
                  kModules[i].entry + ")";
       return;
     }
-    table[i] = t;
-    g_loaded[i] = true;
+    g_table[i] = t;
   });
-  if (!table[i]) throw MediaUnavailable(error[i]);
-  return table[i];
+  const void* t = g_table[i].load();
+  if (!t) throw MediaUnavailable(error[i]);
+  return t;
 }
 
 const detail::ImageApi& image() { return *static_cast<const detail::ImageApi*>(load(Module::kImage)); }
@@ -74,7 +74,7 @@ const detail::WindowApi& window() { return *static_cast<const detail::WindowApi*
 
 }  // namespace
 
-bool loaded(Module m) { return g_loaded[static_cast<std::size_t>(m)].load(); }
+bool loaded(Module m) { return g_table[static_cast<std::size_t>(m)].load() != nullptr; }
 
 std::string module_path(Module m) {
   if (const char* env = std::getenv("GESTUREFLOW_MEDIA_DIR"); env && *env)

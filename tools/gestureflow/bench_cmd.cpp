@@ -146,12 +146,15 @@ double median_of(std::vector<double> v) { return metrics::quantile(std::move(v),
 struct Spread {
   double median = 0, min = 0, max = 0;
 };
+Spread spread_of(const std::vector<double>& v) {
+  if (v.empty()) return {};
+  return {median_of(v), *std::min_element(v.begin(), v.end()), *std::max_element(v.begin(), v.end())};
+}
 template <class F>
 Spread spread(const std::vector<Rep>& reps, F f) {
   std::vector<double> v;
   for (const Rep& r : reps) v.push_back(f(r));
-  if (v.empty()) return {};
-  return {median_of(v), *std::min_element(v.begin(), v.end()), *std::max_element(v.begin(), v.end())};
+  return spread_of(v);
 }
 
 int finger_count(const Gesture& g) {
@@ -773,9 +776,11 @@ int run_startup_bench(const BenchArgs& a) {
   bool failed = false, met = true, traced = true;
   bool trace = true;
   for (const Case& c : cases) {
-    // A child that fails when traced (a sanitizer's leak check ptraces its own process) runs untraced from then on.
-    if (trace && run_process(c.argv, true).status != 0 && run_process(c.argv, false).status == 0) trace = false;
-    if (run_process(c.argv, trace).status != 0) {
+    // The warm-up. A child that fails when traced (a sanitizer's leak check ptraces its own process) is run
+    // untraced, and so is every child after it.
+    int status = run_process(c.argv, trace).status;
+    if (status != 0 && trace && (status = run_process(c.argv, false).status) == 0) trace = false;
+    if (status != 0) {
       std::string cmd;
       for (const auto& w : c.argv) cmd += (cmd.empty() ? "" : " ") + w;
       std::cerr << "error: bench --startup: '" << c.name << "' failed; run it by hand: " << cmd << "\n";
@@ -789,15 +794,14 @@ int run_startup_bench(const BenchArgs& a) {
       mb.push_back(pc.peak_mb);
       traced = traced && pc.traced;
     }
-    const double ms = median_of(secs), mm = median_of(mb);
-    if (bare == 0) bare = ms;
-    const auto [smin, smax] = std::minmax_element(secs.begin(), secs.end());
-    const auto [mmin, mmax] = std::minmax_element(mb.begin(), mb.end());
-    std::printf("%-44s %7.3f (%.3f-%.3f) %9.1f (%.1f-%.1f) %9.1f%s\n", c.name.c_str(), ms, *smin, *smax, mm, *mmin,
-                *mmax, ms / std::max(1e-6, bare), c.target ? "  *" : "");
-    if (c.target && (ms > 0.15 || mm > 30)) met = false;
-    jcases.push_back({{"case", c.name}, {"argv", c.argv}, {"seconds", {{"median", ms}, {"min", *smin}, {"max", *smax}}},
-                      {"peak_mb", {{"median", mm}, {"min", *mmin}, {"max", *mmax}}}, {"target", c.target}});
+    const Spread t = spread_of(secs), m = spread_of(mb);
+    if (bare == 0) bare = t.median;
+    std::printf("%-44s %7.3f (%.3f-%.3f) %9.1f (%.1f-%.1f) %9.1f%s\n", c.name.c_str(), t.median, t.min, t.max,
+                m.median, m.min, m.max, t.median / std::max(1e-6, bare), c.target ? "  *" : "");
+    if (c.target && (t.median > 0.15 || m.median > 30)) met = false;
+    jcases.push_back({{"case", c.name}, {"argv", c.argv},
+                      {"seconds", {{"median", t.median}, {"min", t.min}, {"max", t.max}}},
+                      {"peak_mb", {{"median", m.median}, {"min", m.min}, {"max", m.max}}}, {"target", c.target}});
   }
   std::printf("\nseconds: the process's wall time from fork to exit; peak MB: its peak resident memory (VmHWM at its "
               "exit). "
@@ -1030,7 +1034,7 @@ std::function<int()> add_bench_command(CLI::App& app) {
               "peak resident memory, --reps runs each");
   c->add_option("--seconds", a->seconds, "seconds per live run (default 5)")->check(CLI::Range(0.1, 3600.0));
   c->add_flag("--quick", a->quick, "the short run CI does: 320x240 and 640x480, threads 0 and all, 60 frames x 2 "
-              "(with --live: 640x480, all threads, 1.5 s per rate)");
+              "(with --live: 640x480, all threads, 1.5 s per rate; with --startup: 3 runs per case)");
   c->add_option("--json", a->json, "write every figure as JSON");
   c->add_option("--plots", a->plots, "write SVG plots into this folder: time per frame against frame size, throughput "
                 "against threads, the per-frame compute histogram (with --live: the capture-to-result latency histogram)");

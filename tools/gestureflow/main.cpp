@@ -204,13 +204,10 @@ int main(int argc, char** argv) {
   const std::string sub = subcommand_in(argc, argv);
   // `gestureflow --version` alone and `bench --startup` (its children are the command's own runs) load no plugin
   // at all: not even a first run without a plugin index, which would load them all to write it.
-  const bool version_only = sub.empty() && std::any_of(argv + 1, argv + argc, [](const char* a) {
-    return std::string(a) == "--version";
-  });
-  const bool startup_bench = sub == "bench" && std::any_of(argv + 1, argv + argc, [](const char* a) {
-    return std::string(a) == "--startup";
-  });
-  const bool no_plugins = version_only || startup_bench;
+  auto has_arg = [&](const char* flag) {
+    return std::any_of(argv + 1, argv + argc, [flag](const char* a) { return std::strcmp(a, flag) == 0; });
+  };
+  const bool no_plugins = (sub.empty() && has_arg("--version")) || (sub == "bench" && has_arg("--startup"));
   const bool lazily = sub == "run" || sub == "validate" || no_plugins;
   const bool plugins_ok = no_plugins || load(env, exe, plugin_dirs_in(argc, argv), lazily);
   auto run_train = gf::cli::add_train_commands(app, !lazily);

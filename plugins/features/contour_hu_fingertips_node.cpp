@@ -1,6 +1,7 @@
 #include "contour_hu_fingertips_node.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include <opencv2/imgproc.hpp>
 
@@ -45,6 +46,42 @@ std::array<double, 7> contour_hu(const std::vector<cv::Point>& c, bool boundary)
   return hu;
 }
 
+std::vector<cv::Point> contour_corners(const std::vector<cv::Point>& c) {
+  std::vector<cv::Point> out;
+  if (c.empty()) return out;
+  out.reserve(c.size() / 2 + 2);
+  out.push_back(c.front());
+  for (std::size_t i = 1; i + 1 < c.size(); ++i) {
+    const cv::Point d = c[i] - c[i - 1];
+    if (d != c[i + 1] - c[i] || std::abs(d.x) > 1 || std::abs(d.y) > 1) out.push_back(c[i]);
+  }
+  if (c.size() > 1) out.push_back(c.back());
+  return out;
+}
+
+std::vector<cv::Point> hull_vertices(const std::vector<cv::Point>& c, const cv::Rect& box) {
+  // Only a row's leftmost and rightmost points can be vertices of the hull: any point between them lies on the
+  // segment joining them. cv::convexHull keeps no point that lies on an edge, so the hull of these points has the
+  // same vertices, from a sort of two points a row instead of every contour point.
+  std::vector<int> lo(static_cast<std::size_t>(box.height), std::numeric_limits<int>::max());
+  std::vector<int> hi(static_cast<std::size_t>(box.height), std::numeric_limits<int>::min());
+  for (const cv::Point& q : c) {
+    const auto r = static_cast<std::size_t>(q.y - box.y);
+    lo[r] = std::min(lo[r], q.x);
+    hi[r] = std::max(hi[r], q.x);
+  }
+  std::vector<cv::Point> ends;
+  ends.reserve(2 * lo.size());
+  for (std::size_t r = 0; r < lo.size(); ++r) {
+    if (lo[r] > hi[r]) continue;
+    ends.emplace_back(lo[r], box.y + static_cast<int>(r));
+    if (hi[r] != lo[r]) ends.emplace_back(hi[r], box.y + static_cast<int>(r));
+  }
+  std::vector<cv::Point> hull;
+  cv::convexHull(ends, hull, false, true);
+  return hull;
+}
+
 std::vector<cv::Point2f> fingertips(const std::vector<cv::Point>& c, const cv::Point2d& centroid,
                                     const cv::Size& image, const HuTipParams& p, cv::Mat* raster) {
   std::vector<cv::Point2f> tips;
@@ -63,8 +100,12 @@ std::vector<cv::Point2f> fingertips(const std::vector<cv::Point>& c, const cv::P
     buf.create(std::max(buf.rows, box.height), std::max(buf.cols, box.width), CV_8UC1);
   cv::Mat inside = buf(cv::Rect(0, 0, box.width, box.height));
   inside.setTo(0);
-  cv::drawContours(inside, std::vector<std::vector<cv::Point>>{c}, 0, cv::Scalar(255), cv::FILLED, cv::LINE_8,
-                   cv::noArray(), 0, -box.tl());
+  // The same pixels as cv::drawContours(FILLED, LINE_8) of the whole contour (both are OpenCV's CollectPolyEdges
+  // and FillEdgeCollection), drawn from its corners only: about half the lines and edges on a traced contour.
+  const std::vector<cv::Point> corners = contour_corners(c);
+  const cv::Point* pts = corners.data();
+  const int npts = static_cast<int>(corners.size());
+  cv::fillPoly(inside, &pts, &npts, 1, cv::Scalar(255), cv::LINE_8, 0, -box.tl());
   for (int i = 0; i < n; ++i) {
     const cv::Point a = c[static_cast<std::size_t>((i - k + n) % n)] - c[static_cast<std::size_t>(i)];
     const cv::Point b = c[static_cast<std::size_t>((i + k) % n)] - c[static_cast<std::size_t>(i)];
@@ -81,8 +122,7 @@ std::vector<cv::Point2f> fingertips(const std::vector<cv::Point>& c, const cv::P
     if (mp.x < 0 || mp.y < 0 || mp.x >= box.width || mp.y >= box.height || !inside.at<uchar>(mp)) continue;
     cosv[static_cast<std::size_t>(i)] = cs;
   }
-  std::vector<int> hull;
-  cv::convexHull(c, hull, false, false);
+  const std::vector<cv::Point> hull = hull_vertices(c, box);
   const double tol = p.hull_tolerance * std::hypot(box.width, box.height);
   // One candidate per run of sharp convex points (the sharpest), runs may wrap around the start.
   int start = 0;
@@ -105,7 +145,7 @@ std::vector<cv::Point2f> fingertips(const std::vector<cv::Point>& c, const cv::P
     if (t.y > centroid.y + p.wrist_margin * box.height) continue;  // the wrist side
     if (t.x <= 0 || t.y <= 0 || t.x >= image.width - 1 || t.y >= image.height - 1) continue;  // cut by the border
     double d = 1e18;
-    for (int h : hull) d = std::min(d, cv::norm(c[static_cast<std::size_t>(h)] - t));
+    for (const cv::Point& h : hull) d = std::min(d, cv::norm(h - t));
     if (d > tol) continue;
     // A tip whose sharp run was split in two is still one tip.
     bool dup = false;

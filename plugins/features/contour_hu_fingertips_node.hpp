@@ -40,7 +40,16 @@ struct HuTipParams {
 
 /// The 7 Hu moments of a contour: of its pixels (boundary) or of the polygon it encloses (region).
 std::array<double, 7> contour_hu(const std::vector<cv::Point>& contour, bool boundary);
-/// The fingertips of a hand contour (image coordinates). `raster`: a buffer kept between calls for the filled contour.
+/// The contour without the points inside runs of equal unit steps (|dx|, |dy| <= 1, as a traced contour steps): the
+/// corners. Filled (cv::fillPoly, LINE_8) they give the same pixels as the whole contour: a run of equal unit steps
+/// is one polygon edge with the same exact fixed-point slope, advanced row by row to the same x, and one line over
+/// the same pixels. Longer steps are kept as they are (their slopes are not exact in fixed point).
+std::vector<cv::Point> contour_corners(const std::vector<cv::Point>& contour);
+/// The vertices of the contour's convex hull (those of cv::convexHull of every point, which keeps no point lying on an
+/// edge), computed from each row's two end points. `box`: the contour's bounding rectangle.
+std::vector<cv::Point> hull_vertices(const std::vector<cv::Point>& contour, const cv::Rect& box);
+/// The fingertips of a hand contour (image coordinates). `raster`: a buffer kept between calls for the filled contour
+/// (its top-left part, the contour's bounding box, holds it filled after the call).
 std::vector<cv::Point2f> fingertips(const std::vector<cv::Point>& contour, const cv::Point2d& centroid,
                                     const cv::Size& image, const HuTipParams& p, cv::Mat* raster = nullptr);
 /// The whole step.

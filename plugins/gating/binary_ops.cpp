@@ -1,8 +1,112 @@
 #include "binary_ops.hpp"
 
+#include <cstring>
+
 #include <opencv2/imgproc.hpp>
 
 namespace gf {
+
+namespace {
+inline std::uint64_t load8(const uchar* p) {
+  std::uint64_t v;
+  std::memcpy(&v, p, 8);
+  return v;
+}
+// The high bit of each zero byte of the word (exact for the lowest zero byte, which is all the scans use: a borrow
+// only runs upwards from a zero byte).
+inline std::uint64_t zero_bytes(std::uint64_t v) { return (v - 0x0101010101010101ull) & ~v & 0x8080808080808080ull; }
+// The first on (non-zero) pixel at or after x, or w; eight pixels a step (bytes in memory order: little-endian).
+inline int next_on(const uchar* p, int x, int w) {
+  for (; x + 8 <= w; x += 8)
+    if (const std::uint64_t v = load8(p + x)) return x + (__builtin_ctzll(v) >> 3);
+  while (x < w && !p[x]) ++x;
+  return x;
+}
+// The first off (zero) pixel at or after x, or w.
+inline int next_off(const uchar* p, int x, int w) {
+  for (; x + 8 <= w; x += 8)
+    if (const std::uint64_t z = zero_bytes(load8(p + x))) return x + (__builtin_ctzll(z) >> 3);
+  while (x < w && p[x]) ++x;
+  return x;
+}
+inline int find_root(std::vector<int>& parent, int i) {
+  while (parent[static_cast<std::size_t>(i)] != i) {
+    int& p = parent[static_cast<std::size_t>(i)];
+    p = parent[static_cast<std::size_t>(p)];  // path halving
+    i = p;
+  }
+  return i;
+}
+}  // namespace
+
+void RunComponents::build(const cv::Mat& mask) {
+  CV_Assert(mask.type() == CV_8UC1);
+  runs.clear();
+  comps.clear();
+  parent.clear();
+  const int w = mask.cols;
+  std::size_t prev_begin = 0, prev_end = 0;  // the runs of the row above
+  for (int y = 0; y < mask.rows; ++y) {
+    const uchar* p = mask.ptr<uchar>(y);
+    const std::size_t row_begin = runs.size();
+    for (int x = next_on(p, 0, w); x < w;) {
+      const int x0 = x;
+      x = next_off(p, x, w);
+      const int i = static_cast<int>(runs.size());
+      runs.push_back({y, x0, x, 0});
+      parent.push_back(i);
+      x = next_on(p, x, w);
+    }
+    const std::size_t row_end = runs.size();
+    // Join this row's runs with those above that touch them, 8-connected: [b0, b1) touches [a0, a1) when
+    // b1 >= a0 and b0 <= a1.
+    if (prev_end > prev_begin && runs.size() > row_begin && runs[prev_begin].y == y - 1) {
+      std::size_t j = prev_begin;
+      for (std::size_t i = row_begin; i < row_end; ++i) {
+        while (j < prev_end && runs[j].x1 < runs[i].x0) ++j;
+        for (std::size_t k = j; k < prev_end && runs[k].x0 <= runs[i].x1; ++k) {
+          const int a = find_root(parent, static_cast<int>(i)), b = find_root(parent, static_cast<int>(k));
+          if (a < b)
+            parent[static_cast<std::size_t>(b)] = a;
+          else if (b < a)
+            parent[static_cast<std::size_t>(a)] = b;
+        }
+      }
+    }
+    prev_begin = row_begin;
+    prev_end = row_end;
+  }
+  // A root is its set's first run (unions keep the smaller index), so numbering the roots in run order numbers the
+  // components by their first run, and every run after its root finds the root's number set.
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    Run& r = runs[i];
+    const int root = find_root(parent, static_cast<int>(i));
+    if (root == static_cast<int>(i)) {
+      r.comp = static_cast<int>(comps.size());
+      Component c;
+      c.x0 = r.x0;
+      c.x1 = r.x1 - 1;
+      c.y0 = c.y1 = r.y;
+      comps.push_back(c);
+    } else {
+      r.comp = runs[static_cast<std::size_t>(root)].comp;
+    }
+    Component& c = comps[static_cast<std::size_t>(r.comp)];
+    const int len = r.x1 - r.x0;
+    c.area += len;
+    c.x0 = std::min(c.x0, r.x0);
+    c.x1 = std::max(c.x1, r.x1 - 1);
+    c.y1 = r.y;  // runs come in row order
+    c.sum_x += static_cast<std::int64_t>(r.x0 + r.x1 - 1) * len / 2;
+    c.sum_y += static_cast<std::int64_t>(r.y) * len;
+  }
+}
+
+void RunComponents::paint(int c, cv::Mat& out, cv::Size size) const {
+  zero_mask(out, size);
+  for (const Run& r : runs)
+    if (r.comp == c) std::memset(out.ptr<uchar>(r.y) + r.x0, 255, static_cast<std::size_t>(r.x1 - r.x0));
+}
 
 void binary_median(const cv::Mat& mask, cv::Mat& out, int k, GateScratch* s) {
   CV_Assert(mask.type() == CV_8UC1 && k % 2 == 1);
@@ -18,7 +122,9 @@ void binary_median(const cv::Mat& mask, cv::Mat& out, int k, GateScratch* s) {
   cv::compare(sum, cv::Scalar(k * k / 2), out, cv::CMP_GT);
 }
 
-int largest_component(const cv::Mat& mask, int min_area, cv::Mat& out, int& total, int& kept, GateScratch* s) {
+namespace {
+// largest_component by labelling every pixel: the labelling's order breaks ties between equal areas.
+int largest_component_labelled(const cv::Mat& mask, int min_area, cv::Mat& out, int& total, int& kept, GateScratch* s) {
   cv::Mat local;
   cv::Mat& labels = s ? s->labels : local;
   const int n = cv::connectedComponents(mask, labels, 8, CV_32S);
@@ -45,6 +151,38 @@ int largest_component(const cv::Mat& mask, int min_area, cv::Mat& out, int& tota
     return 0;
   }
   cv::compare(labels, cv::Scalar(best), out, cv::CMP_EQ);
+  return best_area;
+}
+}  // namespace
+
+int largest_component(const cv::Mat& mask, int min_area, cv::Mat& out, int& total, int& kept, GateScratch* s) {
+  RunComponents local;
+  RunComponents& rc = s ? s->runs : local;
+  rc.build(mask);
+  total = 0;
+  kept = 0;
+  int best = -1, best_area = 0;
+  bool tie = false;
+  for (std::size_t i = 0; i < rc.comps.size(); ++i) {
+    const int a = rc.comps[i].area;
+    total += a;
+    if (a < min_area) continue;
+    ++kept;
+    if (a > best_area) {
+      best_area = a;
+      best = static_cast<int>(i);
+      tie = false;
+    } else if (a == best_area) {
+      tie = true;
+    }
+  }
+  if (best < 0) {
+    zero_mask(out, mask.size());
+    return 0;
+  }
+  // Two largest regions of one area: which one is kept is the labelling's order, so the labels decide.
+  if (tie) return largest_component_labelled(mask, min_area, out, total, kept, s);
+  rc.paint(best, out, mask.size());
   return best_area;
 }
 

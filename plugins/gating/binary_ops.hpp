@@ -1,13 +1,43 @@
 #pragma once
 // Fast operations on 0/255 masks, each identical in result to the plain OpenCV call it replaces (tests prove it).
+#include <cstdint>
+#include <vector>
+
 #include <opencv2/core.hpp>
 
 namespace gf {
+
+/// The 8-connected components of a mask's on (non-zero) pixels as runs: each row's spans of on pixels, the spans
+/// of neighbouring rows that touch (8-connectivity) joined by union-find. The work is one word-wise scan of the mask
+/// plus a step per run, so a clean mask (a few runs a row) costs a fraction of labelling every pixel, and the
+/// components' areas, boxes and coordinate sums come from the runs. The components' order is their first run's in
+/// raster order; that is not always cv::connectedComponents' label order (it scans 2 x 2 blocks), so a caller that
+/// breaks ties by label order falls back to the labels (region_gate_p1 does).
+struct RunComponents {
+  struct Run {
+    int y, x0, x1;  ///< row, first on pixel, one past the last
+    int comp;       ///< the component's index in `comps`
+  };
+  struct Component {
+    int area = 0, x0 = 0, y0 = 0, x1 = 0, y1 = 0;  ///< pixel count; box corners, inclusive
+    std::int64_t sum_x = 0, sum_y = 0;             ///< sums of the pixels' coordinates (exact)
+    cv::Rect box() const { return {x0, y0, x1 - x0 + 1, y1 - y0 + 1}; }
+  };
+  std::vector<Run> runs;
+  std::vector<Component> comps;
+  std::vector<int> parent;  ///< union-find over the runs (scratch)
+
+  /// Finds the components of `mask` (CV_8UC1), replacing what an earlier call found; the buffers are kept.
+  void build(const cv::Mat& mask);
+  /// `out` = the 0/255 mask of component `c` (of `size`, every pixel written).
+  void paint(int c, cv::Mat& out, cv::Size size) const;
+};
 
 /// Per-frame buffers a caller keeps between frames (the gating nodes do), so no frame allocates them again. Any
 /// function taking one also works without (nullptr: its own buffers).
 struct GateScratch {
   cv::Mat labels, region, stats, centroids, ones, sum, filtered, morph;
+  RunComponents runs;
 };
 
 /// `m` as a `size` 8-bit mask of zeros, in its own buffer when that has the size already.
@@ -22,7 +52,8 @@ void binary_median(const cv::Mat& mask, cv::Mat& out, int k, GateScratch* s = nu
 
 /// The largest 8-connected component of `mask` whose area is at least `min_area` pixels: its mask in `out`
 /// (0/255) and its area. Returns 0 (and an empty-of-pixels `out`) when none. `total` gets the on-pixel count.
-/// Labels only (cv::connectedComponents) and one pass over them for the areas.
+/// The components as runs (RunComponents); where two of the largest area tie, cv::connectedComponents' labels and
+/// their order decide, as they always did.
 int largest_component(const cv::Mat& mask, int min_area, cv::Mat& out, int& total, int& kept, GateScratch* s = nullptr);
 
 /// Same labels, stats (CC_STAT_LEFT/TOP/WIDTH/HEIGHT/AREA, CV_32S) and centroids (CV_64F) as

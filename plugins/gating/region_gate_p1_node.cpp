@@ -50,90 +50,59 @@ void region_gate_p1_labelled(const cv::Mat& skin, const GateP1Params& p, cv::Mat
   regions.regions.push_back(std::move(r));
 }
 
-// The same labels as the whole-image version (so the same label order breaks ties, and regions inside another's
-// hole are found), but stats only where the gates need them: one pass counts each label's pixels, and only the
-// labels of at least min_area pixels (a handful, where an Otsu mask has thousands of specks) get a box, from their
-// own masks, and the winner its centroid. A contour-based search (findContours) was tried first: faster on clean
-// masks, but 10-70 ms on speckled ones (tens of thousands of borders), where labelling stays near 1 ms.
+// The components as runs (RunComponents: one word-wise scan of the mask and a step per run, instead of a label per
+// pixel and a stats pass over the labels), the gates on their areas and boxes, the winner painted from its runs.
+// The result is the whole-image labelling's (region_gate_p1_labelled) exactly: the same areas, boxes and exact
+// coordinate sums, and where two regions that pass tie for the largest area, the labelling's order decides, so
+// that case is handed to the labelled version. Earlier versions labelled every pixel (cv::connectedComponents), then
+// counted; a contour-based search (findContours) was faster on clean masks but 10-70 ms on speckled ones (tens of
+// thousands of borders).
 void region_gate_p1(const cv::Mat& skin, const GateP1Params& p, cv::Mat& hand, HandRegions& regions, GateScratch* s) {
   regions = HandRegions();
   regions.image_size = skin.size();
   GateScratch local;
   GateScratch& b = s ? *s : local;
-  cv::Mat& labels = b.labels;
-  const int n = cv::connectedComponents(skin, labels, 8, CV_32S);
-  if (n <= 1) {
+  RunComponents& rc = b.runs;
+  rc.build(skin);
+  if (rc.comps.empty()) {
     zero_mask(hand, skin.size());
     regions.reject_reason = "no_skin";
     return;
   }
-  // Each label's pixel count: four interleaved counters, so runs of one label (the background's are long) do not
-  // chain their increments through one memory cell.
-  std::vector<int> counts(4 * static_cast<std::size_t>(n), 0);
-  int* c0 = counts.data();
-  int* c1 = c0 + n;
-  int* c2 = c1 + n;
-  int* c3 = c2 + n;
-  for (int y = 0; y < labels.rows; ++y) {
-    const int* l = labels.ptr<int>(y);
-    int x = 0;
-    for (; x + 4 <= labels.cols; x += 4) {
-      ++c0[l[x]];
-      ++c1[l[x + 1]];
-      ++c2[l[x + 2]];
-      ++c3[l[x + 3]];
-    }
-    for (; x < labels.cols; ++x) ++c0[l[x]];
-  }
-  std::vector<int> area(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i) area[static_cast<std::size_t>(i)] = c0[i] + c1[i] + c2[i] + c3[i];
   const double min_area = p.min_area_ratio * static_cast<double>(skin.total());
-  std::vector<int> big_labels;
-  for (int i = 1; i < n; ++i)
-    if (area[static_cast<std::size_t>(i)] >= min_area) big_labels.push_back(i);
-  if (big_labels.empty()) {
-    zero_mask(hand, skin.size());
-    regions.reject_reason = "too_small";
-    return;
-  }
-  // Many large regions (each at least min_area): the whole-image stats pass costs less than a mask per region.
-  if (big_labels.size() > 8) return region_gate_p1_labelled(skin, p, hand, regions, &b);
-  // The gates in order, as region_gate_p1_labelled, each large label's box from its own mask.
-  int best = 0;
-  cv::Rect best_box;
-  bool any_shaped = false;
-  cv::Mat& m = b.region;
-  for (int label : big_labels) {
-    cv::compare(labels, cv::Scalar(label), m, cv::CMP_EQ);
-    const cv::Rect box = cv::boundingRect(m);
+  // The gates in order, as region_gate_p1_labelled; the reason is the gate after which nothing was left.
+  int best = -1;
+  bool any_big = false, any_shaped = false, tie = false;
+  for (std::size_t i = 0; i < rc.comps.size(); ++i) {
+    const RunComponents::Component& c = rc.comps[i];
+    if (c.area < min_area) continue;
+    any_big = true;
+    const cv::Rect box = c.box();
     const double k = static_cast<double>(box.height) / box.width;
     if (k < p.aspect_min || k > p.aspect_max) continue;
     any_shaped = true;
     const bool touches = box.x == 0 || box.y == 0 || box.br().x == skin.cols || box.br().y == skin.rows;
     if (touches && p.ignores_border()) continue;
-    if (!best || area[static_cast<std::size_t>(label)] > area[static_cast<std::size_t>(best)]) {
-      best = label;
-      best_box = box;
+    if (best < 0 || c.area > rc.comps[static_cast<std::size_t>(best)].area) {
+      best = static_cast<int>(i);
+      tie = false;
+    } else if (c.area == rc.comps[static_cast<std::size_t>(best)].area) {
+      tie = true;
     }
   }
-  if (!best) {
+  if (best < 0) {
     zero_mask(hand, skin.size());
-    regions.reject_reason = !any_shaped ? "aspect" : "touches_border";
+    regions.reject_reason = !any_big ? "too_small" : !any_shaped ? "aspect" : "touches_border";
     return;
   }
-  if (best == big_labels.back()) {
-    m.copyTo(hand);  // the last mask made is the winner's
-  } else {
-    cv::compare(labels, cv::Scalar(best), hand, cv::CMP_EQ);
-  }
-  // The centroid from the hand's moments: sums of whole numbers over a 0/1 mask (exact in a double), so m10 / m00
-  // is the same double as a pixel-by-pixel sum gives.
-  const cv::Moments mo = cv::moments(hand(best_box), true);
-  const int a = area[static_cast<std::size_t>(best)];
+  if (tie) return region_gate_p1_labelled(skin, p, hand, regions, &b);
+  const RunComponents::Component& c = rc.comps[static_cast<std::size_t>(best)];
+  rc.paint(best, hand, skin.size());
   HandRegion r;
-  r.box = best_box;
-  r.area = a;
-  r.centroid = cv::Point2d((mo.m10 + best_box.x * mo.m00) / a, (mo.m01 + best_box.y * mo.m00) / a);
+  r.box = c.box();
+  r.area = c.area;
+  // Exact integer sums divided once: the same doubles as the labelling's per-pixel sums.
+  r.centroid = cv::Point2d(static_cast<double>(c.sum_x) / c.area, static_cast<double>(c.sum_y) / c.area);
   r.contour = largest_outer_contour(hand, r.box);
   regions.regions.push_back(std::move(r));
 }

@@ -32,7 +32,7 @@ struct GateP1Params {
   static const ParamSchema<GateP1Params>& schema();
 };
 
-/// The whole step on one mask: the components labelled, only those of min_area pixels or more measured.
+/// The whole step on one mask: the components found as runs (RunComponents), the gates on their areas and boxes.
 /// `hand` gets every pixel written (a buffer of the right size is kept); `s`: buffers kept between frames.
 void region_gate_p1(const cv::Mat& skin, const GateP1Params& p, cv::Mat& hand, HandRegions& regions, GateScratch* s = nullptr);
 /// The same step by labelling the whole mask (cv::connectedComponentsWithStats): the same result always, slower on

@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <map>
+#include <set>
 #include <tuple>
 
 #include <opencv2/imgproc.hpp>
@@ -94,4 +95,108 @@ TEST(Fingertips, CountsOnRenderedHandsAtManyRotations) {
   const double rate = 100.0 * exact / total;
   std::printf("fingertips overall: %.1f%% exact of %d rendered hands (rotations up to +-40 degrees)\n", rate, total);
   EXPECT_GE(rate, 98.0) << "the issue's target: >= 98% exact on synth";
+}
+
+// The fingertips' filled contour is drawn from the contour's corners (contour_corners + cv::fillPoly): the same pixels
+// as cv::drawContours(FILLED) of every point, on the traced contours of rendered hands and of speckle of every density,
+// and on polygons with long steps (kept as they are). The corners are a subset of the contour, in its order.
+TEST(Fingertips, TheFilledContourFromItsCornersIsDrawContoursOfEveryPoint) {
+  std::vector<std::vector<cv::Point>> contours;
+  synth::Options o;
+  o.difficulty = synth::Difficulty::Hard;
+  synth::Renderer r(77);
+  const synth::Person person = r.sample_person(o);
+  for (int i = 0; i < 30; ++i) {
+    cv::Mat mask = r.render(r.sample_scene(person, i % 6, o)).mask;
+    std::vector<std::vector<cv::Point>> c;
+    cv::findContours(mask, c, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+    for (auto& x : c) contours.push_back(std::move(x));
+  }
+  const std::size_t hands = contours.size();
+  cv::RNG rng(9);
+  for (int t = 0; t < 150; ++t) {
+    cv::Mat noise(rng.uniform(12, 160), rng.uniform(12, 160), CV_8UC1);
+    rng.fill(noise, cv::RNG::UNIFORM, 0, 256);
+    std::vector<std::vector<cv::Point>> c;
+    cv::findContours(noise > rng.uniform(20, 250), c, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+    for (auto& x : c) contours.push_back(std::move(x));
+  }
+  for (int t = 0; t < 100; ++t) {  // random polygons: long steps, crossings, repeated points
+    std::vector<cv::Point> poly;
+    for (int k = rng.uniform(3, 40); k > 0; --k) {
+      poly.emplace_back(rng.uniform(0, 60), rng.uniform(0, 60));
+      if (rng.uniform(0, 4) == 0) poly.push_back(poly.back() + cv::Point(rng.uniform(-1, 2), rng.uniform(-1, 2)));
+    }
+    contours.push_back(poly);
+  }
+  std::size_t points = 0, corners = 0, compared = 0;  // of the hands' contours
+  HuTipParams tp;
+  cv::Mat raster;
+  for (std::size_t ci = 0; ci < contours.size(); ++ci) {
+    const std::vector<cv::Point>& c = contours[ci];
+    const std::vector<cv::Point> k = contour_corners(c);
+    if (ci < hands) {
+      points += c.size();
+      corners += k.size();
+    }
+    for (std::size_t i = 0, j = 0; i < k.size(); ++i, ++j) {  // an ordered subset
+      while (j < c.size() && c[j] != k[i]) ++j;
+      ASSERT_LT(j, c.size());
+    }
+    const cv::Rect box = cv::boundingRect(c);
+    cv::Mat want = cv::Mat::zeros(box.size(), CV_8UC1);
+    cv::drawContours(want, std::vector<std::vector<cv::Point>>{c}, 0, cv::Scalar(255), cv::FILLED, cv::LINE_8,
+                     cv::noArray(), 0, -box.tl());
+    if (c.size() >= 12) {  // through fingertips(), which fills its raster this way
+      fingertips(c, cv::Point2d(box.x + box.width / 2.0, box.y + box.height / 2.0), {640, 480}, tp, &raster);
+      ASSERT_EQ(cv::countNonZero(raster(cv::Rect(0, 0, box.width, box.height)) != want), 0) << c.size() << " points";
+      ++compared;
+    }
+    cv::Mat got = cv::Mat::zeros(box.size(), CV_8UC1);
+    const cv::Point* p = k.data();
+    const int n = static_cast<int>(k.size());
+    cv::fillPoly(got, &p, &n, 1, cv::Scalar(255), cv::LINE_8, 0, -box.tl());
+    ASSERT_EQ(cv::countNonZero(got != want), 0) << c.size() << " points";
+  }
+  std::printf("%zu contours (%zu through fingertips); the hands' %zu: %zu points, %zu corners\n", contours.size(), compared,
+              hands, points, corners);
+  EXPECT_GT(compared, 100u);
+  EXPECT_LT(corners, points * 3 / 4) << "a traced hand contour is mostly runs of equal steps";
+}
+
+// hull_vertices (the hull of each row's two end points) has the vertices of cv::convexHull of every point, on traced
+// contours of rendered hands and speckle, on filled and hollow rectangles (long collinear edges) and on random point
+// sets with repeats.
+TEST(Fingertips, TheHullFromTheRowsEndsHasTheVerticesOfTheWholeContoursHull) {
+  std::vector<std::vector<cv::Point>> sets;
+  synth::Options o;
+  synth::Renderer r(78);
+  const synth::Person person = r.sample_person(o);
+  for (int i = 0; i < 20; ++i) {
+    std::vector<std::vector<cv::Point>> c;
+    cv::findContours(r.render(r.sample_scene(person, i % 6, o)).mask, c, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+    for (auto& x : c) sets.push_back(std::move(x));
+  }
+  cv::RNG rng(12);
+  for (int t = 0; t < 200; ++t) {
+    cv::Mat m(rng.uniform(3, 120), rng.uniform(3, 120), CV_8UC1);
+    rng.fill(m, cv::RNG::UNIFORM, 0, 256);
+    m = m > rng.uniform(20, 250);
+    if (t % 3 == 0) cv::rectangle(m, cv::Rect(1, 1, m.cols - 2, m.rows - 2), cv::Scalar(255), t % 2 ? 1 : cv::FILLED);
+    std::vector<std::vector<cv::Point>> c;
+    cv::findContours(m, c, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+    for (auto& x : c) sets.push_back(std::move(x));
+    std::vector<cv::Point> pts;
+    for (int k = rng.uniform(1, 60); k > 0; --k) pts.emplace_back(rng.uniform(0, 12), rng.uniform(0, 12));
+    sets.push_back(pts);
+  }
+  for (const auto& c : sets) {
+    std::vector<int> idx;
+    cv::convexHull(c, idx, false, false);
+    std::set<std::pair<int, int>> want, got;
+    for (int i : idx) want.insert({c[static_cast<std::size_t>(i)].x, c[static_cast<std::size_t>(i)].y});
+    for (const cv::Point& p : hull_vertices(c, cv::boundingRect(c))) got.insert({p.x, p.y});
+    ASSERT_EQ(got, want) << c.size() << " points";
+  }
+  EXPECT_GT(sets.size(), 1000u);
 }

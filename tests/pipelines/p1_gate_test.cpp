@@ -75,6 +75,60 @@ TEST(BinaryOps, ComponentsWithStatsAreOpenCvsOnNoisyMasks) {
   }
 }
 
+// The runs' components are the labelling's: each component's first run names a label, and the component's area, box,
+// exact coordinate sums and painted mask are that label's; every label is some component's. Speckle of every
+// density, blobs reaching every border, a mask of one row and of one column, an all-on mask, widths that are not
+// multiples of the 8-byte scan.
+TEST(BinaryOps, RunComponentsAreTheLabellingsComponents) {
+  cv::RNG rng(23);
+  std::vector<cv::Mat> masks;
+  for (int t = 0; t < 40; ++t) {
+    const cv::Size size(rng.uniform(1, 203), rng.uniform(1, 150));
+    cv::Mat noise(size, CV_8UC1);
+    rng.fill(noise, cv::RNG::UNIFORM, 0, 256);
+    cv::Mat m = noise > rng.uniform(0, 256);
+    for (int b = rng.uniform(0, 4); b > 0; --b)
+      cv::ellipse(m, {rng.uniform(-5, size.width + 5), rng.uniform(-5, size.height + 5)},
+                  {rng.uniform(1, size.width + 2), rng.uniform(1, size.height + 2)}, rng.uniform(0, 180), 0, 360,
+                  cv::Scalar(rng.uniform(0, 2) * 255), cv::FILLED);
+    masks.push_back(m);
+  }
+  masks.push_back(cv::Mat(1, 77, CV_8UC1, cv::Scalar(9)));   // one row, on pixels that are not 255
+  masks.push_back(cv::Mat(65, 1, CV_8UC1, cv::Scalar(255)));  // one column
+  masks.push_back(cv::Mat::zeros(33, 17, CV_8UC1));
+  RunComponents rc;  // one object for every mask: what a call leaves behind must not leak into the next
+  for (std::size_t t = 0; t < masks.size(); ++t) {
+    SCOPED_TRACE("mask " + std::to_string(t));
+    const cv::Mat& m = masks[t];
+    cv::Mat labels, stats, centroids;
+    const int n = cv::connectedComponentsWithStats(m, labels, stats, centroids, 8, CV_32S);
+    rc.build(m);
+    ASSERT_EQ(static_cast<int>(rc.comps.size()), n - 1);
+    std::vector<int> seen(static_cast<std::size_t>(n), 0);
+    std::vector<int> first_run(rc.comps.size(), -1);
+    for (std::size_t i = 0; i < rc.runs.size(); ++i) {
+      const auto c = static_cast<std::size_t>(rc.runs[i].comp);
+      if (first_run[c] < 0) first_run[c] = static_cast<int>(i);
+    }
+    for (std::size_t c = 0; c < rc.comps.size(); ++c) {
+      const RunComponents::Run& r = rc.runs[static_cast<std::size_t>(first_run[c])];
+      const int label = labels.at<int>(r.y, r.x0);
+      ASSERT_GT(label, 0);
+      ++seen[static_cast<std::size_t>(label)];
+      const RunComponents::Component& k = rc.comps[c];
+      EXPECT_EQ(k.area, stats.at<int>(label, cv::CC_STAT_AREA));
+      EXPECT_EQ(k.box(), cv::Rect(stats.at<int>(label, cv::CC_STAT_LEFT), stats.at<int>(label, cv::CC_STAT_TOP),
+                                  stats.at<int>(label, cv::CC_STAT_WIDTH), stats.at<int>(label, cv::CC_STAT_HEIGHT)));
+      EXPECT_NEAR(static_cast<double>(k.sum_x) / k.area, centroids.at<double>(label, 0), 1e-9);
+      EXPECT_NEAR(static_cast<double>(k.sum_y) / k.area, centroids.at<double>(label, 1), 1e-9);
+      cv::Mat painted;
+      rc.paint(static_cast<int>(c), painted, m.size());
+      EXPECT_EQ(cv::countNonZero(painted != (labels == label)), 0);
+    }
+    for (int l = 1; l < n; ++l) EXPECT_EQ(seen[static_cast<std::size_t>(l)], 1) << "label " << l;
+  }
+}
+
 namespace {
 // Everything region_gate_p1 gives, compared with the whole-image labelling's: exactly (the centroid too).
 void expect_same_as_labelled(const cv::Mat& m, const GateP1Params& p, const std::string& what) {
@@ -97,7 +151,7 @@ void expect_same_as_labelled(const cv::Mat& m, const GateP1Params& p, const std:
 }
 }  // namespace
 
-// The gating (labels, then stats of the large regions only) against the whole-image stats pass on random masks of every kind: speckle of every density
+// The gating (the components as runs) against the whole-image labelling and stats pass on random masks of every kind: speckle of every density
 // (Otsu's worst case merges most of the frame), blobs on and off the border, rings holding larger blobs, ties.
 TEST(RegionGateP1, LargeRegionStatsAreTheLabellingsOnRandomMasks) {
   cv::RNG rng(17);
@@ -141,7 +195,8 @@ TEST(RegionGateP1, LargeRegionStatsAreTheLabellingsOnRandomMasks) {
 }
 
 TEST(RegionGateP1, TiesNestedRegionsAndManyLargeOnesAreTheLabellingsToo) {
-  // Two equal rectangles that both pass: the labelling's order picks one, and so must the contour path.
+  // Two equal rectangles that both pass, in one row of 2 x 2 blocks with the lower one further left: the labelling's
+  // order picks one (not the runs' raster order), and so must region_gate_p1.
   cv::Mat m = cv::Mat::zeros(240, 320, CV_8UC1);
   cv::rectangle(m, cv::Rect(200, 20, 40, 60), cv::Scalar(255), cv::FILLED);
   cv::rectangle(m, cv::Rect(30, 21, 40, 60), cv::Scalar(255), cv::FILLED);
@@ -151,7 +206,7 @@ TEST(RegionGateP1, TiesNestedRegionsAndManyLargeOnesAreTheLabellingsToo) {
   for (int r = 118; r > 10; r -= 4) cv::circle(rings, {160, 120}, r, cv::Scalar(255), 2);
   expect_same_as_labelled(rings, {}, "rings");
   GateP1Params tiny;
-  tiny.min_area_ratio = 0.005;  // most rings are large enough: the whole-image pass (more than 8 large regions)
+  tiny.min_area_ratio = 0.005;  // most rings are large enough
   expect_same_as_labelled(rings, tiny, "rings, many large");
   // Twelve large squares, one of them taller (the only one in the aspect window).
   cv::Mat grid = cv::Mat::zeros(240, 320, CV_8UC1);

@@ -126,6 +126,51 @@ TEST(BinaryOps, LargestComponentAndScanBoundsMatchOpenCv) {
   EXPECT_EQ(scan_bounds(cv::Mat::zeros(5, 5, CV_8UC1)), cv::Rect());
 }
 
+// On random masks of every density, with and without ties between the largest regions: the largest region, its
+// mask, the total and the count of large ones are the labelling's (its lowest label wins a tie).
+TEST(BinaryOps, LargestComponentIsTheLabellingsOnRandomMasksAndTies) {
+  cv::RNG rng(31);
+  GateScratch scratch;
+  for (int t = 0; t < 120; ++t) {
+    SCOPED_TRACE("mask " + std::to_string(t));
+    const cv::Size size(rng.uniform(8, 330), rng.uniform(8, 250));
+    cv::Mat noise(size, CV_8UC1);
+    rng.fill(noise, cv::RNG::UNIFORM, 0, 256);
+    cv::Mat m = noise > rng.uniform(100, 256);
+    if (t % 3 == 0) {  // two equal rectangles, one a row lower and further left, in the same row of 2 x 2 blocks:
+      m.setTo(0);      // raster order and cv::connectedComponents' label order disagree
+      const int w = size.width / 4, h = size.height / 3;
+      cv::rectangle(m, cv::Rect(size.width / 2 + 1, 2, w, h), cv::Scalar(255), cv::FILLED);
+      cv::rectangle(m, cv::Rect(1, 3, w, h), cv::Scalar(255), cv::FILLED);
+    } else {
+      cv::ellipse(m, {rng.uniform(0, size.width), rng.uniform(0, size.height)}, {size.width / 5, size.height / 4},
+                  rng.uniform(0, 180), 0, 360, cv::Scalar(255), cv::FILLED);
+    }
+    cv::Mat labels, stats, centroids;
+    const int n = cv::connectedComponentsWithStats(m, labels, stats, centroids, 8, CV_32S);
+    const int min_area = rng.uniform(1, 300);
+    int best = 0, want_kept = 0;
+    for (int i = 1; i < n; ++i) {
+      const int a = stats.at<int>(i, cv::CC_STAT_AREA);
+      if (a < min_area) continue;
+      ++want_kept;
+      if (!best || a > stats.at<int>(best, cv::CC_STAT_AREA)) best = i;
+    }
+    cv::Mat got;
+    int total = 0, kept = 0;
+    const int area = largest_component(m, min_area, got, total, kept, t % 2 ? &scratch : nullptr);
+    EXPECT_EQ(total, cv::countNonZero(m));
+    EXPECT_EQ(kept, want_kept);
+    if (!best) {
+      EXPECT_EQ(area, 0);
+      EXPECT_EQ(cv::countNonZero(got), 0);
+      continue;
+    }
+    EXPECT_EQ(area, stats.at<int>(best, cv::CC_STAT_AREA));
+    EXPECT_EQ(cv::countNonZero((labels == best) != got), 0);
+  }
+}
+
 TEST(RegionGateP2, GatesByAreaAndWidensTheRectangle) {
   GateP2Params p;
   cv::Mat hand;

@@ -3,8 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+
+#include "gf/media.hpp"
 
 namespace gf::robots::nao {
 
@@ -206,7 +207,7 @@ bool write_footprint_plot(const std::string& path, const NaoRobot& robot, const 
     text(5, "the robot at the end");
   }
   try {
-    return cv::imwrite(path, img);
+    return media::write(path, img);  // cv::imwrite, imgcodecs loaded on first use
   } catch (const cv::Exception&) {
     return false;
   }

@@ -10,11 +10,12 @@ bool RobotVideo::open(const std::string& path, int fps, cv::Size size) {
   if (!dir.empty()) std::filesystem::create_directories(dir, ec);
   fps_ = fps;
   next_ = 0;
-  return writer_.open(path, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps, size);
+  writer_ = media::open_video_writer(path, media::fourcc('M', 'J', 'P', 'G'), fps, size);
+  return writer_ != nullptr;
 }
 
 void RobotVideo::write(const cv::Mat& img) {
-  writer_.write(img);
+  if (writer_) writer_->write(img);
   next_ += 1.0 / fps_;
 }
 

@@ -1,12 +1,15 @@
 #pragma once
 // What every simulated robot backend shares for being seen: the robot-video params (declared once here, so
 // NaoBullet and TurtlebotBullet spell and document them alike) and the video itself, an MJPG AVI with a frame
-// every 1/fps of simulated time.
+// every 1/fps of simulated time, written through gf/media.hpp (OpenCV's videoio is loaded when a robot video is
+// first opened, not when a robot plugin is).
+#include <memory>
 #include <string>
 #include <type_traits>
 
 #include <opencv2/core.hpp>
-#include <opencv2/videoio.hpp>
+
+#include "gf/media.hpp"
 
 namespace gf::robots {
 
@@ -34,17 +37,21 @@ void declare_robot_video_params(D& d) {
 /// A video on the simulation's clock: frame k is due at k / fps simulated seconds.
 class RobotVideo {
  public:
-  /// Opens `path` (creating its folder); false when it cannot be written.
+  /// Opens `path` (creating its folder); false when it cannot be written. Throws media::MediaUnavailable when
+  /// the video module cannot be loaded.
   bool open(const std::string& path, int fps, cv::Size size);
-  bool is_open() const { return writer_.isOpened(); }
+  bool is_open() const { return writer_ != nullptr; }
   /// Simulated time of the next frame due.
   double next() const { return next_; }
   /// Writes the frame due at next() and moves next() on by 1/fps.
   void write(const cv::Mat& img);
-  void close() { writer_.release(); }
+  void close() {
+    if (writer_) writer_->release();
+    writer_.reset();
+  }
 
  private:
-  cv::VideoWriter writer_;
+  std::unique_ptr<media::VideoWriter> writer_;
   double fps_ = 25, next_ = 0;
 };
 

@@ -4,8 +4,9 @@
 #include <cmath>
 
 #include <btBulletDynamicsCommon.h>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+
+#include "gf/media.hpp"
 
 namespace gf::robots {
 
@@ -352,7 +353,7 @@ bool write_trajectory_plot(const std::string& path, const std::vector<Pose2>& tr
   }
   text(cv::format("grid %.1f m", step), {L + P - 80, T + P + 48}, 0.42, ink);
   try {
-    return cv::imwrite(path, img);
+    return media::write(path, img);  // cv::imwrite, imgcodecs loaded on first use
   } catch (const cv::Exception&) {
     return false;
   }

@@ -463,6 +463,36 @@ TEST(Cli, OpenCvsCodecsLoadOnlyWhenAPipelineWritesOrDecodesMedia) {
   fs::remove_all(base + "_ds");
 }
 
+// The robot backends write their video and plots through gf/media.hpp too: a TurtleBot driven by P2 with no robot
+// video and no plot maps no media module and no OpenCV codec; a robot video loads the video module.
+TEST(Cli, RobotBackendsLoadOpenCvsVideoModuleOnlyForARobotVideo) {
+  const std::string base = (fs::temp_directory_path() / ("gf_cli_robot_media_" + std::to_string(::getpid()))).string();
+  const std::string yaml = base + ".yaml";
+  {
+    std::ofstream(yaml) << "name: robot_media\ninclude: [" << GF_SOURCE_DIR << "/pipelines/include/p2_core.yaml]\nnodes:\n"
+                        << "  - {id: camera, type: SynthSource, params: {count: 3}, outputs: {FRAME: frames}}\n"
+                        << "  - {id: policy, type: CommandPolicy, params: {commands: {'1': forward, '5': stop}},\n"
+                        << "     inputs: {GESTURE: p2.gesture}, outputs: {COMMAND: command}}\n"
+                        << "  - {id: robot, type: TurtlebotBullet, inputs: {COMMAND: command}, outputs: {STATE: state}}\n"
+                        << "  - {id: results, type: ResultsWriter, params: {path: " << base << ".jsonl},\n"
+                        << "     inputs: {FRAME: frames, GESTURE: p2.gesture, COMMAND: command}}\n";
+  }
+  const std::string env = "GESTUREFLOW_PLUGIN_INDEX=" + base + ".index LD_DEBUG=files ";
+  std::string out;
+  ASSERT_EQ(shell(env + cli() + "validate " + yaml + " 2>&1", out), 0) << out;  // writes the index
+  ASSERT_EQ(shell(env + cli() + "run " + yaml + " 2>&1", out), 0) << out;
+  EXPECT_TRUE(plugins_opened(out).count("gf_turtlebot.so")) << out;
+  for (const char* lib : {"gf_media_", "libopencv_imgcodecs", "libopencv_videoio", "libopencv_highgui"})
+    EXPECT_EQ(opened_matching(out, lib), 0u) << lib << "\n" << out;
+  ASSERT_EQ(shell(env + cli() + "run " + yaml + " --set robot.robot_video=" + base + "_robot.avi 2>&1", out), 0) << out;
+  EXPECT_GE(opened_matching(out, "gf_media_video.so"), 1u) << out;
+  EXPECT_GE(opened_matching(out, "libopencv_videoio"), 1u) << out;
+  EXPECT_EQ(opened_matching(out, "libopencv_highgui"), 0u) << out;
+  ASSERT_TRUE(fs::exists(base + "_robot.avi"));
+  EXPECT_GT(fs::file_size(base + "_robot.avi"), 0u);
+  for (const auto& f : {yaml, base + ".jsonl", base + ".index", base + "_robot.avi"}) fs::remove(f);
+}
+
 TEST(Cli, BenchStartupMeasuresEachProcessOnItsOwn) {
   const std::string json = (fs::temp_directory_path() / ("gf_cli_startup_" + std::to_string(::getpid()) + ".json")).string();
   std::string out;

@@ -60,7 +60,7 @@ void RunComponents::build(const cv::Mat& mask) {
     const std::size_t row_end = runs.size();
     // Join this row's runs with those above that touch them, 8-connected: [b0, b1) touches [a0, a1) when
     // b1 >= a0 and b0 <= a1.
-    if (prev_end > prev_begin && runs.size() > row_begin && runs[prev_begin].y == y - 1) {
+    if (prev_end > prev_begin) {
       std::size_t j = prev_begin;
       for (std::size_t i = row_begin; i < row_end; ++i) {
         while (j < prev_end && runs[j].x1 < runs[i].x0) ++j;

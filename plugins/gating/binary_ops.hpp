@@ -36,7 +36,7 @@ struct RunComponents {
 /// Per-frame buffers a caller keeps between frames (the gating nodes do), so no frame allocates them again. Any
 /// function taking one also works without (nullptr: its own buffers).
 struct GateScratch {
-  cv::Mat labels, region, stats, centroids, ones, sum, filtered, morph;
+  cv::Mat labels, stats, centroids, ones, sum, filtered, morph;
   RunComponents runs;
 };
 

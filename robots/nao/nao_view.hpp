@@ -28,7 +28,8 @@ std::vector<CommandedPose> commanded_poses(const NaoRobot& robot);
 
 /// Top-down plot with axes in metres and a legend: the torso's path, every footprint (left blue, right red,
 /// numbered per motion), the commanded path, a numbered marker where each command began with the list of
-/// commands, the end pose.
+/// commands, the end pose. False when the file cannot be written; throws media::MediaUnavailable when the image
+/// module cannot be loaded (gf/media.hpp).
 bool write_footprint_plot(const std::string& path, const NaoRobot& robot, const std::string& title);
 
 }  // namespace gf::robots::nao

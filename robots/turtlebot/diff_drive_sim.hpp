@@ -103,7 +103,8 @@ std::vector<Pose2> commanded_path(const std::vector<CommandMark>& commands, doub
 
 /// A top-down plot of a run in metres: ground truth, odometry drawn over it, the commanded path, a numbered marker
 /// where each command began (listed beside the plot), start and end, axes with units and a legend. Writes PNG (or
-/// any format cv::imwrite knows from the extension). Returns false when the file cannot be written.
+/// any format cv::imwrite knows from the extension). Returns false when the file cannot be written; throws
+/// media::MediaUnavailable when the image module cannot be loaded (gf/media.hpp).
 bool write_trajectory_plot(const std::string& path, const std::vector<Pose2>& truth, const std::vector<Pose2>& odom,
                            const std::string& title, const std::vector<CommandMark>& commands = {});
 

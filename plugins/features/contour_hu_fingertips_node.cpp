@@ -49,7 +49,7 @@ std::array<double, 7> contour_hu(const std::vector<cv::Point>& c, bool boundary)
 std::vector<cv::Point> contour_corners(const std::vector<cv::Point>& c) {
   std::vector<cv::Point> out;
   if (c.empty()) return out;
-  out.reserve(c.size() / 2 + 2);
+  out.reserve(c.size());  // a speckled region's border turns at most of its points
   out.push_back(c.front());
   for (std::size_t i = 1; i + 1 < c.size(); ++i) {
     const cv::Point d = c[i] - c[i - 1];
@@ -106,9 +106,11 @@ std::vector<cv::Point2f> fingertips(const std::vector<cv::Point>& c, const cv::P
   const cv::Point* pts = corners.data();
   const int npts = static_cast<int>(corners.size());
   cv::fillPoly(inside, &pts, &npts, 1, cv::Scalar(255), cv::LINE_8, 0, -box.tl());
-  for (int i = 0; i < n; ++i) {
-    const cv::Point a = c[static_cast<std::size_t>((i - k + n) % n)] - c[static_cast<std::size_t>(i)];
-    const cv::Point b = c[static_cast<std::size_t>((i + k) % n)] - c[static_cast<std::size_t>(i)];
+  // k < n (k_ratio <= 0.5 and n >= 12), so the neighbours' indices wrap with one comparison each, not a division.
+  for (int i = 0, back = n - k, ahead = k; i < n; ++i, back = back + 1 == n ? 0 : back + 1, ahead = ahead + 1 == n ? 0 : ahead + 1) {
+    const cv::Point pb = c[static_cast<std::size_t>(back)], pa = c[static_cast<std::size_t>(ahead)];
+    const cv::Point a = pb - c[static_cast<std::size_t>(i)];
+    const cv::Point b = pa - c[static_cast<std::size_t>(i)];
     // Most of a contour is nearly straight (a and b opposed): a non-positive dot product is an angle of 90 degrees
     // or more, not sharp whenever angle_max is below 90, decided without the two square roots.
     if (cos_min > 0 && a.x * b.x + a.y * b.y <= 0) continue;
@@ -117,7 +119,7 @@ std::vector<cv::Point2f> fingertips(const std::vector<cv::Point>& c, const cv::P
     const double cs = (a.x * b.x + a.y * b.y) / (na * nb);
     if (cs < cos_min) continue;
     // Convex: the chord's midpoint lies inside the hand (for a gap between fingers it lies outside).
-    const cv::Point2f mid = 0.5f * cv::Point2f(c[static_cast<std::size_t>((i - k + n) % n)] + c[static_cast<std::size_t>((i + k) % n)]);
+    const cv::Point2f mid = 0.5f * cv::Point2f(pb + pa);
     const cv::Point mp(static_cast<int>(std::lround(mid.x)) - box.x, static_cast<int>(std::lround(mid.y)) - box.y);
     if (mp.x < 0 || mp.y < 0 || mp.x >= box.width || mp.y >= box.height || !inside.at<uchar>(mp)) continue;
     cosv[static_cast<std::size_t>(i)] = cs;
@@ -128,15 +130,16 @@ std::vector<cv::Point2f> fingertips(const std::vector<cv::Point>& c, const cv::P
   int start = 0;
   while (start < n && cosv[static_cast<std::size_t>(start)] > -2) ++start;
   if (start == n) return tips;  // every point sharp: not a hand
+  const auto wrap = [n](int j) { return j >= n ? j - n : j; };  // start + step < 2n
   for (int step = 0; step < n;) {
-    const int i = (start + step) % n;
+    const int i = wrap(start + step);
     if (cosv[static_cast<std::size_t>(i)] <= -2) {
       ++step;
       continue;
     }
     int best = i, len = 0;
-    while (step < n && cosv[static_cast<std::size_t>((start + step) % n)] > -2) {
-      const int j = (start + step) % n;
+    while (step < n && cosv[static_cast<std::size_t>(wrap(start + step))] > -2) {
+      const int j = wrap(start + step);
       if (cosv[static_cast<std::size_t>(j)] > cosv[static_cast<std::size_t>(best)]) best = j;
       ++step;
       ++len;

@@ -84,7 +84,7 @@ void RunComponents::build(const cv::Mat& mask) {
     if (root == static_cast<int>(i)) {
       r.comp = static_cast<int>(comps.size());
       Component c;
-      c.x0 = r.x0;
+      c.x0 = c.first_x = r.x0;
       c.x1 = r.x1 - 1;
       c.y0 = c.y1 = r.y;
       comps.push_back(c);
@@ -228,6 +228,47 @@ std::vector<cv::Point> largest_outer_contour(const cv::Mat& mask, const cv::Rect
   for (auto& x : c)
     if (x.size() > best.size()) best = std::move(x);
   return best;
+}
+
+std::vector<cv::Point> outer_border(const cv::Mat& mask, cv::Point start, cv::Point origin) {
+  CV_Assert(mask.type() == CV_8UC1);
+  // Chain codes as OpenCV numbers them: 0 = right, then counter-clockwise on screen (y grows downwards).
+  static constexpr int kDx[8] = {1, 1, 0, -1, -1, -1, 0, 1};
+  static constexpr int kDy[8] = {0, -1, -1, -1, 0, 1, 1, 1};
+  const auto w = static_cast<unsigned>(mask.cols), h = static_cast<unsigned>(mask.rows);
+  const auto on = [&](int x, int y) {
+    return static_cast<unsigned>(x) < w && static_cast<unsigned>(y) < h && mask.ptr<uchar>(y)[x] != 0;
+  };
+  std::vector<cv::Point> out;
+  if (!on(start.x, start.y)) return out;
+  // The first on neighbour clockwise from the left one (which is off: start is the component's first pixel).
+  int s = 4;
+  do s = (s - 1) & 7;
+  while (s != 4 && !on(start.x + kDx[s], start.y + kDy[s]));
+  if (s == 4) {  // a single pixel
+    out.push_back(start + origin);
+    return out;
+  }
+  const cv::Point second(start.x + kDx[s], start.y + kDy[s]);
+  cv::Point p = start;
+  for (;;) {
+    // Counter-clockwise from the direction just after the one back to the previous pixel, the first on neighbour
+    // (there is one: the previous pixel itself, at most a full turn on).
+    cv::Point next = p;
+    for (int k = s + 1; k <= s + 8; ++k) {
+      const int d = k & 7;
+      if (on(p.x + kDx[d], p.y + kDy[d])) {
+        s = d;
+        next = cv::Point(p.x + kDx[d], p.y + kDy[d]);
+        break;
+      }
+    }
+    out.push_back(p + origin);
+    if (next == start && p == second) break;
+    p = next;
+    s = (s + 4) & 7;
+  }
+  return out;
 }
 
 cv::Rect scan_bounds(const cv::Mat& mask) {

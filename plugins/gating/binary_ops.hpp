@@ -20,6 +20,7 @@ struct RunComponents {
   };
   struct Component {
     int area = 0, x0 = 0, y0 = 0, x1 = 0, y1 = 0;  ///< pixel count; box corners, inclusive
+    int first_x = 0;                               ///< its first pixel in raster order is (first_x, y0)
     std::int64_t sum_x = 0, sum_y = 0;             ///< sums of the pixels' coordinates (exact)
     cv::Rect box() const { return {x0, y0, x1 - x0 + 1, y1 - y0 + 1}; }
   };
@@ -64,6 +65,15 @@ int components_with_stats(const cv::Mat& mask, cv::Mat& labels, cv::Mat& stats, 
 /// The longest outer contour of the on pixels inside `roi` (all pixels, image coordinates); empty when none.
 /// `origin`: where mask(0, 0) lies in the image, for a mask that is a crop of it.
 std::vector<cv::Point> largest_outer_contour(const cv::Mat& mask, const cv::Rect& roi, cv::Point origin = {0, 0});
+
+/// The outer border of the 8-connected component whose first on pixel in raster order is `start`, as
+/// cv::findContours(RETR_EXTERNAL, CHAIN_APPROX_NONE) traces it: the same points from the same start in the same order
+/// (Suzuki and Abe's border following, as OpenCV steps it: the first neighbour clockwise from the background pixel on
+/// the left, then counter-clockwise around each pixel from the one it came from). Pixels beyond the mask are off, as
+/// in findContours' bordered copy. The work is a few neighbour reads per border pixel, where findContours scans and
+/// copies the whole region's box; other components in the mask do not matter (no border pixel of this one touches
+/// them). `origin` is added to every point.
+std::vector<cv::Point> outer_border(const cv::Mat& mask, cv::Point start, cv::Point origin = {0, 0});
 
 /// The bounding rectangle of the on pixels by row and column scans (empty when there are none).
 cv::Rect scan_bounds(const cv::Mat& mask);

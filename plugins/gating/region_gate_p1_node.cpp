@@ -51,12 +51,12 @@ void region_gate_p1_labelled(const cv::Mat& skin, const GateP1Params& p, cv::Mat
 }
 
 // The components as runs (RunComponents: one word-wise scan of the mask and a step per run, instead of a label per
-// pixel and a stats pass over the labels), the gates on their areas and boxes, the winner painted from its runs.
-// The result is the whole-image labelling's (region_gate_p1_labelled) exactly: the same areas, boxes and exact
-// coordinate sums, and where two regions that pass tie for the largest area, the labelling's order decides, so
-// that case is handed to the labelled version. Earlier versions labelled every pixel (cv::connectedComponents), then
-// counted; a contour-based search (findContours) was faster on clean masks but 10-70 ms on speckled ones (tens of
-// thousands of borders).
+// pixel and a stats pass over the labels), the gates on their areas and boxes, the winner painted from its runs and
+// its contour traced from its first pixel. The result is the whole-image labelling's (region_gate_p1_labelled)
+// exactly: the same areas, boxes, exact coordinate sums and contour, and where two regions that pass tie for the
+// largest area, the labelling's order decides, so that case is handed to the labelled version. Earlier versions
+// labelled every pixel (cv::connectedComponents), then counted; a contour-based search (findContours) was faster on
+// clean masks but 10-70 ms on speckled ones (tens of thousands of borders).
 void region_gate_p1(const cv::Mat& skin, const GateP1Params& p, cv::Mat& hand, HandRegions& regions, GateScratch* s) {
   regions = HandRegions();
   regions.image_size = skin.size();
@@ -103,7 +103,9 @@ void region_gate_p1(const cv::Mat& skin, const GateP1Params& p, cv::Mat& hand, H
   r.area = c.area;
   // Exact integer sums divided once: the same doubles as the labelling's per-pixel sums.
   r.centroid = cv::Point2d(static_cast<double>(c.sum_x) / c.area, static_cast<double>(c.sum_y) / c.area);
-  r.contour = largest_outer_contour(hand, r.box);
+  // The region's one outer border, traced from its first pixel: findContours' contour of the painted mask, without
+  // its copy and scan of the whole box (0.6-0.9 ms on a merged 640 x 480 region).
+  r.contour = outer_border(hand, {c.first_x, c.y0});
   regions.regions.push_back(std::move(r));
 }
 

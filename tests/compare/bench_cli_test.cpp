@@ -47,6 +47,9 @@ TEST(BenchCli, ASmallRunReportsEveryVariantAgainstTheReference) {
       EXPECT_FALSE(v["stages"].empty());
       if (v["variant"] == "reference") continue;
       EXPECT_GT(v["ratio_to_reference"]["median"].get<double>(), 0);
+      // A frame's compute through the graph is timed per frame (its path's process() times), as the reference's.
+      EXPECT_GT(v["frame_median_ms"].get<double>(), 0);
+      EXPECT_LE(v["frame_median_ms"].get<double>(), v["frame_p99_ms"].get<double>());
       // The graph and the reference do the same job: they mostly agree on the count (not exactly: the references'
       // steps are the papers' plainly written, not the nodes').
       EXPECT_GE(v["agreement_with_reference"].get<double>(), 0.4);

@@ -129,6 +129,56 @@ TEST(BinaryOps, RunComponentsAreTheLabellingsComponents) {
   }
 }
 
+// The traced outer border of each component is cv::findContours' (RETR_EXTERNAL, CHAIN_APPROX_NONE) contour of that
+// component alone: the same points in the same order from the same start, whether the other components are in the
+// mask or not. Speckle of every density (borders of single pixels, diagonal steps, one-pixel-wide spurs traced
+// out and back), blobs cut by every image border, a one-row and a one-column mask, an all-on mask, a lone pixel.
+TEST(BinaryOps, TheOuterBorderFromTheFirstPixelIsFindContoursExternalContour) {
+  cv::RNG rng(41);
+  std::vector<cv::Mat> masks;
+  for (int t = 0; t < 60; ++t) {
+    const cv::Size size(rng.uniform(1, 180), rng.uniform(1, 140));
+    cv::Mat noise(size, CV_8UC1);
+    rng.fill(noise, cv::RNG::UNIFORM, 0, 256);
+    cv::Mat m = noise > rng.uniform(0, 256);
+    for (int b = rng.uniform(0, 4); b > 0; --b)
+      cv::ellipse(m, {rng.uniform(-5, size.width + 5), rng.uniform(-5, size.height + 5)},
+                  {rng.uniform(1, size.width + 2), rng.uniform(1, size.height + 2)}, rng.uniform(0, 180), 0, 360,
+                  cv::Scalar(rng.uniform(0, 2) * 255), t % 3 == 0 ? 1 : cv::FILLED);
+    masks.push_back(m);
+  }
+  masks.push_back(cv::Mat(1, 77, CV_8UC1, cv::Scalar(255)));
+  masks.push_back(cv::Mat(65, 1, CV_8UC1, cv::Scalar(255)));
+  masks.push_back(cv::Mat(40, 50, CV_8UC1, cv::Scalar(255)));
+  cv::Mat lone = cv::Mat::zeros(9, 9, CV_8UC1);
+  lone.at<uchar>(4, 4) = 255;
+  masks.push_back(lone);
+  RunComponents rc;
+  int traced = 0, long_ones = 0;
+  for (std::size_t t = 0; t < masks.size(); ++t) {
+    SCOPED_TRACE("mask " + std::to_string(t));
+    const cv::Mat& m = masks[t];
+    rc.build(m);
+    for (std::size_t c = 0; c < rc.comps.size(); ++c) {
+      const RunComponents::Component& k = rc.comps[c];
+      cv::Mat alone;
+      rc.paint(static_cast<int>(c), alone, m.size());
+      std::vector<std::vector<cv::Point>> found;
+      cv::findContours(alone, found, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+      ASSERT_EQ(found.size(), 1u);
+      const cv::Point origin(3, -7);
+      std::vector<cv::Point> expected = found[0];
+      for (cv::Point& q : expected) q += origin;
+      ASSERT_EQ(outer_border(alone, {k.first_x, k.y0}, origin), expected) << "component " << c;
+      ASSERT_EQ(outer_border(m, {k.first_x, k.y0}, origin), expected) << "component " << c << " among the others";
+      ++traced;
+      if (found[0].size() > 200) ++long_ones;
+    }
+  }
+  EXPECT_GT(traced, 5000);
+  EXPECT_GT(long_ones, 20);
+}
+
 namespace {
 // Everything region_gate_p1 gives, compared with the whole-image labelling's: exactly (the centroid too).
 void expect_same_as_labelled(const cv::Mat& m, const GateP1Params& p, const std::string& what) {

@@ -149,7 +149,7 @@ TEST(SteadyState, PaperNodesAllocateNoImagesOnceWarmAndEmitWhatAFreshCallGives) 
   EXPECT_EQ(allocations["RegionGateP2"], 0);
   EXPECT_EQ(allocations["ContourHuFingertips"], 0);
   EXPECT_EQ(allocations["PixelTransitionCount"], 0);
-  // RegionGateP1 traces the hand's contour with cv::findContours, which copies its input with a border inside
-  // OpenCV: one image per accepted frame whose box is large, no more.
-  EXPECT_LE(allocations["RegionGateP1"], steady);
+  // RegionGateP1 traces the hand's contour from its first pixel (outer_border), not with cv::findContours and its
+  // bordered copy of the box: nothing either.
+  EXPECT_EQ(allocations["RegionGateP1"], 0);
 }

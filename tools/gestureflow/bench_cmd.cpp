@@ -276,9 +276,16 @@ bool run_graph(const GraphConfig& cfg, const PipelineDef& def, int count, Rep& r
     sum_median += n.latency.median_us / 1000;
     sum_p99 += n.latency.p99_us / 1000;
   }
-  // A frame's compute time through the graph is the sum of its nodes' (the medians' and p99s' sums: an estimate).
-  rep.median_ms = sum_median;
-  rep.p99_ms = sum_p99;
+  // A frame's compute time through the graph: per frame, the sum of the process() times on its paths to the gesture
+  // streams (as the reference times each frame); the sums of the nodes' medians and p99s where no frame reached every
+  // stream (the p99s' sum is an upper bound: one frame is rarely every node's slowest).
+  if (!rep.frame_ms.empty()) {
+    rep.median_ms = median_of(rep.frame_ms);
+    rep.p99_ms = metrics::quantile(rep.frame_ms, 0.99);
+  } else {
+    rep.median_ms = sum_median;
+    rep.p99_ms = sum_p99;
+  }
   return true;
 }
 
@@ -993,7 +1000,7 @@ int run_bench(BenchArgs a) {
     }
   }
   std::printf("\nms/frame: wall time over the run / frames (its median over repetitions, min-max). median/p99 ms: a "
-              "frame's compute (reference: timed; graph: the sum of its nodes' medians and p99s). graph/ref: against "
+              "frame's compute (reference: timed; graph: the sum of its nodes' process() times on the frame's path). graph/ref: against "
               "the reference of the same repetition. agree: frames whose finger count matches the reference's. "
               "faults: minor page faults; allocs: OpenCV matrix allocations (in parentheses those of at least a "
               "quarter of the frame's pixels in bytes). peak MB: the process's peak resident memory during the "

@@ -82,6 +82,47 @@ std::vector<cv::Point> hull_vertices(const std::vector<cv::Point>& c, const cv::
   return hull;
 }
 
+bool FilledContour::build(const std::vector<cv::Point>& c, const cv::Rect& box) {
+  box_ = box;
+  const std::size_t n = c.size(), h = static_cast<std::size_t>(box.height);
+  pix_at_.assign(h + 1, 0);
+  cross_at_.assign(h + 1, 0);
+  // Counting sort by row: first the counts (at row + 1), then the offsets, then the xs.
+  for (std::size_t i = 0; i < n; ++i) {
+    const cv::Point a = c[i], b = c[i + 1 == n ? 0 : i + 1];
+    if (std::abs(b.x - a.x) > 1 || std::abs(b.y - a.y) > 1) return false;
+    ++pix_at_[static_cast<std::size_t>(a.y - box.y) + 1];
+    if (a.y != b.y) ++cross_at_[static_cast<std::size_t>(std::min(a.y, b.y) - box.y) + 1];
+  }
+  for (std::size_t r = 0; r < h; ++r) {
+    pix_at_[r + 1] += pix_at_[r];
+    cross_at_[r + 1] += cross_at_[r];
+  }
+  pix_.resize(static_cast<std::size_t>(pix_at_[h]));
+  cross_.resize(static_cast<std::size_t>(cross_at_[h]));
+  std::vector<int> pix_fill(pix_at_.begin(), pix_at_.end() - 1), cross_fill(cross_at_.begin(), cross_at_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) {
+    const cv::Point a = c[i], b = c[i + 1 == n ? 0 : i + 1];
+    pix_[static_cast<std::size_t>(pix_fill[static_cast<std::size_t>(a.y - box.y)]++)] = a.x;
+    if (a.y != b.y) {
+      const cv::Point up = a.y < b.y ? a : b;
+      cross_[static_cast<std::size_t>(cross_fill[static_cast<std::size_t>(up.y - box.y)]++)] = up.x;
+    }
+  }
+  return true;
+}
+
+bool FilledContour::contains(cv::Point p) const {
+  if (!box_.contains(p)) return false;
+  const auto r = static_cast<std::size_t>(p.y - box_.y);
+  for (int i = pix_at_[r]; i < pix_at_[r + 1]; ++i)
+    if (pix_[static_cast<std::size_t>(i)] == p.x) return true;
+  // Not on the contour, so no crossing of this row is at p.x: the parity of those left of it decides.
+  bool odd = false;
+  for (int i = cross_at_[r]; i < cross_at_[r + 1]; ++i) odd ^= cross_[static_cast<std::size_t>(i)] < p.x;
+  return odd;
+}
+
 std::vector<cv::Point2f> fingertips(const std::vector<cv::Point>& c, const cv::Point2d& centroid,
                                     const cv::Size& image, const HuTipParams& p, cv::Mat* raster) {
   std::vector<cv::Point2f> tips;
@@ -90,22 +131,28 @@ std::vector<cv::Point2f> fingertips(const std::vector<cv::Point>& c, const cv::P
   const int k = std::max(3, static_cast<int>(std::lround(p.k_ratio * n)));
   const double cos_min = std::cos(p.angle_max_deg * CV_PI / 180.0);
   std::vector<double> cosv(static_cast<std::size_t>(n), -2);
-  // The filled contour, rasterised once over its box: the "chord midpoint inside" test is a pixel lookup instead
-  // of a pointPolygonTest over every contour point (O(n) per sharp point).
+  // The "chord midpoint inside" test reads the filled contour: for a traced contour its rows' crossings
+  // (FilledContour), otherwise a raster filled once over its box. Either is a lookup instead of a pointPolygonTest
+  // over every contour point (O(n) per sharp point).
   const cv::Rect box = cv::boundingRect(c);
-  cv::Mat local;
-  cv::Mat& buf = raster ? *raster : local;
-  // A kept buffer grows to the largest box seen; this box is its top-left part.
-  if (buf.rows < box.height || buf.cols < box.width || buf.type() != CV_8UC1)
-    buf.create(std::max(buf.rows, box.height), std::max(buf.cols, box.width), CV_8UC1);
-  cv::Mat inside = buf(cv::Rect(0, 0, box.width, box.height));
-  inside.setTo(0);
-  // The same pixels as cv::drawContours(FILLED, LINE_8) of the whole contour (both are OpenCV's CollectPolyEdges
-  // and FillEdgeCollection), drawn from its corners only: about half the lines and edges on a traced contour.
-  const std::vector<cv::Point> corners = contour_corners(c);
-  const cv::Point* pts = corners.data();
-  const int npts = static_cast<int>(corners.size());
-  cv::fillPoly(inside, &pts, &npts, 1, cv::Scalar(255), cv::LINE_8, 0, -box.tl());
+  FilledContour rows;
+  const bool traced = rows.build(c, box);
+  cv::Mat inside;
+  if (!traced) {
+    cv::Mat local;
+    cv::Mat& buf = raster ? *raster : local;
+    // A kept buffer grows to the largest box seen; this box is its top-left part.
+    if (buf.rows < box.height || buf.cols < box.width || buf.type() != CV_8UC1)
+      buf.create(std::max(buf.rows, box.height), std::max(buf.cols, box.width), CV_8UC1);
+    inside = buf(cv::Rect(0, 0, box.width, box.height));
+    inside.setTo(0);
+    // The same pixels as cv::drawContours(FILLED, LINE_8) of the whole contour (both are OpenCV's CollectPolyEdges
+    // and FillEdgeCollection), drawn from its corners only: fewer lines and edges.
+    const std::vector<cv::Point> corners = contour_corners(c);
+    const cv::Point* pts = corners.data();
+    const int npts = static_cast<int>(corners.size());
+    cv::fillPoly(inside, &pts, &npts, 1, cv::Scalar(255), cv::LINE_8, 0, -box.tl());
+  }
   // k < n (k_ratio <= 0.5 and n >= 12), so the neighbours' indices wrap with one comparison each, not a division.
   for (int i = 0, back = n - k, ahead = k; i < n; ++i, back = back + 1 == n ? 0 : back + 1, ahead = ahead + 1 == n ? 0 : ahead + 1) {
     const cv::Point pb = c[static_cast<std::size_t>(back)], pa = c[static_cast<std::size_t>(ahead)];
@@ -121,7 +168,8 @@ std::vector<cv::Point2f> fingertips(const std::vector<cv::Point>& c, const cv::P
     // Convex: the chord's midpoint lies inside the hand (for a gap between fingers it lies outside).
     const cv::Point2f mid = 0.5f * cv::Point2f(pb + pa);
     const cv::Point mp(static_cast<int>(std::lround(mid.x)) - box.x, static_cast<int>(std::lround(mid.y)) - box.y);
-    if (mp.x < 0 || mp.y < 0 || mp.x >= box.width || mp.y >= box.height || !inside.at<uchar>(mp)) continue;
+    if (mp.x < 0 || mp.y < 0 || mp.x >= box.width || mp.y >= box.height) continue;
+    if (traced ? !rows.contains(mp + box.tl()) : !inside.at<uchar>(mp)) continue;
     cosv[static_cast<std::size_t>(i)] = cs;
   }
   const std::vector<cv::Point> hull = hull_vertices(c, box);

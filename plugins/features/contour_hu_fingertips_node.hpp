@@ -48,8 +48,24 @@ std::vector<cv::Point> contour_corners(const std::vector<cv::Point>& contour);
 /// The vertices of the contour's convex hull (those of cv::convexHull of every point, which keeps no point lying on an
 /// edge), computed from each row's two end points. `box`: the contour's bounding rectangle.
 std::vector<cv::Point> hull_vertices(const std::vector<cv::Point>& contour, const cv::Rect& box);
-/// The fingertips of a hand contour (image coordinates). `raster`: a buffer kept between calls for the filled contour
-/// (its top-left part, the contour's bounding box, holds it filled after the call).
+/// Which pixels a contour of unit steps (a traced one) covers filled as cv::drawContours(FILLED, LINE_8) fills it: its
+/// own pixels and those it encloses (even-odd), without drawing it. Per row of its box it keeps the contour's pixels
+/// and the x of each edge that leaves the row downwards (an edge counts on its upper row, at its upper end); a pixel
+/// is covered when it is one of its row's contour pixels or an odd number of those crossings lie to its left. The
+/// work is two passes over the points, then a few reads a query, where a raster costs the whole box.
+class FilledContour {
+ public:
+  /// False (and nothing usable) when a step is longer than one pixel: fill such a contour instead.
+  bool build(const std::vector<cv::Point>& c, const cv::Rect& box);
+  bool contains(cv::Point p) const;
+
+ private:
+  cv::Rect box_;
+  std::vector<int> pix_at_, pix_, cross_at_, cross_;  // per row: offsets into the xs of its pixels and crossings
+};
+/// The fingertips of a hand contour (image coordinates). The convexity test reads a FilledContour; `raster`: a buffer
+/// kept between calls for a contour with longer steps, filled instead (its top-left part, the contour's bounding box,
+/// holds it filled after such a call).
 std::vector<cv::Point2f> fingertips(const std::vector<cv::Point>& contour, const cv::Point2d& centroid,
                                     const cv::Size& image, const HuTipParams& p, cv::Mat* raster = nullptr);
 /// The whole step.
@@ -65,7 +81,7 @@ class ContourHuFingertipsNode : public Node {
 
  private:
   HuTipParams p_;
-  cv::Mat raster_;  // the filled contour, kept between frames
+  cv::Mat raster_;  // the filled contour of one with longer steps, kept between frames
 };
 
 }  // namespace gf

@@ -97,9 +97,10 @@ TEST(Fingertips, CountsOnRenderedHandsAtManyRotations) {
   EXPECT_GE(rate, 98.0) << "the issue's target: >= 98% exact on synth";
 }
 
-// The fingertips' filled contour is drawn from the contour's corners (contour_corners + cv::fillPoly): the same pixels
-// as cv::drawContours(FILLED) of every point, on the traced contours of rendered hands and of speckle of every density,
-// and on polygons with long steps (kept as they are). The corners are a subset of the contour, in its order.
+// The fingertips' filled contour: for a traced contour FilledContour's row crossings, otherwise drawn from the
+// contour's corners (contour_corners + cv::fillPoly). Both cover the same pixels as cv::drawContours(FILLED) of every
+// point, on the traced contours of rendered hands and of speckle of every density, and (the fill) on polygons with
+// long steps (kept as they are). The corners are a subset of the contour, in its order.
 TEST(Fingertips, TheFilledContourFromItsCornersIsDrawContoursOfEveryPoint) {
   std::vector<std::vector<cv::Point>> contours;
   synth::Options o;
@@ -129,7 +130,7 @@ TEST(Fingertips, TheFilledContourFromItsCornersIsDrawContoursOfEveryPoint) {
     }
     contours.push_back(poly);
   }
-  std::size_t points = 0, corners = 0, compared = 0;  // of the hands' contours
+  std::size_t points = 0, corners = 0, compared = 0, by_rows = 0;  // of the hands' contours
   HuTipParams tp;
   cv::Mat raster;
   for (std::size_t ci = 0; ci < contours.size(); ++ci) {
@@ -147,7 +148,18 @@ TEST(Fingertips, TheFilledContourFromItsCornersIsDrawContoursOfEveryPoint) {
     cv::Mat want = cv::Mat::zeros(box.size(), CV_8UC1);
     cv::drawContours(want, std::vector<std::vector<cv::Point>>{c}, 0, cv::Scalar(255), cv::FILLED, cv::LINE_8,
                      cv::noArray(), 0, -box.tl());
-    if (c.size() >= 12) {  // through fingertips(), which fills its raster this way
+    // What fingertips() reads: for a traced contour (unit steps) the rows' crossings, every pixel of the box and of a
+    // ring around it; for one with longer steps its raster, filled this way.
+    FilledContour rows;
+    if (rows.build(c, box)) {
+      for (int y = box.y - 1; y <= box.br().y; ++y)
+        for (int x = box.x - 1; x <= box.br().x; ++x) {
+          const cv::Point q(x, y);
+          const bool want_in = box.contains(q) && want.at<uchar>(q - box.tl()) != 0;
+          ASSERT_EQ(rows.contains(q), want_in) << c.size() << " points, at " << q;
+        }
+      ++by_rows;
+    } else if (c.size() >= 12) {
       fingertips(c, cv::Point2d(box.x + box.width / 2.0, box.y + box.height / 2.0), {640, 480}, tp, &raster);
       ASSERT_EQ(cv::countNonZero(raster(cv::Rect(0, 0, box.width, box.height)) != want), 0) << c.size() << " points";
       ++compared;
@@ -158,9 +170,10 @@ TEST(Fingertips, TheFilledContourFromItsCornersIsDrawContoursOfEveryPoint) {
     cv::fillPoly(got, &p, &n, 1, cv::Scalar(255), cv::LINE_8, 0, -box.tl());
     ASSERT_EQ(cv::countNonZero(got != want), 0) << c.size() << " points";
   }
-  std::printf("%zu contours (%zu through fingertips); the hands' %zu: %zu points, %zu corners\n", contours.size(), compared,
-              hands, points, corners);
-  EXPECT_GT(compared, 100u);
+  std::printf("%zu contours (%zu by their rows' crossings, %zu through fingertips' raster); the hands' %zu: %zu points, "
+              "%zu corners\n", contours.size(), by_rows, compared, hands, points, corners);
+  EXPECT_GT(by_rows, 1000u);
+  EXPECT_GT(compared, 50u);
   EXPECT_LT(corners, points * 3 / 4) << "a traced hand contour is mostly runs of equal steps";
 }
 

@@ -2,32 +2,34 @@
 
 #include <cstring>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <opencv2/imgproc.hpp>
 
 namespace gf {
 
 namespace {
-inline std::uint64_t load8(const uchar* p) {
-  std::uint64_t v;
-  std::memcpy(&v, p, 8);
-  return v;
-}
-// The high bit of each zero byte of the word (exact for the lowest zero byte, which is all the scans use: a borrow
-// only runs upwards from a zero byte).
-inline std::uint64_t zero_bytes(std::uint64_t v) { return (v - 0x0101010101010101ull) & ~v & 0x8080808080808080ull; }
-// The first on (non-zero) pixel at or after x, or w; eight pixels a step (bytes in memory order: little-endian).
-inline int next_on(const uchar* p, int x, int w) {
-  for (; x + 8 <= w; x += 8)
-    if (const std::uint64_t v = load8(p + x)) return x + (__builtin_ctzll(v) >> 3);
-  while (x < w && !p[x]) ++x;
-  return x;
-}
-// The first off (zero) pixel at or after x, or w.
-inline int next_off(const uchar* p, int x, int w) {
-  for (; x + 8 <= w; x += 8)
-    if (const std::uint64_t z = zero_bytes(load8(p + x))) return x + (__builtin_ctzll(z) >> 3);
-  while (x < w && p[x]) ++x;
-  return x;
+// Row y of a 0/255 mask as bits, bit x of word x / 64 set when the pixel is on; the bits past the row's end are 0.
+void row_bits(const uchar* p, int w, std::uint64_t* bits) {
+  const int words = (w + 63) / 64;
+  int x = 0;
+#if defined(__SSE2__)
+  const __m128i zero = _mm_setzero_si128();
+  for (; x + 64 <= w; x += 64) {
+    std::uint64_t v = 0;
+    for (int k = 0; k < 4; ++k) {
+      const __m128i b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + x + 16 * k));
+      const auto off = static_cast<std::uint64_t>(static_cast<unsigned>(_mm_movemask_epi8(_mm_cmpeq_epi8(b, zero))));
+      v |= (~off & 0xFFFFu) << (16 * k);
+    }
+    bits[x / 64] = v;
+  }
+#endif
+  for (int k = x / 64; k < words; ++k) bits[k] = 0;
+  for (; x < w; ++x)
+    if (p[x]) bits[x / 64] |= std::uint64_t{1} << (x % 64);
 }
 inline int find_root(std::vector<int>& parent, int i) {
   while (parent[static_cast<std::size_t>(i)] != i) {
@@ -44,18 +46,36 @@ void RunComponents::build(const cv::Mat& mask) {
   runs.clear();
   comps.clear();
   parent.clear();
-  const int w = mask.cols;
+  const int w = mask.cols, words = (w + 63) / 64;
+  bits.resize(static_cast<std::size_t>(words));
   std::size_t prev_begin = 0, prev_end = 0;  // the runs of the row above
   for (int y = 0; y < mask.rows; ++y) {
     const uchar* p = mask.ptr<uchar>(y);
     const std::size_t row_begin = runs.size();
-    for (int x = next_on(p, 0, w); x < w;) {
-      const int x0 = x;
-      x = next_off(p, x, w);
+    // The runs from the row's bits: each change between neighbouring bits starts or ends one, in turn.
+    row_bits(p, w, bits.data());
+    bool in = false;
+    int x0 = 0;
+    std::uint64_t carry = 0;  // the last bit of the word before
+    for (int k = 0; k < words; ++k) {
+      const std::uint64_t b = bits[static_cast<std::size_t>(k)];
+      for (std::uint64_t t = b ^ ((b << 1) | carry); t; t &= t - 1) {
+        const int x = 64 * k + __builtin_ctzll(t);
+        if (!in) {
+          x0 = x;
+        } else {
+          const int i = static_cast<int>(runs.size());
+          runs.push_back({y, x0, x, 0});
+          parent.push_back(i);
+        }
+        in = !in;
+      }
+      carry = b >> 63;
+    }
+    if (in) {
       const int i = static_cast<int>(runs.size());
-      runs.push_back({y, x0, x, 0});
+      runs.push_back({y, x0, w, 0});
       parent.push_back(i);
-      x = next_on(p, x, w);
     }
     const std::size_t row_end = runs.size();
     // Join this row's runs with those above that touch them, 8-connected: [b0, b1) touches [a0, a1) when

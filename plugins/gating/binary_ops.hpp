@@ -27,6 +27,7 @@ struct RunComponents {
   std::vector<Run> runs;
   std::vector<Component> comps;
   std::vector<int> parent;  ///< union-find over the runs (scratch)
+  std::vector<std::uint64_t> bits;  ///< a row of the mask as bits (scratch)
 
   /// Finds the components of `mask` (CV_8UC1), replacing what an earlier call found; the buffers are kept.
   void build(const cv::Mat& mask);

@@ -77,8 +77,8 @@ TEST(BinaryOps, ComponentsWithStatsAreOpenCvsOnNoisyMasks) {
 
 // The runs' components are the labelling's: each component's first run names a label, and the component's area, box,
 // exact coordinate sums and painted mask are that label's; every label is some component's. Speckle of every
-// density, blobs reaching every border, a mask of one row and of one column, an all-on mask, widths that are not
-// multiples of the 8-byte scan.
+// density, blobs reaching every border, a mask of one row and of one column, an all-on mask, widths that are and are
+// not multiples of the scan's 64-pixel words.
 TEST(BinaryOps, RunComponentsAreTheLabellingsComponents) {
   cv::RNG rng(23);
   std::vector<cv::Mat> masks;
@@ -96,6 +96,17 @@ TEST(BinaryOps, RunComponentsAreTheLabellingsComponents) {
   masks.push_back(cv::Mat(1, 77, CV_8UC1, cv::Scalar(9)));   // one row, on pixels that are not 255
   masks.push_back(cv::Mat(65, 1, CV_8UC1, cv::Scalar(255)));  // one column
   masks.push_back(cv::Mat::zeros(33, 17, CV_8UC1));
+  // Rows of whole 64-pixel words (the scan packs them into bits): runs that end at the row's end, cross a word's edge,
+  // or fill every word.
+  masks.push_back(cv::Mat(5, 128, CV_8UC1, cv::Scalar(255)));
+  for (const int w : {64, 192, 200}) {
+    cv::Mat noise(37, w, CV_8UC1);
+    rng.fill(noise, cv::RNG::UNIFORM, 0, 256);
+    cv::Mat m = noise > 90;
+    m.col(w - 1).setTo(255);
+    m.colRange(60, std::min(70, w)).setTo(255);
+    masks.push_back(m);
+  }
   RunComponents rc;  // one object for every mask: what a call leaves behind must not leak into the next
   for (std::size_t t = 0; t < masks.size(); ++t) {
     SCOPED_TRACE("mask " + std::to_string(t));

@@ -150,6 +150,8 @@ target_link_libraries(compare_tests PRIVATE gestureflow_testing nlohmann_json::n
 gf_test_definitions(compare_tests)
 add_dependencies(compare_tests gestureflow gf_basic gf_sources gf_video gf_synth gf_sinks gf_skin gf_gating gf_features
   gf_classifiers)
+# BenchRobust.* runs the robust pipeline. Not added as a dependency: the ThreadSanitizer build of compare_tests (for
+# its CompareCli.* and BenchCli.* suites) would then compile the robust plugin too; the normal and ASan builds have it.
 gtest_discover_tests(compare_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # Gestures to commands, and the robot backends.

@@ -2,6 +2,7 @@
 // arguments give a clear error and exit 2.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 
 #include <nlohmann/json.hpp>
@@ -23,7 +24,8 @@ std::string bench_cmd(const std::string& args) {
 TEST(BenchCli, ASmallRunReportsEveryVariantAgainstTheReference) {
   TempDir dir("gf_bench");
   std::string out;
-  ASSERT_EQ(shell(bench_cmd("--sizes 320x240,160x120 --threads 0,2 --frames 24 --reps 2 --scenes 6 --json " +
+  ASSERT_EQ(shell(bench_cmd("--sizes 320x240,160x120 --threads 0,2 --frames 24 --reps 2 --scenes 6 --pipelines "
+                            "p1,p2,side_by_side --json " +
                             q(dir.str("bench.json")) + " --plots " + q(dir.str("plots"))),
                   out),
             0)
@@ -89,6 +91,46 @@ TEST(BenchCli, ASmallRunReportsEveryVariantAgainstTheReference) {
   EXPECT_NE(out.find("bench: wrote " + dir.str("plots/bench_compute_histogram.svg")), std::string::npos) << out;
 }
 
+// The robust pipeline (a suite of its own: the ThreadSanitizer run's BenchCli.* filter does not reach the robust
+// plugin, which that build leaves out): its graph ends in an SVM the bench trains on the frames first, its reference
+// is the module (OpenCV's face cascade and HOG, libsvm) and times its five steps; both answer on the frames they were
+// trained on, so they mostly agree. Its nodes do not pool their images yet: the allocations are reported, not held
+// to the paper nodes' bound (docs/benchmarks.md).
+TEST(BenchRobust, ItsGraphAgainstItsReferenceModule) {
+  TempDir dir("gf_bench_robust");
+  std::string out;
+  const std::string tmp = dir.str("tmp");
+  std::filesystem::create_directories(tmp);
+  ASSERT_EQ(shell("TMPDIR=" + q(tmp) + " " +
+                      bench_cmd("--sizes 320x240 --threads 0,2 --frames 24 --reps 2 --scenes 12 --pipelines robust --json " +
+                                q(dir.str("bench.json"))),
+                  out),
+            0)
+      << out;
+  EXPECT_NE(out.find("robust at 320x240"), std::string::npos) << out;
+  const json j = json::parse(read_file(dir.str("bench.json")));
+  ASSERT_EQ(j["runs"].size(), 1u);
+  const json& run = j["runs"][0];
+  EXPECT_EQ(run["pipeline"], "robust");
+  ASSERT_EQ(run["variants"].size(), 3u);
+  const json& ref = run["variants"][0];
+  EXPECT_EQ(ref["variant"], "reference");
+  for (const char* st : {"rb.faces", "rb.skin", "rb.hand", "rb.features", "rb.svm"}) {
+    ASSERT_TRUE(ref["stages"].contains(st)) << st;
+    EXPECT_GT(ref["stages"][st]["median_ms"].get<double>(), 0) << st;
+  }
+  for (std::size_t v = 1; v < 3; ++v) {
+    const json& g = run["variants"][v];
+    SCOPED_TRACE(g["variant"].get<std::string>());
+    for (const char* st : {"rb_faces", "rb_skin", "rb_hand", "rb_shape", "rb_svm"}) EXPECT_TRUE(g["stages"].contains(st)) << st;
+    EXPECT_GT(g["ratio_to_reference"]["median"].get<double>(), 0);
+    EXPECT_GE(g["agreement_with_reference"].get<double>(), 0.4);
+    EXPECT_LE(g["frame_median_ms"].get<double>(), g["frame_p99_ms"].get<double>());
+  }
+  // The temporary model (in TMPDIR) is gone with the command.
+  EXPECT_TRUE(std::filesystem::is_empty(tmp));
+}
+
 TEST(BenchCli, LiveRunsLoseNoComputedResultAndBoundTheLatency) {
   // A camera at 120 and at 1000 frames/s into P1 and into both pipelines side by side, 2 threads, 640x480: at 1000
   // the graph is slower than the camera, so the `latest` stream drops frames; every gesture computed must still
@@ -148,7 +190,7 @@ TEST(BenchCli, BadArgumentsAreNamed) {
   EXPECT_EQ(shell(bench_cmd("--threads 0,many"), out), 2) << out;
   EXPECT_NE(out.find("error: --threads: 'many' is not a thread count (0 = the calling thread) or 'all'"), std::string::npos) << out;
   EXPECT_EQ(shell(bench_cmd("--pipelines p3"), out), 2) << out;
-  EXPECT_NE(out.find("error: --pipelines: 'p3' is not one of p1, p2, side_by_side"), std::string::npos) << out;
+  EXPECT_NE(out.find("error: --pipelines: 'p3' is not one of p1, p2, robust, side_by_side"), std::string::npos) << out;
   EXPECT_EQ(shell(bench_cmd("--live 30,fast"), out), 2) << out;
   EXPECT_NE(out.find("error: --live: 'fast' is not a frame rate (1 to 1000 frames/s), e.g. --live 30,60,120"), std::string::npos) << out;
   TempDir dir("gf_bench_bad");

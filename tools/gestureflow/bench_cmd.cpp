@@ -5,6 +5,7 @@
 // repetitions with their min-max spread. The Google Benchmark suites (build/bin/*_bench) time single stages.
 #include "bench_cmd.hpp"
 
+#include <dlfcn.h>
 #include <fcntl.h>
 #include <sys/ptrace.h>
 #include <sys/resource.h>
@@ -30,6 +31,7 @@
 #include <opencv2/core.hpp>
 
 #include "bench_reference.hpp"
+#include "bench_robust_reference.hpp"
 #include "gf/files.hpp"
 #include "gf/graph.hpp"
 #include "gf/log.hpp"
@@ -49,7 +51,7 @@ namespace gf::cli {
 namespace {
 
 struct BenchArgs {
-  std::string sizes = "320x240,640x480,1280x720,1920x1080", threads = "0,1,all", pipelines = "p1,p2,side_by_side";
+  std::string sizes = "320x240,640x480,1280x720,1920x1080", threads = "0,1,all", pipelines = "p1,p2,robust,side_by_side";
   std::string dir = "pipelines", json, live, plots;
   bool startup = false;
   int frames = 300, reps = 5, scenes = 24;
@@ -118,12 +120,63 @@ struct PipelineDef {
   std::vector<std::string> includes;     // under <dir>/include
   std::vector<std::string> gestures;     // the gesture streams (one per recognition pipeline)
   bool p1 = false, p2 = false;           // which references make up its straight line
+  bool robust = false;                   // the robust pipeline: its core, its SVM, its own reference (a module)
 };
 
 std::vector<PipelineDef> known_pipelines() {
   return {{"p1", {"p1_tips_core.yaml"}, {"p1t.gesture"}, true, false},
           {"p2", {"p2_core.yaml"}, {"p2.gesture"}, false, true},
+          {"robust", {"robust_core.yaml"}, {"rb.gesture"}, false, false, true},
           {"side_by_side", {"p1_tips_core.yaml", "p2_core.yaml"}, {"p1t.gesture", "p2.gesture"}, true, true}};
+}
+
+// ---- the robust pipeline: its SVM trained on the frames, its reference loaded from a module ---------------------
+
+// The SVM model of the robust graph for the frames of the current size (a temporary file), set by train_robust_model.
+std::string& robust_model() {
+  static std::string path;
+  return path;
+}
+
+// The robust reference (bench_robust_reference.hpp), from <libdir>/gestureflow/bench/gf_bench_robust.so beside the
+// core library; loaded once, kept to the end of the process.
+std::unique_ptr<bench::RobustReference>& robust_reference() {
+  static std::unique_ptr<bench::RobustReference> ref;
+  return ref;
+}
+
+std::string robust_module_path() {
+  Dl_info info{};
+  if (dladdr(reinterpret_cast<const void*>(&Registry::global), &info) && info.dli_fname) {
+    std::error_code ec;
+    const fs::path core = fs::weakly_canonical(info.dli_fname, ec);
+    if (!core.empty()) return (core.parent_path() / "gestureflow" / "bench" / "gf_bench_robust.so").string();
+  }
+  return "gf_bench_robust.so";
+}
+
+bool load_robust_reference(std::string& error) {
+  if (robust_reference()) return true;
+  const std::string path = robust_module_path();
+  void* h = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (!h) {
+    const char* why = dlerror();
+    error = "the robust reference module " + path + " does not load: " + (why ? why : "unknown reason");
+    return false;
+  }
+  using Make = bench::RobustReference* (*)(const char*, char*, int);
+  auto make = reinterpret_cast<Make>(dlsym(h, "gf_bench_robust_reference"));
+  if (!make) {
+    error = path + ": no entry point gf_bench_robust_reference";
+    return false;
+  }
+  char why[512] = {0};
+  robust_reference().reset(make("", why, sizeof why));
+  if (!robust_reference()) {
+    error = path + ": " + why;
+    return false;
+  }
+  return true;  // the module stays loaded: the reference's code lives in it
 }
 
 struct Rep {
@@ -192,6 +245,8 @@ Rep run_reference(const PipelineDef& def, int count) {
   const std::size_t p2_first = names.size();
   if (def.p2)
     for (const auto& n : bench::P2Reference::stages()) names.push_back("p2." + n);
+  if (def.robust)
+    for (const auto& n : bench::RobustReference::stages()) names.push_back("rb." + n);
   std::vector<std::vector<double>> stage(names.size());
   for (auto& v : stage) v.reserve(static_cast<std::size_t>(count));
   std::vector<double> totals;
@@ -219,6 +274,11 @@ Rep run_reference(const PipelineDef& def, int count) {
       const bench::RefResult r = p2.run(img);
       add(r, p2_first, total);
       if (fingers == -2) fingers = r.fingers;
+    }
+    if (def.robust) {
+      const bench::RefResult r = robust_reference()->run(img);
+      add(r, 0, total);
+      fingers = r.fingers;
     }
     totals.push_back(total);
     rep.fingers.push_back(fingers);
@@ -296,12 +356,112 @@ std::string fmt(double v, int prec = 2) {
 }
 
 // The pipeline's include files, comma-separated absolute paths (for a graph's `include: [...]`).
+// The robust core with the classic skin prior (no model file, nothing read from ../shared) and no tracking between
+// frames (the replayed scenes are unrelated), as the robust Google Benchmark suite runs it.
 std::string include_list(const PipelineDef& def, const std::string& dir) {
   std::string out;
-  for (std::size_t i = 0; i < def.includes.size(); ++i)
-    out += (i ? ", " : "") + (fs::absolute(fs::path(dir) / "include" / def.includes[i])).string();
+  for (std::size_t i = 0; i < def.includes.size(); ++i) {
+    const std::string file = (fs::absolute(fs::path(dir) / "include" / def.includes[i])).string();
+    out += i ? ", " : "";
+    out += def.robust ? "{file: '" + file + "', params: {rb_skin: {model: '', fit_from: ''}, rb_hand: {track: false}}}" : file;
+  }
   return out;
 }
+
+// The nodes a pipeline adds after its includes: the robust pipeline's SVM (min_score as the shipped robust.yaml).
+std::string extra_nodes(const PipelineDef& def) {
+  if (!def.robust) return {};
+  return "  - {id: rb_svm, type: SvmClassifier, params: {model: '" + robust_model() +
+         "', min_score: 0.3}, inputs: {FEATURES: rb.features}, outputs: {GESTURE: rb.gesture}}\n";
+}
+
+// The robust graph's SVM for the frames of this size: the pipeline's features of each rendered scene (scene i shows
+// i % 6 fingers) fitted by SvmClassifier's own trainer, as `gestureflow train` runs it (coarse grid, 2 folds), into
+// a temporary file. The bench times prediction, not training, and scores on the frames it trained on, so the model
+// only has to be the size of a real one.
+bool train_robust_model(const PipelineDef& def, const std::string& dir, std::string& error) {
+  const auto scenes = static_cast<std::uint64_t>(frames().size());
+  std::string yaml = "name: bench_robust_train\nthreads: 0\ninclude: [" + include_list(def, dir) +
+                     "]\nnodes:\n  - {id: src, type: " + gf::bench::ReplaySource::spec().type +
+                     ", params: {count: " + std::to_string(scenes) + "}, outputs: {FRAME: frames}}\n";
+  Diagnostics d;
+  GraphConfig cfg = parse_graph_string(yaml, "<bench robust training>", d);
+  validate_graph(cfg, Registry::global(), d);
+  auto g = d.empty() ? Graph::create(cfg, Registry::global(), d) : nullptr;
+  if (!g) {
+    error = d.str();
+    return false;
+  }
+  TrainData data;
+  data.classes = {"0", "1", "2", "3", "4", "5"};
+  std::map<std::uint64_t, Packet> got;
+  g->observe("rb.features", [&](const Packet& p) { got[p.seq()] = p; });
+  g->run();
+  for (auto& [seq, p] : got) {
+    TrainSample t;
+    t.packet = p;
+    t.label = std::to_string(seq % scenes % 6);
+    t.source = "scene " + std::to_string(seq % scenes);
+    t.frame = seq;
+    data.samples.push_back(std::move(t));
+  }
+  const NodeTypeInfo* svm = Registry::global().find("SvmClassifier");
+  if (!svm || !svm->spec.trainer) {
+    error = "SvmClassifier (the classifiers plugin) is not installed or has no trainer";
+    return false;
+  }
+  const TrainerSpec& trainer = *svm->spec.trainer;
+  const fs::path file = fs::temp_directory_path() / ("gestureflow_bench_robust_" + std::to_string(::getpid()) + ".model");
+  robust_model() = file.string();
+  auto param = [](NodeConfig& n, const std::string& name, const std::string& value) {
+    const SourceLoc loc{"<gestureflow bench>", 0, 0, name};
+    n.params[name] = ParamValue{YAML::Node(value), loc, loc};
+  };
+  NodeConfig node;
+  node.id = "rb_svm";
+  node.type = "SvmClassifier";
+  param(node, "model", robust_model());
+  const Params node_params = resolve_params(node, svm->spec);
+  NodeSpec option_schema;
+  option_schema.type = "SvmClassifier";
+  option_schema.params = trainer.options;
+  NodeConfig opts;
+  opts.id = "--opt";
+  opts.type = "SvmClassifier";
+  param(opts, "grid", "coarse");
+  param(opts, "folds", "2");
+  const Params options = resolve_params(opts, option_schema);
+  TrainContext ctx;
+  ctx.data = &data;
+  ctx.options = &options;
+  ctx.node_params = &node_params;
+  ctx.artifact = robust_model();
+  TrainReport report;
+  const Status st = trainer.fit(ctx, report);
+  if (!st.is_ok()) {
+    error = "training the robust pipeline's SVM on " + std::to_string(data.samples.size()) + " frames: " + st.message();
+    return false;
+  }
+  return true;
+}
+
+// Before the robust pipeline runs at a size: its reference (loaded once) and its graph's SVM, each trained on this
+// size's frames.
+bool prepare_robust(const std::vector<PipelineDef>& defs, const std::string& dir, std::string& error) {
+  const auto it = std::find_if(defs.begin(), defs.end(), [](const PipelineDef& d) { return d.robust; });
+  if (it == defs.end()) return true;
+  if (!load_robust_reference(error)) return false;
+  if (!robust_reference()->train(frames(), error)) return false;
+  return train_robust_model(*it, dir, error);
+}
+
+// The temporary model goes when the command ends.
+struct RemoveRobustModel {
+  ~RemoveRobustModel() {
+    std::error_code ec;
+    if (!robust_model().empty()) fs::remove(robust_model(), ec);
+  }
+};
 
 // ---- live: a paced camera ---------------------------------------------------------------------------------
 
@@ -324,6 +484,7 @@ bool run_live(const PipelineDef& def, const std::string& dir, int threads, doubl
   yaml += include_list(def, dir);
   yaml += "]\nstreams:\n  frames: {policy: latest}\nnodes:\n  - {id: src, type: " + gf::bench::ReplaySource::camera_spec().type +
           ", params: {count: " + std::to_string(count) + ", fps: " + fmt(rate, 3) + "}, outputs: {FRAME: frames}}\n";
+  yaml += extra_nodes(def);
   for (std::size_t k = 0; k < def.gestures.size(); ++k)
     yaml += "  - {id: sink" + std::to_string(k) + ", type: " + gf::bench::ResultSink::spec().type + ", params: {slot: " +
             std::to_string(k) + "}, inputs: {FRAME: frames, GESTURE: " + def.gestures[k] + "}}\n";
@@ -604,8 +765,13 @@ int run_live_bench(const BenchArgs& a, const std::vector<cv::Size>& sizes, const
   nlohmann::json out = nlohmann::json::array();
   std::vector<KeptLive> kept;
   std::uint64_t lost_total = 0;
+  RemoveRobustModel remove_model;
   for (const cv::Size& size : sizes) {
     render_frames(size, a.scenes, a.seed);
+    if (std::string err; !prepare_robust(defs, a.dir, err)) {
+      std::cerr << "error: " << err << "\n";
+      return 1;
+    }
     for (const PipelineDef& def : defs) {
       std::printf("\n%s at %dx%d, live\n", def.name.c_str(), size.width, size.height);
       std::printf("  %-11s %7s %8s %9s %9s %8s %7s %5s %11s %9s %11s %12s %7s %6s\n", "variant", "fps in", "fps real", "captured",
@@ -858,7 +1024,7 @@ int run_bench(BenchArgs a) {
     for (std::string item; std::getline(ss, item, ',');) {
       auto it = std::find_if(known.begin(), known.end(), [&](const PipelineDef& d) { return d.name == item; });
       if (it == known.end()) {
-        std::cerr << "error: --pipelines: '" << item << "' is not one of p1, p2, side_by_side\n";
+        std::cerr << "error: --pipelines: '" << item << "' is not one of p1, p2, robust, side_by_side\n";
         return 2;
       }
       defs.push_back(*it);
@@ -893,8 +1059,13 @@ int run_bench(BenchArgs a) {
               std::max(1u, std::thread::hardware_concurrency()), malloc_tuning().c_str());
   nlohmann::json out = nlohmann::json::array();
   std::vector<KeptRun> kept;
+  RemoveRobustModel remove_model;
   for (const cv::Size& size : sizes) {
     render_frames(size, a.scenes, a.seed);
+    if (std::string err; !prepare_robust(defs, a.dir, err)) {
+      std::cerr << "error: " << err << "\n";
+      return 1;
+    }
     counter().image_bytes = static_cast<std::size_t>(size.area()) / 4;
 
     for (const PipelineDef& def : defs) {
@@ -906,6 +1077,7 @@ int run_bench(BenchArgs a) {
         yaml += include_list(def, a.dir);
         yaml += "]\nnodes:\n  - {id: src, type: " + gf::bench::ReplaySource::spec().type + ", params: {count: " + std::to_string(a.frames) +
                 "}, outputs: {FRAME: frames}}\n";
+        yaml += extra_nodes(def);
         Diagnostics d;
         GraphConfig cfg = parse_graph_string(yaml, "<bench " + def.name + ">", d);
         validate_graph(cfg, Registry::global(), d);
@@ -1028,7 +1200,7 @@ std::function<int()> add_bench_command(CLI::App& app) {
   auto* c = app.add_subcommand("bench", "Time the pipelines' graphs against independent straight-line references on generated frames");
   c->add_option("--sizes", a->sizes, "frame sizes, WIDTHxHEIGHT,... (default 320x240,640x480,1280x720,1920x1080)");
   c->add_option("--threads", a->threads, "the graph's thread counts, N,... or 'all' (default 0,1,all)");
-  c->add_option("--pipelines", a->pipelines, "any of p1,p2,side_by_side (default: all three)");
+  c->add_option("--pipelines", a->pipelines, "any of p1,p2,robust,side_by_side (default: all four)");
   c->add_option("--frames", a->frames, "frames per run (default 300)")->check(CLI::Range(1, 1000000));
   c->add_option("--reps", a->reps, "repetitions, graph and reference interleaved (default 5)")->check(CLI::Range(1, 1000));
   c->add_option("--scenes", a->scenes, "distinct rendered scenes the frames cycle through (default 24)")->check(CLI::Range(1, 10000));
@@ -1046,7 +1218,10 @@ std::function<int()> add_bench_command(CLI::App& app) {
   c->add_option("--plots", a->plots, "write SVG plots into this folder: time per frame against frame size, throughput "
                 "against threads, the per-frame compute histogram (with --live: the capture-to-result latency histogram)");
   c->footer("P1 is the shipped P1 through its fingertip count (include/p1_tips_core.yaml), P2 as published "
-            "(include/p2_core.yaml), side_by_side both on one stream. Timings are printed, not checked: targets and "
+            "(include/p2_core.yaml), robust the robust pipeline (include/robust_core.yaml with the classic skin prior, "
+            "no tracking, and an SVM trained on each size's frames first), side_by_side P1 and P2 on one stream. The "
+            "robust reference is a module (<libdir>/gestureflow/bench/gf_bench_robust.so: OpenCV's face cascade and "
+            "HOG, libsvm). Timings are printed, not checked: targets and "
             "measured tables are in docs/benchmarks.md. With --live a lost result (a gesture computed that never "
             "reached the sink beside its frame) is an error: exit 1.");
   return [a, c]() -> int {

@@ -61,10 +61,9 @@ Status FaceDetectNode::process(ProcessContext& ctx) {
   if (n_++ % p_.every == 0) {
     last_.clear();
     const double k = bgr.cols > p_.max_width ? static_cast<double>(p_.max_width) / bgr.cols : 1.0;
-    cv::Mat gray, small;
-    cv::cvtColor(bgr, gray, cv::COLOR_BGR2GRAY);
-    if (k < 1) cv::resize(gray, small, cv::Size(), k, k, cv::INTER_AREA);
-    else small = gray;
+    cv::cvtColor(bgr, gray_, cv::COLOR_BGR2GRAY);
+    if (k < 1) cv::resize(gray_, small_, cv::Size(), k, k, cv::INTER_AREA);
+    cv::Mat& small = k < 1 ? small_ : gray_;
     cv::equalizeHist(small, small);
     const int min_px = std::max(12, static_cast<int>(p_.min_size * small.rows));
     std::vector<cv::Rect> found;

@@ -38,6 +38,7 @@ class FaceDetectNode : public Node {
   cv::CascadeClassifier cascade_;
   std::vector<cv::Rect> last_;
   long long n_ = 0;
+  cv::Mat gray_, small_;  // kept between frames: no image allocated once warm
 };
 
 }  // namespace gf::robust

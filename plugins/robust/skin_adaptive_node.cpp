@@ -171,9 +171,10 @@ Status SkinAdaptiveNode::process(ProcessContext& ctx) {
   if (ap_.rate >= 1) person_.reset();
   // Work at work_width: faces scaled to it.
   const double k = p_.work_width > 0 && f.bgr.cols > p_.work_width ? static_cast<double>(p_.work_width) / f.bgr.cols : 1.0;
-  cv::Mat small;
-  if (k < 1) cv::resize(f.bgr, small, cv::Size(), k, k, cv::INTER_AREA);
-  else small = f.bgr;
+  // The work-size images are members, kept between frames (every pixel of each is written before it is read);
+  // the two outputs come from pools.
+  if (k < 1) cv::resize(f.bgr, small_, cv::Size(), k, k, cv::INTER_AREA);
+  const cv::Mat& small = k < 1 ? small_ : f.bgr;
   std::vector<cv::Rect> faces, faces_full;
   if (ctx.has(kFaces))
     for (auto& b : ctx.in(kFaces).boxes) {
@@ -181,26 +182,33 @@ Status SkinAdaptiveNode::process(ProcessContext& ctx) {
       faces.push_back(cv::Rect(static_cast<int>(b.x * k), static_cast<int>(b.y * k), static_cast<int>(b.width * k),
                                static_cast<int>(b.height * k)) & cv::Rect(0, 0, small.cols, small.rows));
     }
-  cv::Mat ycrcb, score, mask;
+  cv::Mat &ycrcb = ycrcb_, &score0 = score_, &mask0 = mask_;
   cv::cvtColor(small, ycrcb, cv::COLOR_BGR2YCrCb);
+  // The score and mask chosen so far: the first hypothesis's, or a colour group's (hand adaptation).
+  cv::Mat* score_at = &score0;
+  cv::Mat* mask_at = &mask0;
   const int lo = score_byte(p_.low), hi = score_byte(p_.high);
   auto blank_faces = [&](cv::Mat& m) {
     if (p_.mask_faces)
       for (auto& b : faces) m(face_and_neck(b, m.size())).setTo(0);
   };
-  score_map(ycrcb, prior_, &person_, ap_, p_.min_luma, score);
+  cv::Mat& score = score0;
+  cv::Mat& mask = mask0;
+  score_map(ycrcb, prior_, &person_, ap_, p_.min_luma, score, &scratch_);
   const bool use_face = (p_.adapt == "face" || p_.adapt == "face_or_hand") && !faces.empty();
   if (use_face) {
-    cv::Mat where = cv::Mat::zeros(score.size(), CV_8UC1);
+    cv::Mat& where = where_;
+    where.create(score.size(), CV_8UC1);
+    where.setTo(0);
     for (auto& b : faces)
       cv::ellipse(where, cv::Point(b.x + b.width / 2, b.y + b.height / 2 + b.height / 10),
                   cv::Size(std::max(1, b.width * 3 / 10), std::max(1, b.height * 4 / 10)), 0, 0, 360, cv::Scalar(255), cv::FILLED);
     where &= score >= lo;
-    if (person_.update(sample_chroma(ycrcb, where), prior_, ap_, nullptr)) score_map(ycrcb, prior_, &person_, ap_, p_.min_luma, score);
-    hysteresis_mask(score, lo, hi, mask);
+    if (person_.update(sample_chroma(ycrcb, where), prior_, ap_, nullptr)) score_map(ycrcb, prior_, &person_, ap_, p_.min_luma, score, &scratch_);
+    hysteresis_mask(score, lo, hi, mask, &scratch_);
   } else if (p_.adapt == "hand" || p_.adapt == "face_or_hand") {
     // Colour hypotheses of the person's skin, each judged by the hand its mask holds.
-    hysteresis_mask(score, lo, hi, mask);
+    hysteresis_mask(score, lo, hi, mask, &scratch_);
     blank_faces(mask);
     double best = hand_score(mask, faces);
     const std::vector<cv::Vec3d> px = sample_chroma(ycrcb, mask, 3000);
@@ -218,7 +226,9 @@ Status SkinAdaptiveNode::process(ProcessContext& ctx) {
       cv::kmeans(data, K, labels, cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 10, 0.5), 1,
                  cv::KMEANS_PP_CENTERS, centres);
       cv::theRNG() = saved;
-      cv::Mat chosen_mask;
+      int chosen = -1;
+      if (hyp_score_.size() < static_cast<std::size_t>(K)) hyp_score_.resize(static_cast<std::size_t>(K));
+      if (hyp_mask_.size() < static_cast<std::size_t>(K)) hyp_mask_.resize(static_cast<std::size_t>(K));
       for (int c = 0; c < K; ++c) {
         std::vector<cv::Vec3d> group;
         for (int i = 0; i < data.rows; ++i)
@@ -228,50 +238,51 @@ Status SkinAdaptiveNode::process(ProcessContext& ctx) {
         AdaptParams once = ap_;
         once.rate = 1;
         if (!h.update(group, prior_, once, nullptr)) continue;
-        cv::Mat s, m;
-        score_map(ycrcb, prior_, &h, ap_, p_.min_luma, s);
-        hysteresis_mask(s, lo, hi, m);
+        cv::Mat& s = hyp_score_[static_cast<std::size_t>(c)];
+        cv::Mat& m = hyp_mask_[static_cast<std::size_t>(c)];
+        score_map(ycrcb, prior_, &h, ap_, p_.min_luma, s, &scratch_);
+        hysteresis_mask(s, lo, hi, m, &scratch_);
         blank_faces(m);
         const double sc = hand_score(m, faces);
         if (sc > best) {
           best = sc;
-          chosen_mask = m;
-          score = s;
+          chosen = c;
+          score_at = &s;
         }
       }
-      if (!chosen_mask.empty()) {
-        mask = chosen_mask;
+      if (chosen >= 0) {
+        mask_at = &hyp_mask_[static_cast<std::size_t>(chosen)];
         // The running model (rate < 1) moves towards the chosen group.
-        std::vector<cv::Vec3d> again = sample_chroma(ycrcb, mask, 3000);
+        std::vector<cv::Vec3d> again = sample_chroma(ycrcb, *mask_at, 3000);
         person_.update(again, prior_, ap_, nullptr);
       }
     }
   } else if (p_.adapt == "skin") {
-    hysteresis_mask(score, lo, hi, mask);
+    hysteresis_mask(score, lo, hi, mask, &scratch_);
     static const cv::Mat ke = cv::getStructuringElement(cv::MORPH_ELLIPSE, {9, 9});
-    cv::Mat where;
+    cv::Mat& where = where_;
     cv::erode(mask, where, ke);
     where &= score >= hi;
-    if (person_.update(sample_chroma(ycrcb, where), prior_, ap_, nullptr)) score_map(ycrcb, prior_, &person_, ap_, p_.min_luma, score);
-    hysteresis_mask(score, lo, hi, mask);
+    if (person_.update(sample_chroma(ycrcb, where), prior_, ap_, nullptr)) score_map(ycrcb, prior_, &person_, ap_, p_.min_luma, score, &scratch_);
+    hysteresis_mask(score, lo, hi, mask, &scratch_);
   } else {
-    hysteresis_mask(score, lo, hi, mask);
+    hysteresis_mask(score, lo, hi, mask, &scratch_);
   }
-  blank_faces(mask);
-  if (k < 1) {
-    cv::Mat up, sup;
-    cv::resize(mask, up, f.bgr.size(), 0, 0, cv::INTER_LINEAR);
-    cv::threshold(up, mask, 127, 255, cv::THRESH_BINARY);
-    cv::resize(score, sup, f.bgr.size(), 0, 0, cv::INTER_LINEAR);
-    score = sup;
+  blank_faces(*mask_at);
+  Mask m, sc;
+  m.mask = masks_.get(f.bgr.size(), CV_8UC1);
+  sc.mask = scores_.get(f.bgr.size(), CV_8UC1);
+  if (k < 1) {  // every output pixel written by the threshold and the resize
+    cv::resize(*mask_at, up_, f.bgr.size(), 0, 0, cv::INTER_LINEAR);
+    cv::threshold(up_, m.mask, 127, 255, cv::THRESH_BINARY);
+    cv::resize(*score_at, sc.mask, f.bgr.size(), 0, 0, cv::INTER_LINEAR);
+  } else {
+    mask_at->copyTo(m.mask);
+    score_at->copyTo(sc.mask);
   }
   if (p_.mask_faces)
-    for (auto& b : faces_full) mask(face_and_neck(b, mask.size())).setTo(0);
-  Mask m;
-  m.mask = std::move(mask);
+    for (auto& b : faces_full) m.mask(face_and_neck(b, m.mask.size())).setTo(0);
   ctx.emit(kMask, std::move(m));
-  Mask sc;
-  sc.mask = std::move(score);
   ctx.emit(kScore, std::move(sc));
   return Status::ok();
 }

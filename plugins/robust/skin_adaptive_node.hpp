@@ -19,6 +19,7 @@
 //     outputs: {MASK: skin}
 #include "faces.hpp"
 #include "gf/param_schema.hpp"
+#include "gf/image_pool.hpp"
 #include "skin_bayes.hpp"
 
 namespace gf::robust {
@@ -52,6 +53,12 @@ class SkinAdaptiveNode : public Node {
   SkinPrior prior_;
   PersonModel person_;
   std::string last_source_;
+  // Kept between frames, so a warm node allocates no image: the work-size images, a score and mask per colour group,
+  // the hysteresis' and the table's buffers, and pools for the two full-size outputs.
+  cv::Mat small_, ycrcb_, score_, mask_, where_, up_;
+  std::vector<cv::Mat> hyp_score_, hyp_mask_;
+  SkinScratch scratch_;
+  ImagePool masks_, scores_;
 };
 
 }  // namespace gf::robust

@@ -217,10 +217,12 @@ bool PersonModel::update(const std::vector<cv::Vec3d>& samples, const SkinPrior&
 }
 
 void score_map(const cv::Mat& ycrcb, const SkinPrior& prior, const PersonModel* person, const AdaptParams& p, int min_luma,
-               cv::Mat& out) {
+               cv::Mat& out, SkinScratch* scratch) {
   // One byte table per (cb, cr) pair for this model state, at 2 units a step (128 x 128: cheap to rebuild for every
   // colour hypothesis); the per-pixel work is a lookup.
-  cv::Mat lut(128, 128, CV_8UC1);
+  cv::Mat local;
+  cv::Mat& lut = scratch ? scratch->lut : local;
+  lut.create(128, 128, CV_8UC1);  // every entry written below
   const bool adapt = person && person->held();
   const double k2 = p.person_radius * p.person_radius;
   for (int b = 0; b < 128; ++b) {
@@ -251,8 +253,11 @@ void score_map(const cv::Mat& ycrcb, const SkinPrior& prior, const PersonModel* 
   }
 }
 
-void hysteresis_mask(const cv::Mat& score, int low, int high, cv::Mat& mask) {
-  cv::Mat weak = score >= low, labels;
+void hysteresis_mask(const cv::Mat& score, int low, int high, cv::Mat& mask, SkinScratch* scratch) {
+  SkinScratch local;
+  SkinScratch& b = scratch ? *scratch : local;
+  cv::Mat &weak = b.weak, &labels = b.labels;
+  cv::compare(score, cv::Scalar(low), weak, cv::CMP_GE);
   const int n = cv::connectedComponents(weak, labels, 8, CV_32S);
   std::vector<uchar> keep(static_cast<std::size_t>(n), 0);
   for (int y = 0; y < score.rows; ++y) {
@@ -270,8 +275,8 @@ void hysteresis_mask(const cv::Mat& score, int low, int high, cv::Mat& mask) {
   }
   static const cv::Mat k3 = cv::getStructuringElement(cv::MORPH_ELLIPSE, {3, 3});
   static const cv::Mat k5 = cv::getStructuringElement(cv::MORPH_ELLIPSE, {5, 5});
-  cv::morphologyEx(mask, mask, cv::MORPH_OPEN, k3);
-  cv::morphologyEx(mask, mask, cv::MORPH_CLOSE, k5);
+  cv::morphologyEx(mask, b.opened, cv::MORPH_OPEN, k3);
+  cv::morphologyEx(b.opened, mask, cv::MORPH_CLOSE, k5);
 }
 
 std::vector<cv::Vec3d> sample_chroma(const cv::Mat& ycrcb, const cv::Mat& where, std::size_t max_n) {

@@ -77,15 +77,21 @@ class PersonModel {
   bool held_ = false;
 };
 
+/// Buffers a caller keeps between frames (SkinAdaptive does) so score_map and hysteresis_mask allocate nothing once
+/// warm; either works without one (nullptr: buffers of its own).
+struct SkinScratch {
+  cv::Mat lut, weak, labels, opened;
+};
+
 /// Score image (CV_8UC1): 128 + 16 * score, clamped to 0..255 (so 128 = even odds, one unit = 1/16 nat), through a
 /// table at 2 (Cb, Cr) units a step. Pixels with luma under `min_luma` (or outside the person's luma band) score 0.
 /// `ycrcb` is OpenCV's YCrCb of the frame.
 void score_map(const cv::Mat& ycrcb, const SkinPrior& prior, const PersonModel* person, const AdaptParams& p,
-               int min_luma, cv::Mat& out);
+               int min_luma, cv::Mat& out, SkinScratch* scratch = nullptr);
 inline int score_byte(double s) { return std::clamp(static_cast<int>(std::lround(128 + 16 * s)), 0, 255); }
 
 /// Hysteresis: pixels >= low that are connected to a pixel >= high; then a 3x3 open and a 5x5 close.
-void hysteresis_mask(const cv::Mat& score, int low, int high, cv::Mat& mask);
+void hysteresis_mask(const cv::Mat& score, int low, int high, cv::Mat& mask, SkinScratch* scratch = nullptr);
 
 /// (cb, cr, y) of the pixels of `ycrcb` where `where` is set, at most `max_n` of them spread evenly.
 std::vector<cv::Vec3d> sample_chroma(const cv::Mat& ycrcb, const cv::Mat& where, std::size_t max_n = 4000);

@@ -288,18 +288,18 @@ endif()
 
 # Soak (gestureflow soak): the side-by-side graph on endless synthetic input, 2 minutes here (30 by hand:
 # `gestureflow soak --minutes 30`); alone on the machine, so its latency-drift check is not the other tests' load.
-add_test(NAME soak_short COMMAND gestureflow soak --minutes 2 --sample 20 --warmup 40 --json ${CMAKE_BINARY_DIR}/soak_short.json
+add_test(NAME soak_short COMMAND gestureflow soak --minutes 2 --sample 10 --warmup 40 --json ${CMAKE_BINARY_DIR}/soak_short.json
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(soak_short PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "soak: passed")
 
-# ThreadSanitizer (tools/sanitize.sh --thread) over the scheduler's, the robots' and compare's threaded tests (the
-# filters are in tests/tsan_suites.txt), in build/tsan: one fixture builds the three suites, the command and the
+# ThreadSanitizer (tools/sanitize.sh --thread) over the scheduler's, the robots', compare's, decoding's, training's
+# and the robust pipeline's threaded tests (the filters are in tests/tsan_suites.txt), in build/tsan: one fixture builds the three suites, the command and the
 # plugins they load, then a test per suite. Started early too (COST), like the ASan chain.
 add_test(NAME tsan_build COMMAND bash tools/sanitize.sh --thread --build-only WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(tsan_build PROPERTIES FIXTURES_SETUP tsan TIMEOUT 3000 COST 8000
   ENVIRONMENT "SANITIZE_BUILD_DIR=${CMAKE_BINARY_DIR}/tsan;CI=true")
 foreach(s scheduler:core_tests robot_tests:robot_tests compare_tests:compare_tests io_tests:io_tests
-          training:pipeline_tests)
+          training:pipeline_tests robust:robust_tests)
   string(REPLACE ":" ";" pair ${s})
   list(GET pair 0 name)
   list(GET pair 1 suite)

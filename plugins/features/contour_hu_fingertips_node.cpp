@@ -100,7 +100,9 @@ bool FilledContour::build(const std::vector<cv::Point>& c, const cv::Rect& box) 
   }
   pix_.resize(static_cast<std::size_t>(pix_at_[h]));
   cross_.resize(static_cast<std::size_t>(cross_at_[h]));
-  std::vector<int> pix_fill(pix_at_.begin(), pix_at_.end() - 1), cross_fill(cross_at_.begin(), cross_at_.end() - 1);
+  pix_fill_.assign(pix_at_.begin(), pix_at_.end() - 1);
+  cross_fill_.assign(cross_at_.begin(), cross_at_.end() - 1);
+  std::vector<int> &pix_fill = pix_fill_, &cross_fill = cross_fill_;  // each row's next free slot
   for (std::size_t i = 0; i < n; ++i) {
     const cv::Point a = c[i], b = c[i + 1 == n ? 0 : i + 1];
     pix_[static_cast<std::size_t>(pix_fill[static_cast<std::size_t>(a.y - box.y)]++)] = a.x;
@@ -124,18 +126,23 @@ bool FilledContour::contains(cv::Point p) const {
 }
 
 std::vector<cv::Point2f> fingertips(const std::vector<cv::Point>& c, const cv::Point2d& centroid,
-                                    const cv::Size& image, const HuTipParams& p, cv::Mat* raster) {
+                                    const cv::Size& image, const HuTipParams& p, cv::Mat* raster,
+                                    FingertipScratch* scratch) {
   std::vector<cv::Point2f> tips;
   const int n = static_cast<int>(c.size());
   if (n < 12) return tips;
   const int k = std::max(3, static_cast<int>(std::lround(p.k_ratio * n)));
   const double cos_min = std::cos(p.angle_max_deg * CV_PI / 180.0);
-  std::vector<double> cosv(static_cast<std::size_t>(n), -2);
+  std::vector<double> local_cosv;
+  std::vector<double>& cosv = scratch ? scratch->cosv : local_cosv;
+  cosv.assign(static_cast<std::size_t>(n), -2);
   // The "chord midpoint inside" test reads the filled contour: for a traced contour its rows' crossings
   // (FilledContour), otherwise a raster filled once over its box. Either is a lookup instead of a pointPolygonTest
   // over every contour point (O(n) per sharp point).
   const cv::Rect box = cv::boundingRect(c);
-  FilledContour rows;
+  FilledContour local_rows;
+  FilledContour& rows = scratch ? scratch->rows : local_rows;
+  if (scratch && !raster) raster = &scratch->raster;
   const bool traced = rows.build(c, box);
   cv::Mat inside;
   if (!traced) {
@@ -206,7 +213,8 @@ std::vector<cv::Point2f> fingertips(const std::vector<cv::Point>& c, const cv::P
   return tips;
 }
 
-Features contour_hu_fingertips(const HandRegions& regions, const HuTipParams& p, cv::Mat* raster) {
+Features contour_hu_fingertips(const HandRegions& regions, const HuTipParams& p, cv::Mat* raster,
+                               FingertipScratch* scratch) {
   Features f;
   f.names = {"hu1", "hu2", "hu3", "hu4", "hu5", "hu6", "hu7", "fingertips"};
   f.values.assign(8, 0.0);
@@ -220,7 +228,7 @@ Features contour_hu_fingertips(const HandRegions& regions, const HuTipParams& p,
     const double h = hu[static_cast<std::size_t>(i)];
     f.values[static_cast<std::size_t>(i)] = p.log ? (h == 0 ? 0.0 : -std::copysign(1.0, h) * std::log10(std::abs(h))) : h;
   }
-  f.points = fingertips(r.contour, r.centroid, regions.image_size, p, raster);
+  f.points = fingertips(r.contour, r.centroid, regions.image_size, p, raster, scratch);
   f.values[7] = static_cast<double>(f.points.size());
   return f;
 }
@@ -256,7 +264,7 @@ Status ContourHuFingertipsNode::open(const Params& p) {
 }
 
 Status ContourHuFingertipsNode::process(ProcessContext& ctx) {
-  ctx.emit(kFeatures, contour_hu_fingertips(ctx.in(kRegions), p_, &raster_));
+  ctx.emit(kFeatures, contour_hu_fingertips(ctx.in(kRegions), p_, nullptr, &scratch_));
   return Status::ok();
 }
 

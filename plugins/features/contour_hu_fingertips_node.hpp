@@ -62,14 +62,24 @@ class FilledContour {
  private:
   cv::Rect box_;
   std::vector<int> pix_at_, pix_, cross_at_, cross_;  // per row: offsets into the xs of its pixels and crossings
+  std::vector<int> pix_fill_, cross_fill_;            // scratch of build()
+};
+
+/// What fingertips() keeps between calls when its caller keeps this (the node does): no heap traffic once warm.
+struct FingertipScratch {
+  cv::Mat raster;        ///< the filled contour of one with longer steps (its top-left part)
+  FilledContour rows;    ///< a traced contour's row crossings
+  std::vector<double> cosv;
 };
 /// The fingertips of a hand contour (image coordinates). The convexity test reads a FilledContour; `raster`: a buffer
 /// kept between calls for a contour with longer steps, filled instead (its top-left part, the contour's bounding box,
 /// holds it filled after such a call).
 std::vector<cv::Point2f> fingertips(const std::vector<cv::Point>& contour, const cv::Point2d& centroid,
-                                    const cv::Size& image, const HuTipParams& p, cv::Mat* raster = nullptr);
+                                    const cv::Size& image, const HuTipParams& p, cv::Mat* raster = nullptr,
+                                    FingertipScratch* scratch = nullptr);
 /// The whole step.
-Features contour_hu_fingertips(const HandRegions& regions, const HuTipParams& p, cv::Mat* raster = nullptr);
+Features contour_hu_fingertips(const HandRegions& regions, const HuTipParams& p, cv::Mat* raster = nullptr,
+                               FingertipScratch* scratch = nullptr);
 
 class ContourHuFingertipsNode : public Node {
  public:
@@ -81,7 +91,7 @@ class ContourHuFingertipsNode : public Node {
 
  private:
   HuTipParams p_;
-  cv::Mat raster_;  // the filled contour of one with longer steps, kept between frames
+  FingertipScratch scratch_;  // kept between frames
 };
 
 }  // namespace gf

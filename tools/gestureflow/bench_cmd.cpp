@@ -138,6 +138,13 @@ std::string& robust_model() {
   return path;
 }
 
+// The robust pipeline's classifier node as the shipped pipelines/robust.yaml declares it (the node that produces
+// rb.gesture: the command names no node type), its model param pointed at robust_model(). Set by prepare_robust.
+NodeConfig& robust_classifier() {
+  static NodeConfig node;
+  return node;
+}
+
 // The robust reference (bench_robust_reference.hpp), from <libdir>/gestureflow/bench/gf_bench_robust.so beside the
 // core library; loaded once, kept to the end of the process.
 std::unique_ptr<bench::RobustReference>& robust_reference() {
@@ -368,16 +375,14 @@ std::string include_list(const PipelineDef& def, const std::string& dir) {
   return out;
 }
 
-// The nodes a pipeline adds after its includes: the robust pipeline's SVM (min_score as the shipped robust.yaml).
-std::string extra_nodes(const PipelineDef& def) {
-  if (!def.robust) return {};
-  return "  - {id: rb_svm, type: SvmClassifier, params: {model: '" + robust_model() +
-         "', min_score: 0.3}, inputs: {FEATURES: rb.features}, outputs: {GESTURE: rb.gesture}}\n";
+// The nodes a pipeline adds after its includes: the robust pipeline's classifier (robust_classifier()).
+void add_nodes(const PipelineDef& def, GraphConfig& cfg) {
+  if (def.robust) cfg.nodes.push_back(robust_classifier());
 }
 
-// The robust graph's SVM for the frames of this size: the pipeline's features of each rendered scene (scene i shows
-// i % 6 fingers) fitted by SvmClassifier's own trainer, as `gestureflow train` runs it (coarse grid, 2 folds), into
-// a temporary file. The bench times prediction, not training, and scores on the frames it trained on, so the model
+// The robust graph's classifier for the frames of this size: the pipeline's features of each rendered scene (scene
+// i shows i % 6 fingers) fitted by the classifier's own trainer, as `gestureflow train` runs it (for the SVM: coarse
+// grid, 2 folds), into a temporary file. The bench times prediction, not training, and scores on the frames it trained on, so the model
 // only has to be the size of a real one.
 bool train_robust_model(const PipelineDef& def, const std::string& dir, std::string& error) {
   const auto scenes = static_cast<std::uint64_t>(frames().size());
@@ -405,31 +410,29 @@ bool train_robust_model(const PipelineDef& def, const std::string& dir, std::str
     t.frame = seq;
     data.samples.push_back(std::move(t));
   }
-  const NodeTypeInfo* svm = Registry::global().find("SvmClassifier");
-  if (!svm || !svm->spec.trainer) {
-    error = "SvmClassifier (the classifiers plugin) is not installed or has no trainer";
+  const NodeConfig& clf = robust_classifier();
+  const NodeTypeInfo* info = Registry::global().find(clf.type);
+  if (!info || !info->spec.trainer) {
+    error = "the robust pipeline's classifier (" + clf.type + ", node '" + clf.id + "' of robust.yaml) is not installed or has no trainer";
     return false;
   }
-  const TrainerSpec& trainer = *svm->spec.trainer;
-  const fs::path file = fs::temp_directory_path() / ("gestureflow_bench_robust_" + std::to_string(::getpid()) + ".model");
-  robust_model() = file.string();
+  const TrainerSpec& trainer = *info->spec.trainer;
   auto param = [](NodeConfig& n, const std::string& name, const std::string& value) {
     const SourceLoc loc{"<gestureflow bench>", 0, 0, name};
     n.params[name] = ParamValue{YAML::Node(value), loc, loc};
   };
-  NodeConfig node;
-  node.id = "rb_svm";
-  node.type = "SvmClassifier";
-  param(node, "model", robust_model());
-  const Params node_params = resolve_params(node, svm->spec);
+  const Params node_params = resolve_params(clf, info->spec);
   NodeSpec option_schema;
-  option_schema.type = "SvmClassifier";
+  option_schema.type = clf.type;
   option_schema.params = trainer.options;
   NodeConfig opts;
   opts.id = "--opt";
-  opts.type = "SvmClassifier";
-  param(opts, "grid", "coarse");
-  param(opts, "folds", "2");
+  opts.type = clf.type;
+  // A quick fit where the trainer has these options (the SVM's do): the bench times prediction, not training.
+  for (const ParamSpec& o : trainer.options) {
+    if (o.name == "grid") param(opts, "grid", "coarse");
+    if (o.name == "folds") param(opts, "folds", "2");
+  }
   const Params options = resolve_params(opts, option_schema);
   TrainContext ctx;
   ctx.data = &data;
@@ -451,6 +454,21 @@ bool prepare_robust(const std::vector<PipelineDef>& defs, const std::string& dir
   const auto it = std::find_if(defs.begin(), defs.end(), [](const PipelineDef& d) { return d.robust; });
   if (it == defs.end()) return true;
   if (!load_robust_reference(error)) return false;
+  if (robust_classifier().type.empty()) {
+    const std::string file = (fs::path(dir) / "robust.yaml").string();
+    Diagnostics d;
+    const GraphConfig shipped = parse_graph_file(file, d);
+    for (const NodeConfig& n : shipped.nodes)
+      for (const PortBinding& b : n.outputs)
+        if (b.stream == "rb.gesture") robust_classifier() = n;
+    if (robust_classifier().type.empty()) {
+      error = file + ": no node produces rb.gesture (the robust pipeline's classifier)" + (d.empty() ? "" : ":\n" + d.str());
+      return false;
+    }
+    robust_model() = (fs::temp_directory_path() / ("gestureflow_bench_robust_" + std::to_string(::getpid()) + ".model")).string();
+    const SourceLoc loc{"<gestureflow bench>", 0, 0, "model"};
+    robust_classifier().params["model"] = ParamValue{YAML::Node(robust_model()), loc, loc};
+  }
   if (!robust_reference()->train(frames(), error)) return false;
   return train_robust_model(*it, dir, error);
 }
@@ -484,12 +502,12 @@ bool run_live(const PipelineDef& def, const std::string& dir, int threads, doubl
   yaml += include_list(def, dir);
   yaml += "]\nstreams:\n  frames: {policy: latest}\nnodes:\n  - {id: src, type: " + gf::bench::ReplaySource::camera_spec().type +
           ", params: {count: " + std::to_string(count) + ", fps: " + fmt(rate, 3) + "}, outputs: {FRAME: frames}}\n";
-  yaml += extra_nodes(def);
   for (std::size_t k = 0; k < def.gestures.size(); ++k)
     yaml += "  - {id: sink" + std::to_string(k) + ", type: " + gf::bench::ResultSink::spec().type + ", params: {slot: " +
             std::to_string(k) + "}, inputs: {FRAME: frames, GESTURE: " + def.gestures[k] + "}}\n";
   Diagnostics d;
   GraphConfig cfg = parse_graph_string(yaml, "<bench live " + def.name + ">", d);
+  add_nodes(def, cfg);
   validate_graph(cfg, Registry::global(), d);
   auto g = d.empty() ? Graph::create(cfg, Registry::global(), d) : nullptr;
   if (!g) {
@@ -1077,9 +1095,9 @@ int run_bench(BenchArgs a) {
         yaml += include_list(def, a.dir);
         yaml += "]\nnodes:\n  - {id: src, type: " + gf::bench::ReplaySource::spec().type + ", params: {count: " + std::to_string(a.frames) +
                 "}, outputs: {FRAME: frames}}\n";
-        yaml += extra_nodes(def);
         Diagnostics d;
         GraphConfig cfg = parse_graph_string(yaml, "<bench " + def.name + ">", d);
+        add_nodes(def, cfg);
         validate_graph(cfg, Registry::global(), d);
         if (!d.empty()) {
           std::cerr << "error: the " << def.name << " bench graph: " << d.str() << "\n";

@@ -94,8 +94,8 @@ TEST(BenchCli, ASmallRunReportsEveryVariantAgainstTheReference) {
 // The robust pipeline (a suite of its own: the ThreadSanitizer run's BenchCli.* filter does not reach the robust
 // plugin, which that build leaves out): its graph ends in an SVM the bench trains on the frames first, its reference
 // is the module (OpenCV's face cascade and HOG, libsvm) and times its five steps; both answer on the frames they were
-// trained on, so they mostly agree. Its nodes do not pool their images yet: the allocations are reported, not held
-// to the paper nodes' bound (docs/benchmarks.md).
+// trained on, so they mostly agree. Not all of its nodes pool their images yet: the allocations are reported, not
+// held to the paper nodes' bound (docs/benchmarks.md).
 TEST(BenchRobust, ItsGraphAgainstItsReferenceModule) {
   TempDir dir("gf_bench_robust");
   std::string out;

@@ -182,18 +182,16 @@ Status SkinAdaptiveNode::process(ProcessContext& ctx) {
       faces.push_back(cv::Rect(static_cast<int>(b.x * k), static_cast<int>(b.y * k), static_cast<int>(b.width * k),
                                static_cast<int>(b.height * k)) & cv::Rect(0, 0, small.cols, small.rows));
     }
-  cv::Mat &ycrcb = ycrcb_, &score0 = score_, &mask0 = mask_;
+  cv::Mat &ycrcb = ycrcb_, &score = score_, &mask = mask_;
   cv::cvtColor(small, ycrcb, cv::COLOR_BGR2YCrCb);
   // The score and mask chosen so far: the first hypothesis's, or a colour group's (hand adaptation).
-  cv::Mat* score_at = &score0;
-  cv::Mat* mask_at = &mask0;
+  cv::Mat* score_at = &score;
+  cv::Mat* mask_at = &mask;
   const int lo = score_byte(p_.low), hi = score_byte(p_.high);
   auto blank_faces = [&](cv::Mat& m) {
     if (p_.mask_faces)
       for (auto& b : faces) m(face_and_neck(b, m.size())).setTo(0);
   };
-  cv::Mat& score = score0;
-  cv::Mat& mask = mask0;
   score_map(ycrcb, prior_, &person_, ap_, p_.min_luma, score, &scratch_);
   const bool use_face = (p_.adapt == "face" || p_.adapt == "face_or_hand") && !faces.empty();
   if (use_face) {

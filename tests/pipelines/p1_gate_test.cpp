@@ -75,24 +75,34 @@ TEST(BinaryOps, ComponentsWithStatsAreOpenCvsOnNoisyMasks) {
   }
 }
 
+namespace {
+// `n` masks of random sizes under `max`: speckle of a random density with up to three ellipses drawn on or cut out,
+// reaching past every border; with `outline_every` > 0, every that-many-th mask's ellipses are one-pixel outlines.
+std::vector<cv::Mat> speckle_masks(cv::RNG& rng, int n, cv::Size max, int outline_every) {
+  std::vector<cv::Mat> masks;
+  for (int t = 0; t < n; ++t) {
+    const cv::Size size(rng.uniform(1, max.width), rng.uniform(1, max.height));
+    cv::Mat noise(size, CV_8UC1);
+    rng.fill(noise, cv::RNG::UNIFORM, 0, 256);
+    cv::Mat m = noise > rng.uniform(0, 256);
+    const int thickness = outline_every > 0 && t % outline_every == 0 ? 1 : cv::FILLED;
+    for (int b = rng.uniform(0, 4); b > 0; --b)
+      cv::ellipse(m, {rng.uniform(-5, size.width + 5), rng.uniform(-5, size.height + 5)},
+                  {rng.uniform(1, size.width + 2), rng.uniform(1, size.height + 2)}, rng.uniform(0, 180), 0, 360,
+                  cv::Scalar(rng.uniform(0, 2) * 255), thickness);
+    masks.push_back(m);
+  }
+  return masks;
+}
+}  // namespace
+
 // The runs' components are the labelling's: each component's first run names a label, and the component's area, box,
 // exact coordinate sums and painted mask are that label's; every label is some component's. Speckle of every
 // density, blobs reaching every border, a mask of one row and of one column, an all-on mask, widths that are and are
 // not multiples of the scan's 64-pixel words.
 TEST(BinaryOps, RunComponentsAreTheLabellingsComponents) {
   cv::RNG rng(23);
-  std::vector<cv::Mat> masks;
-  for (int t = 0; t < 40; ++t) {
-    const cv::Size size(rng.uniform(1, 203), rng.uniform(1, 150));
-    cv::Mat noise(size, CV_8UC1);
-    rng.fill(noise, cv::RNG::UNIFORM, 0, 256);
-    cv::Mat m = noise > rng.uniform(0, 256);
-    for (int b = rng.uniform(0, 4); b > 0; --b)
-      cv::ellipse(m, {rng.uniform(-5, size.width + 5), rng.uniform(-5, size.height + 5)},
-                  {rng.uniform(1, size.width + 2), rng.uniform(1, size.height + 2)}, rng.uniform(0, 180), 0, 360,
-                  cv::Scalar(rng.uniform(0, 2) * 255), cv::FILLED);
-    masks.push_back(m);
-  }
+  std::vector<cv::Mat> masks = speckle_masks(rng, 40, {203, 150}, 0);
   masks.push_back(cv::Mat(1, 77, CV_8UC1, cv::Scalar(9)));   // one row, on pixels that are not 255
   masks.push_back(cv::Mat(65, 1, CV_8UC1, cv::Scalar(255)));  // one column
   masks.push_back(cv::Mat::zeros(33, 17, CV_8UC1));
@@ -146,18 +156,7 @@ TEST(BinaryOps, RunComponentsAreTheLabellingsComponents) {
 // out and back), blobs cut by every image border, a one-row and a one-column mask, an all-on mask, a lone pixel.
 TEST(BinaryOps, TheOuterBorderFromTheFirstPixelIsFindContoursExternalContour) {
   cv::RNG rng(41);
-  std::vector<cv::Mat> masks;
-  for (int t = 0; t < 60; ++t) {
-    const cv::Size size(rng.uniform(1, 180), rng.uniform(1, 140));
-    cv::Mat noise(size, CV_8UC1);
-    rng.fill(noise, cv::RNG::UNIFORM, 0, 256);
-    cv::Mat m = noise > rng.uniform(0, 256);
-    for (int b = rng.uniform(0, 4); b > 0; --b)
-      cv::ellipse(m, {rng.uniform(-5, size.width + 5), rng.uniform(-5, size.height + 5)},
-                  {rng.uniform(1, size.width + 2), rng.uniform(1, size.height + 2)}, rng.uniform(0, 180), 0, 360,
-                  cv::Scalar(rng.uniform(0, 2) * 255), t % 3 == 0 ? 1 : cv::FILLED);
-    masks.push_back(m);
-  }
+  std::vector<cv::Mat> masks = speckle_masks(rng, 60, {180, 140}, 3);
   masks.push_back(cv::Mat(1, 77, CV_8UC1, cv::Scalar(255)));
   masks.push_back(cv::Mat(65, 1, CV_8UC1, cv::Scalar(255)));
   masks.push_back(cv::Mat(40, 50, CV_8UC1, cv::Scalar(255)));

@@ -375,6 +375,12 @@ std::string include_list(const PipelineDef& def, const std::string& dir) {
   return out;
 }
 
+// A param the bench sets on a node of its own making.
+void set_param(NodeConfig& n, const std::string& name, const std::string& value) {
+  const SourceLoc loc{"<gestureflow bench>", 0, 0, name};
+  n.params[name] = ParamValue{YAML::Node(value), loc, loc};
+}
+
 // The nodes a pipeline adds after its includes: the robust pipeline's classifier (robust_classifier()).
 void add_nodes(const PipelineDef& def, GraphConfig& cfg) {
   if (def.robust) cfg.nodes.push_back(robust_classifier());
@@ -417,10 +423,6 @@ bool train_robust_model(const PipelineDef& def, const std::string& dir, std::str
     return false;
   }
   const TrainerSpec& trainer = *info->spec.trainer;
-  auto param = [](NodeConfig& n, const std::string& name, const std::string& value) {
-    const SourceLoc loc{"<gestureflow bench>", 0, 0, name};
-    n.params[name] = ParamValue{YAML::Node(value), loc, loc};
-  };
   const Params node_params = resolve_params(clf, info->spec);
   NodeSpec option_schema;
   option_schema.type = clf.type;
@@ -430,8 +432,8 @@ bool train_robust_model(const PipelineDef& def, const std::string& dir, std::str
   opts.type = clf.type;
   // A quick fit where the trainer has these options (the SVM's do): the bench times prediction, not training.
   for (const ParamSpec& o : trainer.options) {
-    if (o.name == "grid") param(opts, "grid", "coarse");
-    if (o.name == "folds") param(opts, "folds", "2");
+    if (o.name == "grid") set_param(opts, "grid", "coarse");
+    if (o.name == "folds") set_param(opts, "folds", "2");
   }
   const Params options = resolve_params(opts, option_schema);
   TrainContext ctx;
@@ -466,8 +468,7 @@ bool prepare_robust(const std::vector<PipelineDef>& defs, const std::string& dir
       return false;
     }
     robust_model() = (fs::temp_directory_path() / ("gestureflow_bench_robust_" + std::to_string(::getpid()) + ".model")).string();
-    const SourceLoc loc{"<gestureflow bench>", 0, 0, "model"};
-    robust_classifier().params["model"] = ParamValue{YAML::Node(robust_model()), loc, loc};
+    set_param(robust_classifier(), "model", robust_model());
   }
   if (!robust_reference()->train(frames(), error)) return false;
   return train_robust_model(*it, dir, error);

@@ -7,32 +7,7 @@
 
 namespace gf::cli::bench {
 
-namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double ms_since(Clock::time_point& t) {
-  const auto now = Clock::now();
-  const double ms = std::chrono::duration<double, std::milli>(now - t).count();
-  t = now;
-  return ms;
-}
-
-}  // namespace
-
-P1Reference::P1Reference() {
-  // The classic YCbCr skin Gaussian: mean (Cb, Cr) = (117.4361, 156.5599), covariance [[160.1301, 12.1430],
-  // [12.1430, 299.4574]]; similarity = exp(-d^2 / 2) of the Mahalanobis distance, scaled to 0..255.
-  const double mb = 117.4361, mr = 156.5599, sbb = 160.1301, sbr = 12.1430, srr = 299.4574;
-  const double det = sbb * srr - sbr * sbr;
-  lut_.create(256, 256, CV_8UC1);  // row Cr, column Cb
-  for (int cr = 0; cr < 256; ++cr)
-    for (int cb = 0; cb < 256; ++cb) {
-      const double db = cb - mb, dr = cr - mr;
-      const double d2 = (db * db * srr - 2 * db * dr * sbr + dr * dr * sbb) / det;
-      lut_.at<uchar>(cr, cb) = cv::saturate_cast<uchar>(255.0 * std::exp(-0.5 * d2));
-    }
-}
+P1Reference::P1Reference() : lut_(classic_skin_lut()) {}
 
 RefResult P1Reference::run(const cv::Mat& bgr) {
   RefResult r;

@@ -3,12 +3,41 @@
 // no code with the nodes (nothing from plugins/ is linked), so a graph/reference ratio measures the nodes'
 // algorithms and the runtime together. Each step is timed on its own.
 #include <array>
+#include <chrono>
+#include <cmath>
 #include <string>
 #include <vector>
 
 #include <opencv2/core.hpp>
 
 namespace gf::cli::bench {
+
+// Header-only helpers, shared with the robust reference module (bench_robust_reference.cpp), which does not link
+// bench_reference.cpp.
+using Clock = std::chrono::steady_clock;
+
+/// Milliseconds since `t`, and `t` moved on to now: a stage's time, one after another.
+inline double ms_since(Clock::time_point& t) {
+  const auto now = Clock::now();
+  const double ms = std::chrono::duration<double, std::milli>(now - t).count();
+  t = now;
+  return ms;
+}
+
+/// The classic YCbCr skin Gaussian as a table (row Cr, column Cb): mean (Cb, Cr) = (117.4361, 156.5599), covariance
+/// [[160.1301, 12.1430], [12.1430, 299.4574]]; similarity = exp(-d^2 / 2) of the Mahalanobis distance, 0..255.
+inline cv::Mat classic_skin_lut() {
+  const double mb = 117.4361, mr = 156.5599, sbb = 160.1301, sbr = 12.1430, srr = 299.4574;
+  const double det = sbb * srr - sbr * sbr;
+  cv::Mat lut(256, 256, CV_8UC1);
+  for (int cr = 0; cr < 256; ++cr)
+    for (int cb = 0; cb < 256; ++cb) {
+      const double db = cb - mb, dr = cr - mr;
+      const double d2 = (db * db * srr - 2 * db * dr * sbr + dr * dr * sbb) / det;
+      lut.at<uchar>(cr, cb) = cv::saturate_cast<uchar>(255.0 * std::exp(-0.5 * d2));
+    }
+  return lut;
+}
 
 /// What a reference computed on one frame: the finger count (-1 when rejected) and each stage's time.
 struct RefResult {

@@ -19,15 +19,6 @@ namespace gf::cli::bench {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double ms_since(Clock::time_point& t) {
-  const auto now = Clock::now();
-  const double ms = std::chrono::duration<double, std::milli>(now - t).count();
-  t = now;
-  return ms;
-}
-
 void quiet(const char*) {}
 
 struct ModelFree {
@@ -36,18 +27,8 @@ struct ModelFree {
 
 class Reference final : public RobustReference {
  public:
-  explicit Reference(cv::CascadeClassifier cascade) : cascade_(std::move(cascade)) {
-    // The classic YCbCr skin Gaussian (as P1's reference): row Cr, column Cb, 255 at the mean.
-    const double mb = 117.4361, mr = 156.5599, sbb = 160.1301, sbr = 12.1430, srr = 299.4574;
-    const double det = sbb * srr - sbr * sbr;
-    lut_.create(256, 256, CV_8UC1);
-    for (int cr = 0; cr < 256; ++cr)
-      for (int cb = 0; cb < 256; ++cb) {
-        const double db = cb - mb, dr = cr - mr;
-        const double d2 = (db * db * srr - 2 * db * dr * sbr + dr * dr * sbb) / det;
-        lut_.at<uchar>(cr, cb) = cv::saturate_cast<uchar>(255.0 * std::exp(-0.5 * d2));
-      }
-  }
+  // The classic YCbCr skin Gaussian, as P1's reference.
+  explicit Reference(cv::CascadeClassifier cascade) : cascade_(std::move(cascade)), lut_(classic_skin_lut()) {}
 
   bool train(const std::vector<cv::Mat>& frames, std::string& error) override {
     std::vector<std::vector<float>> x;

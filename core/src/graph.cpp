@@ -15,6 +15,10 @@
 #include <sstream>
 #include <thread>
 
+#include <time.h>
+
+#include <opencv2/core/utility.hpp>
+
 #include "gf/log.hpp"
 #include <spdlog/fmt/fmt.h>
 
@@ -144,6 +148,7 @@ struct RtNode {
   LatencyRecord lat_us;
   std::uint64_t processed = 0, errors = 0;
   double emit_time = 0;  // sources: when the last process() returned
+  float cpu_us = -1;     // the last process() call's CPU time on its thread (RunOptions::cpu_time), else -1
   bool emitted_any = false;
   std::uint64_t last_emitted = 0;
   int source_gate = -1;  // sources under RunOptions::max_in_flight
@@ -196,6 +201,7 @@ struct Graph::Impl : std::enable_shared_from_this<Graph::Impl> {
   bool halted = false;    // a stall: nothing new starts
   bool done = false;
   bool ran = false;
+  bool cpu_time = false;  // RunOptions::cpu_time, set before the workers start
   int running = 0;
   Clock::time_point last_progress;
   RunResult result;
@@ -449,7 +455,7 @@ struct Graph::Impl : std::enable_shared_from_this<Graph::Impl> {
         if (std::none_of(t->begin(), t->end(), [&](const TraceEntry& x) { return x.node == e.node; })) t->push_back(e);
     }
     if (n.source) origin = n.emit_time;
-    t->push_back({n.cfg->id, n.lat_us.last()});
+    t->push_back({n.cfg->id, n.lat_us.last(), n.cpu_us});
     return t;
   }
 
@@ -745,6 +751,8 @@ struct Graph::Impl : std::enable_shared_from_this<Graph::Impl> {
   // Runs one node's process() without the lock.
   Status execute(RtNode& n) {
     Status st;
+    timespec c0{};
+    if (cpu_time) clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c0);
     auto t0 = Clock::now();
     try {
       CrashScope in_node(n.label.c_str(), "process()");
@@ -756,6 +764,11 @@ struct Graph::Impl : std::enable_shared_from_this<Graph::Impl> {
     }
     auto t1 = Clock::now();
     n.lat_us.add(std::chrono::duration<float, std::micro>(t1 - t0).count());
+    if (cpu_time) {
+      timespec c1{};
+      clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c1);
+      n.cpu_us = static_cast<float>(double(c1.tv_sec - c0.tv_sec) * 1e6 + double(c1.tv_nsec - c0.tv_nsec) / 1e3);
+    }
     if (n.source) n.emit_time = std::chrono::duration<double>(t1.time_since_epoch()).count();
     if (!st.is_error()) {
       auto& outs = n.ctx->outputs();
@@ -1022,6 +1035,7 @@ RunResult Graph::run(const RunOptions& opts) {
     return r;
   }
   I.ran = true;
+  I.cpu_time = opts.cpu_time;
   if (opts.max_in_flight && *opts.max_in_flight > 0) {
     std::lock_guard lk(I.mu);
     I.max_in_flight = opts.max_in_flight;
@@ -1121,6 +1135,19 @@ std::string GraphStats::table() const {
   }
   o << std::setprecision(3) << "\nwall time " << wall_s << " s\n";
   return o.str();
+}
+
+int share_cores_with_opencv(int threads) {
+  int cv_threads = cv::getNumThreads();
+  if (threads == 0) return cv_threads;
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (threads < 0) threads = cores;  // as Graph::run: one worker per core
+  const int room = std::max(1, cores - threads + 1);
+  if (room < cv_threads) {
+    cv::setNumThreads(room);
+    cv_threads = cv::getNumThreads();
+  }
+  return cv_threads;
 }
 
 }  // namespace gf

@@ -24,6 +24,7 @@ std::string to_json_line(const ResultRecord& r) {
   j["command"] = r.command ? json(*r.command) : json(nullptr);
   j["e2e_ms"] = r.e2e_ms;
   j["node_ms"] = r.node_ms;
+  if (!r.node_cpu_ms.empty()) j["node_cpu_ms"] = r.node_cpu_ms;
   if (r.iou) {
     j["iou"] = *r.iou;
     j["pixel_precision"] = *r.pixel_precision;
@@ -65,6 +66,7 @@ ResultsFile read_results(const std::string& path) {
       r.command = opt_string(j, "command");
       r.e2e_ms = j.value("e2e_ms", 0.0);
       if (j.contains("node_ms")) r.node_ms = j["node_ms"].get<std::map<std::string, double>>();
+      if (j.contains("node_cpu_ms")) r.node_cpu_ms = j["node_cpu_ms"].get<std::map<std::string, double>>();
       if (j.contains("iou")) {
         r.iou = j["iou"].get<double>();
         r.pixel_precision = j.value("pixel_precision", 0.0);

@@ -52,7 +52,10 @@ Status ResultsWriterNode::process(ProcessContext& ctx) {
   for (const Packet& in : ctx.inputs()) {
     if (in.empty()) continue;
     if (in.origin() > 0 && (origin == 0 || in.origin() < origin)) origin = in.origin();
-    for (const auto& e : in.trace()) r.node_ms[e.node] = e.process_us / 1000.0;
+    for (const auto& e : in.trace()) {
+      r.node_ms[e.node] = e.process_us / 1000.0;
+      if (e.cpu_us >= 0) r.node_cpu_ms[e.node] = e.cpu_us / 1000.0;
+    }
   }
   if (origin > 0) r.e2e_ms = (steady_seconds() - origin) * 1000.0;
   if (ctx.has(kFrame)) {

@@ -135,6 +135,13 @@ TEST_F(CompareCli, P1AndP2InOneCommandAndTheJsonMatchesTheTerminal) {
     EXPECT_GT(p["latency_ms"]["e2e"]["median"].get<double>(), 0.0);
     EXPECT_GE(p["latency_ms"]["e2e"]["max"].get<double>(), p["latency_ms"]["e2e"]["p99"].get<double>());
     EXPECT_GT(p["fps"].get<double>(), 0.0);
+    // Every frame's CPU time was measured: the pipeline's own cost, never more than its wall time in process().
+    const json& cpu = p["latency_ms"]["pipeline_cpu"];
+    ASSERT_TRUE(cpu.is_object()) << p["latency_ms"].dump();
+    EXPECT_EQ(cpu["count"], p["latency_ms"]["pipeline"]["count"]);
+    EXPECT_GT(cpu["median"].get<double>(), 0.0);
+    EXPECT_LE(cpu["median"].get<double>(), p["latency_ms"]["pipeline"]["median"].get<double>() * 1.01 + 0.01);
+    EXPECT_EQ(p["latency_ms"]["nodes_cpu"].size(), p["latency_ms"]["nodes"].size());
   }
   // Easy synthetic hands: P1 separates the six counts well (measured 2026-12-14: 90%+). P2's rules know 1..5 only,
   // so "0" is never right for it.
@@ -157,6 +164,15 @@ TEST_F(CompareCli, P1AndP2InOneCommandAndTheJsonMatchesTheTerminal) {
   EXPECT_EQ(row(t, "  F1 3"), (std::vector<std::string>{f3(p1["per_class"][3]["f1"]), f3(p2["per_class"][3]["f1"])}));
   EXPECT_EQ(row(t, "mask IoU"), (std::vector<std::string>{f3(p1["segmentation"]["iou"]), f3(p2["segmentation"]["iou"])}));
   EXPECT_EQ(row(t, "model"), (std::vector<std::string>{"trained", "-"}));
+  auto ms2 = [](const json& v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.2f", v.get<double>());
+    return std::string(b);
+  };
+  EXPECT_EQ(row(t, "pipeline cpu ms median"), (std::vector<std::string>{ms2(p1["latency_ms"]["pipeline_cpu"]["median"]),
+                                                                       ms2(p2["latency_ms"]["pipeline_cpu"]["median"])}));
+  EXPECT_EQ(row(t, "pipeline ms p99"), (std::vector<std::string>{ms2(p1["latency_ms"]["pipeline"]["p99"]),
+                                                                ms2(p2["latency_ms"]["pipeline"]["p99"])}));
   // McNemar's test on the pair, in both.
   ASSERT_EQ(r["mcnemar"].size(), 1u);
   const json& m = r["mcnemar"][0];
@@ -187,6 +203,8 @@ TEST_F(CompareCli, ReReportsFromItsResultsFileWithTheSameFigures) {
       EXPECT_EQ(x[k], y[k]) << k;
     EXPECT_EQ(x["latency_ms"]["e2e"], y["latency_ms"]["e2e"]);
     EXPECT_EQ(x["latency_ms"]["pipeline"], y["latency_ms"]["pipeline"]);
+    EXPECT_EQ(x["latency_ms"]["pipeline_cpu"], y["latency_ms"]["pipeline_cpu"]);  // --results keeps node_cpu_ms
+    EXPECT_EQ(x["latency_ms"]["nodes_cpu"], y["latency_ms"]["nodes_cpu"]);
     EXPECT_EQ(x["fps"], y["fps"]);
     EXPECT_EQ(y["fps_includes_source"], false);
   }
@@ -211,6 +229,35 @@ TEST_F(CompareCli, ReadsAFileWrittenByResultsWriter) {
   EXPECT_TRUE(r["pipelines"][0]["latency_ms"]["nodes"].contains("p2_rule"));
   EXPECT_EQ(r["dataset"]["classes"], json::parse(R"(["0","1","2","3","4","5"])"));
   EXPECT_TRUE(r["mcnemar"].empty());
+  // `run` measured no CPU time: no figure rather than a made-up one.
+  EXPECT_TRUE(r["pipelines"][0]["latency_ms"]["pipeline_cpu"].is_null());
+  EXPECT_EQ(row(out, "pipeline cpu ms median"), (std::vector<std::string>{"-"})) << out;
+
+  // With --cpu-time every record has each node's CPU time, at most its wall time, and compare reports it.
+  const std::string res_cpu = dir_->str("writer_cpu.jsonl");
+  ASSERT_EQ(gf::test::shell(cli() + "run " + pipe("p2_rules_digits.yaml") + " --cpu-time --set data.path=" + manifest() +
+                                " --set data.classes=[] --set results.path=" + res_cpu + " 2>&1",
+                            out),
+            0)
+      << out;
+  std::ifstream in(res_cpu);
+  std::string line;
+  std::size_t lines = 0;
+  while (std::getline(in, line)) {
+    const json j = json::parse(line);
+    ASSERT_TRUE(j.contains("node_cpu_ms")) << line;
+    EXPECT_EQ(j["node_cpu_ms"].size(), j["node_ms"].size()) << line;
+    for (auto& [node, cpu] : j["node_cpu_ms"].items()) {
+      EXPECT_GE(cpu.get<double>(), 0.0) << node;
+      EXPECT_LE(cpu.get<double>(), j["node_ms"][node].get<double>() + 0.05) << node << " " << line;
+    }
+    ++lines;
+  }
+  EXPECT_EQ(lines, 144u);
+  ASSERT_EQ(gf::test::shell(cli() + "compare " + res_cpu + " --json " + dir_->str("writer_cpu.json") + " 2>&1", out), 0) << out;
+  const json rc = read_json(dir_->str("writer_cpu.json"));
+  ASSERT_TRUE(rc["pipelines"][0]["latency_ms"]["pipeline_cpu"].is_object());
+  EXPECT_EQ(rc["pipelines"][0]["latency_ms"]["pipeline_cpu"]["count"], 144);
 }
 
 // The page in a real browser: it draws its charts, fetches nothing, runs no script.

@@ -542,7 +542,7 @@ TEST(Cli, RejectedPluginStopsBeforeAnythingStarts) {
   int rc = shell(env + kCli + " run " + GF_SOURCE_DIR + "/pipelines/demo_core.yaml 2>&1", out);
   EXPECT_EQ(rc, 2);
   EXPECT_NE(out.find("error: plugin " + std::string(GF_BROKEN_DIR) +
-                     "/wrong_abi/gf_wrong_abi.so has ABI version 999 but this gestureflow expects ABI version 6"),
+                     "/wrong_abi/gf_wrong_abi.so has ABI version 999 but this gestureflow expects ABI version 7"),
             std::string::npos)
       << out;
   EXPECT_NE(out.find("/no_entry/gf_no_entry.so has no entry point 'gf_plugin_entry'"), std::string::npos) << out;

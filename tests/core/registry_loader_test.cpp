@@ -89,7 +89,7 @@ TEST(Loader, RejectsWrongAbiVersion) {
   PluginReport rep = load_plugins(r, {std::string(GF_BROKEN_DIR) + "/wrong_abi"});
   ASSERT_EQ(rep.errors.size(), 1u);
   EXPECT_EQ(rep.errors[0], "plugin " + broken("wrong_abi") +
-                               " has ABI version 999 but this gestureflow expects ABI version 6; rebuild the plugin "
+                               " has ABI version 999 but this gestureflow expects ABI version 7; rebuild the plugin "
                                "against this core");
   EXPECT_TRUE(r.types().empty());
 }

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <functional>
@@ -7,6 +8,8 @@
 #include <mutex>
 #include <set>
 #include <thread>
+
+#include <opencv2/core/utility.hpp>
 
 #include "gf/plugin.hpp"
 #include "test_env.hpp"
@@ -91,6 +94,50 @@ TEST(Scheduler, PacketsCarryTheirPathAndOrigin) {
   EXPECT_EQ(t[3].node, "slow");
   EXPECT_GT(out[4].origin(), before);
   EXPECT_LT(out[4].origin(), steady_seconds());
+}
+
+TEST(Scheduler, CpuTimeIsMeasuredOnlyWhenAskedAndLeavesOutTheWaits) {
+  for (bool cpu_time : {false, true}) {
+    SCOPED_TRACE(cpu_time);
+    auto g = test::graph(chain(5, "2", "sleep_ms: 3"));
+    std::vector<Packet> out;
+    g->observe("out", [&](const Packet& p) { out.push_back(p); });
+    RunOptions opts;
+    opts.cpu_time = cpu_time;
+    ASSERT_TRUE(g->run(opts).ok);
+    ASSERT_EQ(out.size(), 5u);
+    for (const Packet& p : out) {
+      const auto& t = p.trace();
+      ASSERT_EQ(t.size(), 4u);
+      if (!cpu_time) {
+        for (const TraceEntry& e : t) EXPECT_EQ(e.cpu_us, -1.f) << e.node;
+        continue;
+      }
+      for (const TraceEntry& e : t) {
+        EXPECT_GE(e.cpu_us, 0.f) << e.node;
+        EXPECT_LE(e.cpu_us, e.process_us + 50.f) << e.node;  // the clocks are read one after the other
+      }
+      EXPECT_GE(t[2].process_us, 3000.f);
+      EXPECT_LT(t[2].cpu_us, 1500.f);  // 3 ms asleep cost no CPU (measured ≈ 0.02 ms)
+    }
+  }
+}
+
+TEST(Scheduler, OpenCvsThreadsMakeRoomForTheGraphsWorkers) {
+  const int before = cv::getNumThreads();
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  cv::setNumThreads(cores);
+  const int full = cv::getNumThreads();
+  EXPECT_EQ(share_cores_with_opencv(0), full);  // one thread runs every node: OpenCV as it was
+  EXPECT_EQ(share_cores_with_opencv(cores), 1);  // the workers fill the cores
+  EXPECT_EQ(cv::getNumThreads(), 1);
+  cv::setNumThreads(cores);
+  EXPECT_EQ(share_cores_with_opencv(-1), 1);  // -1: one worker per core
+  cv::setNumThreads(cores);
+  EXPECT_EQ(share_cores_with_opencv(1), std::min(full, cores));  // one worker: OpenCV keeps every core
+  cv::setNumThreads(1);
+  EXPECT_EQ(share_cores_with_opencv(1), 1);  // never raised
+  cv::setNumThreads(before);
 }
 
 TEST(Scheduler, InlineModeIsDeterministic) {

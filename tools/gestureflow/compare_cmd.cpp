@@ -473,8 +473,11 @@ ResultRecord record_of(const Packet& p, const std::string& pipeline) {
   r.t = p.timestamp();
   r.pipeline = pipeline;
   if (p.origin() > 0) r.e2e_ms = (steady_seconds() - p.origin()) * 1000.0;
-  for (const auto& t : p.trace())
-    r.node_ms[t.node.rfind(pre, 0) == 0 ? t.node.substr(pre.size()) : t.node] = t.process_us / 1000.0;
+  for (const auto& t : p.trace()) {
+    const std::string node = t.node.rfind(pre, 0) == 0 ? t.node.substr(pre.size()) : t.node;
+    r.node_ms[node] = t.process_us / 1000.0;
+    if (t.cpu_us >= 0) r.node_cpu_ms[node] = t.cpu_us / 1000.0;
+  }
   if (!gs.label.empty()) r.gesture = gs.label;
   r.score = gs.score;
   r.rejected = gs.rejected;
@@ -627,6 +630,7 @@ class Drawer {
 RunOutcome run_live(const SourcePlan& sp, std::vector<Entry*>& live, const CompareArgs& a) {
   RunOutcome out;
   GraphConfig g = merge(sp, live, a.threads);
+  share_cores_with_opencv(a.threads);
   Diagnostics diag;
   validate_graph(g, Registry::global(), diag);
   if (!diag.empty()) throw Failure{kRuntime, "the combined graph is invalid (a bug in compare):\n" + diag.str()};
@@ -740,6 +744,7 @@ RunOutcome run_live(const SourcePlan& sp, std::vector<Entry*>& live, const Compa
     for (Entry* e : live) fs::create_directories(fs::path(a.overlays) / e->name, ec);
   }
   RunOptions ro_opts;
+  ro_opts.cpu_time = true;  // each pipeline's own cost (`pipeline cpu ms`), whatever else shares the cores
   if (a.in_flight > 0) ro_opts.max_in_flight = a.in_flight;  // lockstep (Graph's source gate)
   RunResult rr;
   {
@@ -798,8 +803,8 @@ json figures(const Entry& e, const std::vector<std::string>& classes, const Comp
   std::vector<metrics::Prediction> preds;
   std::map<std::string, std::size_t> reasons;
   std::size_t unlabeled = 0, outside = 0;
-  std::vector<double> e2e, pipe_ms;
-  std::map<std::string, std::vector<double>> node_ms;
+  std::vector<double> e2e, pipe_ms, pipe_cpu_ms;
+  std::map<std::string, std::vector<double>> node_ms, node_cpu_ms;
   bool has_source = false;
   double iou = 0, pp = 0, pr = 0;
   std::size_t masks = 0;
@@ -813,6 +818,14 @@ json figures(const Entry& e, const std::vector<std::string>& classes, const Comp
       else has_source = true;
     }
     pipe_ms.push_back(sum);
+    if (!r.node_cpu_ms.empty()) {
+      double cpu = 0;
+      for (auto& [n, v] : r.node_cpu_ms) {
+        node_cpu_ms[n].push_back(v);
+        if (n != kSourceId) cpu += v;
+      }
+      pipe_cpu_ms.push_back(cpu);
+    }
     if (r.iou) iou += *r.iou, pp += *r.pixel_precision, pr += *r.pixel_recall, ++masks;
     if (!r.truth) {
       ++unlabeled;
@@ -857,10 +870,18 @@ json figures(const Entry& e, const std::vector<std::string>& classes, const Comp
   json nodes = json::object();
   for (auto& [nn, v] : node_ms) nodes[nn] = latency_json(summary_ms(v));
   lat["nodes"] = nodes;
+  // CPU time: only where every record has it (compare's own runs; `run --cpu-time`'s results files)
+  const bool cpu = !pipe_cpu_ms.empty() && pipe_cpu_ms.size() == e.records.size();
+  lat["pipeline_cpu"] = cpu ? latency_json(summary_ms(pipe_cpu_ms)) : json(nullptr);
+  json nodes_cpu = json::object();
+  if (cpu)
+    for (auto& [nn, v] : node_cpu_ms) nodes_cpu[nn] = latency_json(summary_ms(v));
+  lat["nodes_cpu"] = cpu ? nodes_cpu : json(nullptr);
   j["latency_ms"] = lat;
-  double mean_pipe = 0;
-  for (double v : pipe_ms) mean_pipe += v;
-  mean_pipe = pipe_ms.empty() ? 0 : mean_pipe / double(pipe_ms.size());
+  double mean_pipe = 0;  // from the CPU time where measured: what one core of its own would give
+  const std::vector<double>& own = cpu ? pipe_cpu_ms : pipe_ms;
+  for (double v : own) mean_pipe += v;
+  mean_pipe = own.empty() ? 0 : mean_pipe / double(own.size());
   j["fps"] = mean_pipe > 0 ? 1000.0 / mean_pipe : 0.0;
   j["fps_includes_source"] = !e.live && !has_source;  // a results file's records do not say which node is the source
   if (masks)

@@ -102,9 +102,15 @@ Rows summary_rows(const json& rep) {
       row(std::string(k == std::string("iou") ? "mask IoU" : k == std::string("pixel_precision") ? "pixel precision" : "pixel recall"),
           [&](const json& p) { return p["segmentation"].is_null() ? std::string("-") : fmt("%.3f", p["segmentation"][k]); });
   }
-  // The pipeline's own time on a frame first (its nodes' process() times: the same whatever else runs beside it
-  // and in whatever order the pipelines are listed), then end to end in the shared graph (with the waits for the
-  // cores behind the other pipelines' nodes).
+  // The pipeline's own time on a frame first: its nodes' CPU time in process() (the same whatever else runs beside
+  // it and in whatever order the pipelines are listed; "-" for a results file that lacks it), their wall time in
+  // process() (which also counts the waits for a core), then end to end in the shared graph (with the waits behind
+  // the other pipelines' nodes).
+  for (const char* k : {"median", "p95", "p99", "max"})
+    row(std::string("pipeline cpu ms ") + k, [&](const json& p) {
+      const json& c = p["latency_ms"]["pipeline_cpu"];
+      return c.is_null() ? std::string("-") : ms(c[k]);
+    });
   for (const char* k : {"median", "p95", "p99", "max"})
     row(std::string("pipeline ms ") + k, [&](const json& p) { return ms(p["latency_ms"]["pipeline"][k]); });
   for (const char* k : {"median", "p95", "p99", "max"})
@@ -510,13 +516,18 @@ std::string render_compare_html(const nlohmann::ordered_json& rep,
     h << "</table></div>";
     h << "<div><h3>Rejections</h3>" << reasons_svg(p) << "</div>";
     h << "<div><h3>Latency</h3>" << histogram_svg(p["latency_ms"]["e2e_histogram"])
-      << "<table><tr><th>node (ms)</th><th>median</th><th>p95</th><th>p99</th><th>max</th></tr>";
-    auto lrow = [&](const std::string& n, const json& l) {
+      << "<table><tr><th>node (ms)</th><th>median</th><th>p95</th><th>p99</th><th>max</th><th>cpu median</th><th>cpu p99</th></tr>";
+    const json& cpu = p["latency_ms"]["nodes_cpu"];
+    auto lrow = [&](const std::string& n, const json& l, const json* c) {
       h << "<tr><td>" << esc(n) << "</td><td>" << ms(l["median"]) << "</td><td>" << ms(l["p95"]) << "</td><td>" << ms(l["p99"])
-        << "</td><td>" << ms(l["max"]) << "</td></tr>";
+        << "</td><td>" << ms(l["max"]) << "</td><td>" << (c ? ms((*c)["median"]) : "-") << "</td><td>"
+        << (c ? ms((*c)["p99"]) : "-") << "</td></tr>";
     };
-    for (auto& [n, l] : p["latency_ms"]["nodes"].items()) lrow(n, l);
-    lrow("end to end", p["latency_ms"]["e2e"]);
+    for (auto& [n, l] : p["latency_ms"]["nodes"].items())
+      lrow(n, l, cpu.is_object() && cpu.contains(n) ? &cpu[n] : nullptr);
+    const json& pc = p["latency_ms"]["pipeline_cpu"];
+    lrow("pipeline (its nodes)", p["latency_ms"]["pipeline"], pc.is_null() ? nullptr : &pc);
+    lrow("end to end", p["latency_ms"]["e2e"], nullptr);
     h << "</table></div></div>";
     const auto it = images.find(name);
     h << gallery_html(p, pi++, it == images.end() ? nullptr : &it->second);

@@ -155,6 +155,10 @@ int main(int argc, char** argv) {
                   "replace the pipeline's frame source (same id) by whichever source opens it: synth-sequence, "
                   "camera[:DEVICE], video:PATH, dataset:PATH, bag:PATH, or a file/folder (gestureflow plugins lists the sources)");
   run->add_flag("--stats", run_stats, "print per-node latency (median, p99) and per-stream drop counts at the end");
+  bool run_cpu_time = false;
+  run->add_flag("--cpu-time", run_cpu_time,
+                "also measure each node's CPU time per frame (the results file's node_cpu_ms): its own cost, without "
+                "the waits for a core");
   std::string run_robot_video;
   run->add_option("--robot-video", run_robot_video,
                   "write a video of the simulated robot (every node with a robot_video param: the robot backends; "
@@ -352,6 +356,7 @@ int main(int argc, char** argv) {
     if (!gf::cli::prepare(run_file, run_sets, cfg, run_source)) return kExitInvalid;
     if (!run_robot_video.empty() && !gf::cli::set_robot_video(cfg, run_file, run_robot_video)) return kExitInvalid;
     if (run_show && !gf::cli::set_show(cfg, run_file)) return kExitInvalid;
+    gf::share_cores_with_opencv(run_threads >= 0 ? run_threads : cfg.threads);
     gf::Diagnostics diag;
     auto graph = gf::Graph::create(cfg, gf::Registry::global(), diag);
     if (!graph) {
@@ -359,6 +364,7 @@ int main(int argc, char** argv) {
       return kExitRuntime;
     }
     gf::RunOptions opts;
+    opts.cpu_time = run_cpu_time;
     if (run_threads >= 0) opts.threads = run_threads;
     if (run_stall > 0) opts.stall_timeout_s = run_stall;
     if (run_in_flight >= 0) opts.max_in_flight = run_in_flight;

@@ -118,6 +118,7 @@ int soak(const SoakArgs& a) {
     std::cerr << diag.str() << "error: " << a.pipeline << ": the pipeline without its video writers is not valid\n";
     return 2;
   }
+  share_cores_with_opencv(cfg.threads);  // as `run` does
   auto graph = Graph::create(cfg, Registry::global(), diag);
   if (!graph) {
     std::cerr << diag.str();

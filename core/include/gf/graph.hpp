@@ -64,7 +64,16 @@ struct RunOptions {
   /// downstream of it (queued, being processed, or waiting at a join), so a frame's end-to-end time is its own,
   /// not the wait behind frames read ahead. Unset or 0: sources run as far ahead as the queues allow.
   std::optional<int> max_in_flight;
+  /// Also measure each process() call's CPU time on its thread (TraceEntry::cpu_us): a node's own
+  /// cost, without the time its thread waited for a core. Two clock reads more per call (≈ 0.7 µs here).
+  bool cpu_time = false;
 };
+
+/// OpenCV's own thread pool beside the graph's: with `threads` workers on C cores, OpenCV keeps at most
+/// max(1, C − threads + 1) threads (never more than it had), so the two pools do not oversubscribe the cores.
+/// `threads` 0 (one thread runs every node) leaves OpenCV as it is; −1 is one worker per core, as in Graph::run. Process-wide (cv::setNumThreads): call it before
+/// other threads use OpenCV, i.e. before Graph::create. Returns OpenCV's thread count after the call.
+GF_API int share_cores_with_opencv(int threads);
 
 /// What Graph::reconfigure() did: node ids by what happened to them, and the first frame the new graph sees.
 struct SwapReport {

@@ -13,7 +13,7 @@
 #include "gf/registry.hpp"
 #include "gf/version.hpp"
 
-#define GF_PLUGIN_ABI_VERSION 6u  // 2: Plugin API 2 (NodeSpec gained trainer, source_uri, results_sink; PortType is an interned id); 3: RobotState gained z, phase, steps, fallen; 4: ParamSpec gained writes; 5: NodeSpec gained param_rules; 6: TrainContext gained stop
+#define GF_PLUGIN_ABI_VERSION 7u  // 2: Plugin API 2 (NodeSpec gained trainer, source_uri, results_sink; PortType is an interned id); 3: RobotState gained z, phase, steps, fallen; 4: ParamSpec gained writes; 5: NodeSpec gained param_rules; 6: TrainContext gained stop; 7: TraceEntry gained cpu_us
 #define GF_PLUGIN_ENTRY_SYMBOL "gf_plugin_entry"
 
 extern "C" {

@@ -25,6 +25,7 @@ struct ResultRecord {
   std::optional<std::string> command;
   double e2e_ms = 0;                     ///< from the frame entering the graph to this record
   std::map<std::string, double> node_ms;  ///< process() time of every node on the frame's path
+  std::map<std::string, double> node_cpu_ms;  ///< their CPU time, where the run measured it (RunOptions::cpu_time)
   std::optional<double> iou, pixel_precision, pixel_recall;  ///< mask vs ground truth, where both exist
 };
 

@@ -120,7 +120,8 @@ struct RobotState {
 /// One node's share of a frame's path through the graph.
 struct TraceEntry {
   std::string node;
-  float process_us = 0;
+  float process_us = 0;  ///< wall time in process()
+  float cpu_us = -1;     ///< the calling thread's CPU time in process(); -1 unless RunOptions::cpu_time
 };
 
 /// Which PortType a C++ payload type travels as. Built-in types are fixed; plugins declare theirs with
@@ -184,7 +185,8 @@ class Packet {
     return p;
   }
 
-  /// Where the frame has been: the nodes on its path so far with their process() time. Set by the runtime.
+  /// Where the frame has been: the nodes on its path so far with their process() time (and CPU time, when the run
+  /// measures it). Set by the runtime.
   GF_API const std::vector<TraceEntry>& trace() const;
   /// Steady-clock time (s) at which the frame entered the graph (its source emitted it); 0 if unknown.
   double origin() const { return origin_; }

@@ -83,6 +83,15 @@ done
 if [ $no_build = 0 ]; then
   echo "sanitize: building ${targets[*]} in $BUILD"
   cmake --build "$BUILD" --target "${targets[@]}" -- -j "${JOBS:-$(nproc)}" | tail -1
+  if [ $mode = thread ]; then
+    # A plugin this run did not build but an earlier one did is older than the core it would load into: after a
+    # change to the core it has the old ABI, and the command refuses to start beside a rejected plugin. Drop it.
+    core=$(ls "$BUILD"/lib/libgestureflow_core.so.*.* 2>/dev/null | head -1)
+    if [ -n "$core" ]; then
+      find "$BUILD/lib/gestureflow/plugins" -name '*.so' ! -newer "$core" -print -delete 2>/dev/null |
+        sed 's/^/sanitize: dropped a plugin older than the core (not built by this run): /'
+    fi
+  fi
 fi
 [ $build_only = 1 ] && exit 0
 # Full unwinding on malloc: fast unwinding leaves frames of third-party libraries unnamed, so suppressions miss.

@@ -1,5 +1,6 @@
 #include "binary_ops.hpp"
 
+#include <algorithm>
 #include <cstring>
 
 #if defined(__SSE2__)
@@ -31,27 +32,25 @@ void row_bits(const uchar* p, int w, std::uint64_t* bits) {
   for (; x < w; ++x)
     if (p[x]) bits[x / 64] |= std::uint64_t{1} << (x % 64);
 }
-inline int find_root(std::vector<int>& parent, int i) {
-  while (parent[static_cast<std::size_t>(i)] != i) {
-    int& p = parent[static_cast<std::size_t>(i)];
-    p = parent[static_cast<std::size_t>(p)];  // path halving
-    i = p;
-  }
-  return i;
-}
 }  // namespace
 
 void RunComponents::build(const cv::Mat& mask) {
   CV_Assert(mask.type() == CV_8UC1);
-  runs.clear();
   comps.clear();
-  parent.clear();
   const int w = mask.cols, words = (w + 63) / 64;
   bits.resize(static_cast<std::size_t>(words));
-  std::size_t prev_begin = 0, prev_end = 0;  // the runs of the row above
+  // At most (w + 1) / 2 runs a row: the buffers take the whole mask's worst case (without writing it: NoInitAllocator),
+  // are written by index, and are cut to the runs found at the end.
+  const std::size_t cap = static_cast<std::size_t>(mask.rows) * static_cast<std::size_t>((w + 1) / 2);
+  runs.resize(cap);
+  parent.resize(cap);
+  Run* R = runs.data();
+  int* P = parent.data();
+  int n = 0;
+  int prev_begin = 0, prev_end = 0;  // the runs of the row above
   for (int y = 0; y < mask.rows; ++y) {
     const uchar* p = mask.ptr<uchar>(y);
-    const std::size_t row_begin = runs.size();
+    const int row_begin = n;
     // The runs from the row's bits: each change between neighbouring bits starts or ends one, in turn.
     row_bits(p, w, bits.data());
     bool in = false;
@@ -64,44 +63,53 @@ void RunComponents::build(const cv::Mat& mask) {
         if (!in) {
           x0 = x;
         } else {
-          const int i = static_cast<int>(runs.size());
-          runs.push_back({y, x0, x, 0});
-          parent.push_back(i);
+          R[n] = {y, x0, x, 0};
+          P[n] = n;
+          ++n;
         }
         in = !in;
       }
       carry = b >> 63;
     }
     if (in) {
-      const int i = static_cast<int>(runs.size());
-      runs.push_back({y, x0, w, 0});
-      parent.push_back(i);
+      R[n] = {y, x0, w, 0};
+      P[n] = n;
+      ++n;
     }
-    const std::size_t row_end = runs.size();
+    const int row_end = n;
     // Join this row's runs with those above that touch them, 8-connected: [b0, b1) touches [a0, a1) when
-    // b1 >= a0 and b0 <= a1.
+    // b1 >= a0 and b0 <= a1. A union keeps the smaller root; i's own root is followed as it goes (only this loop
+    // changes it), the other side's found by path halving.
     if (prev_end > prev_begin) {
-      std::size_t j = prev_begin;
-      for (std::size_t i = row_begin; i < row_end; ++i) {
-        while (j < prev_end && runs[j].x1 < runs[i].x0) ++j;
-        for (std::size_t k = j; k < prev_end && runs[k].x0 <= runs[i].x1; ++k) {
-          const int a = find_root(parent, static_cast<int>(i)), b = find_root(parent, static_cast<int>(k));
-          if (a < b)
-            parent[static_cast<std::size_t>(b)] = a;
-          else if (b < a)
-            parent[static_cast<std::size_t>(a)] = b;
+      int j = prev_begin;
+      for (int i = row_begin; i < row_end; ++i) {
+        const int b0 = R[i].x0, b1 = R[i].x1;
+        while (j < prev_end && R[j].x1 < b0) ++j;
+        int ri = i;
+        for (int k = j; k < prev_end && R[k].x0 <= b1; ++k) {
+          int rk = k;
+          while (P[rk] != rk) rk = P[rk] = P[P[rk]];
+          if (rk < ri) {
+            P[ri] = rk;
+            ri = rk;
+          } else if (rk > ri) {
+            P[rk] = ri;
+          }
         }
       }
     }
     prev_begin = row_begin;
     prev_end = row_end;
   }
-  // A root is its set's first run (unions keep the smaller index), so numbering the roots in run order numbers the
-  // components by their first run, and every run after its root finds the root's number set.
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    Run& r = runs[i];
-    const int root = find_root(parent, static_cast<int>(i));
-    if (root == static_cast<int>(i)) {
+  runs.resize(static_cast<std::size_t>(n));
+  parent.resize(static_cast<std::size_t>(n));
+  // A root is its set's first run (unions keep the smaller index) and every parent link points to a smaller index,
+  // so in run order a run's parent already has its root's component number: roots number the components by their
+  // first run.
+  for (int i = 0; i < n; ++i) {
+    Run& r = R[i];
+    const int up = P[i];
+    if (up == i) {
       r.comp = static_cast<int>(comps.size());
       Component c;
       c.x0 = c.first_x = r.x0;
@@ -109,7 +117,7 @@ void RunComponents::build(const cv::Mat& mask) {
       c.y0 = c.y1 = r.y;
       comps.push_back(c);
     } else {
-      r.comp = runs[static_cast<std::size_t>(root)].comp;
+      r.comp = R[up].comp;
     }
     Component& c = comps[static_cast<std::size_t>(r.comp)];
     const int len = r.x1 - r.x0;
@@ -124,8 +132,12 @@ void RunComponents::build(const cv::Mat& mask) {
 
 void RunComponents::paint(int c, cv::Mat& out, cv::Size size) const {
   zero_mask(out, size);
-  for (const Run& r : runs)
-    if (r.comp == c) std::memset(out.ptr<uchar>(r.y) + r.x0, 255, static_cast<std::size_t>(r.x1 - r.x0));
+  if (c < 0 || c >= static_cast<int>(comps.size())) return;
+  // Only the rows the component spans: the runs are in row order.
+  const Component& k = comps[static_cast<std::size_t>(c)];
+  auto it = std::lower_bound(runs.begin(), runs.end(), k.y0, [](const Run& r, int y) { return r.y < y; });
+  for (; it != runs.end() && it->y <= k.y1; ++it)
+    if (it->comp == c) std::memset(out.ptr<uchar>(it->y) + it->x0, 255, static_cast<std::size_t>(it->x1 - it->x0));
 }
 
 void binary_median(const cv::Mat& mask, cv::Mat& out, int k, GateScratch* s) {

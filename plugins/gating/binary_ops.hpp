@@ -1,11 +1,35 @@
 #pragma once
 // Fast operations on 0/255 masks, each identical in result to the plain OpenCV call it replaces (tests prove it).
 #include <cstdint>
+#include <memory>
+#include <new>
+#include <utility>
 #include <vector>
 
 #include <opencv2/core.hpp>
 
 namespace gf {
+
+/// An allocator whose resize() leaves new elements of a trivial type uninitialised (default-, not value-initialised),
+/// for buffers that are sized for the worst case and then written by index.
+template <class T>
+struct NoInitAllocator : std::allocator<T> {
+  template <class U>
+  struct rebind {
+    using other = NoInitAllocator<U>;
+  };
+  NoInitAllocator() = default;
+  template <class U>
+  NoInitAllocator(const NoInitAllocator<U>&) noexcept {}
+  template <class U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <class U, class... A>
+  void construct(U* p, A&&... a) {
+    ::new (static_cast<void*>(p)) U(std::forward<A>(a)...);
+  }
+};
 
 /// The 8-connected components of a mask's on (non-zero) pixels as runs: each row's spans of on pixels, the spans
 /// of neighbouring rows that touch (8-connectivity) joined by union-find. The work is one word-wise scan of the mask
@@ -24,9 +48,9 @@ struct RunComponents {
     std::int64_t sum_x = 0, sum_y = 0;             ///< sums of the pixels' coordinates (exact)
     cv::Rect box() const { return {x0, y0, x1 - x0 + 1, y1 - y0 + 1}; }
   };
-  std::vector<Run> runs;
+  std::vector<Run, NoInitAllocator<Run>> runs;
   std::vector<Component> comps;
-  std::vector<int> parent;  ///< union-find over the runs (scratch)
+  std::vector<int, NoInitAllocator<int>> parent;  ///< union-find over the runs (scratch)
   std::vector<std::uint64_t> bits;  ///< a row of the mask as bits (scratch)
 
   /// Finds the components of `mask` (CV_8UC1), replacing what an earlier call found; the buffers are kept.

@@ -148,10 +148,10 @@ add_executable(compare_tests core/test_env.cpp io/io_env.cpp compare/compare_tes
 target_include_directories(compare_tests PRIVATE core io ${PROJECT_SOURCE_DIR}/tools/gestureflow)
 target_link_libraries(compare_tests PRIVATE gestureflow_testing nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
 gf_test_definitions(compare_tests)
+# BenchRobust.* runs the robust pipeline (gf_robust; the command brings the bench's robust reference module), under
+# ThreadSanitizer too, whose build has the robust plugin for robust_tests anyway.
 add_dependencies(compare_tests gestureflow gf_basic gf_sources gf_video gf_synth gf_sinks gf_skin gf_gating gf_features
-  gf_classifiers)
-# BenchRobust.* runs the robust pipeline. Not added as a dependency: the ThreadSanitizer build of compare_tests (for
-# its CompareCli.* and BenchCli.* suites) would then compile the robust plugin too; the normal and ASan builds have it.
+  gf_classifiers gf_robust)
 gtest_discover_tests(compare_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # Gestures to commands, and the robot backends.

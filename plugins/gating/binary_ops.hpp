@@ -66,6 +66,19 @@ struct GateScratch {
   RunComponents runs;
 };
 
+/// A `size` image of `type` in `store`'s memory: a scratch image whose size changes from call to call without an
+/// allocation each time. `store` grows (to 1.5 times what is asked) when it is too small or of another type and never
+/// shrinks. The image is continuous, its pixels undefined; it shares `store`'s buffer and reference count, so it stays
+/// valid after `store` is gone, and the next call on the same `store` hands out the same memory again. It is a view
+/// of `store` (Mat::isSubmatrix): a function that reads past an image's edge into its parent when not told otherwise
+/// (cv::copyMakeBorder, OpenCV's filters) must get BORDER_ISOLATED, or it reads `store`'s other bytes.
+inline cv::Mat scratch_image(cv::Mat& store, cv::Size size, int type) {
+  const int n = size.width * size.height;
+  if (n <= 0) return cv::Mat(size, type);
+  if (store.empty() || store.type() != type || static_cast<int>(store.total()) < n) store.create(1, n + n / 2, type);
+  return store.colRange(0, n).reshape(0, size.height);
+}
+
 /// `m` as a `size` 8-bit mask of zeros, in its own buffer when that has the size already.
 inline void zero_mask(cv::Mat& m, cv::Size size) {
   m.create(size, CV_8UC1);

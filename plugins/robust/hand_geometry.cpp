@@ -4,6 +4,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "binary_ops.hpp"
+
 namespace gf::robust {
 
 namespace {
@@ -11,9 +13,11 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 // Inscribed circle: the maximum of the distance transform (the crop edge counts as background).
-bool palm_of(const cv::Mat& region, cv::Point2d& c, double& r) {
-  cv::Mat padded, dt;
-  cv::copyMakeBorder(region, padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, cv::Scalar(0));
+bool palm_of(const cv::Mat& region, cv::Point2d& c, double& r, GeometryScratch& s) {
+  const cv::Size size(region.cols + 2, region.rows + 2);
+  cv::Mat padded = scratch_image(s.padded, size, CV_8UC1), dt = scratch_image(s.dt, size, CV_32F);
+  // Isolated: a region that is a view of a larger buffer (scratch_image) must not take its parent's pixels as border.
+  cv::copyMakeBorder(region, padded, 1, 1, 1, 1, cv::BORDER_CONSTANT | cv::BORDER_ISOLATED, cv::Scalar(0));
   cv::distanceTransform(padded, dt, cv::DIST_L2, cv::DIST_MASK_5);
   double mx = 0;
   cv::Point at;
@@ -26,10 +30,13 @@ bool palm_of(const cv::Mat& region, cv::Point2d& c, double& r) {
 
 }  // namespace
 
-bool analyse_region(cv::Mat& region, cv::Point offset, cv::Size image, const GeometryParams& p, HandPose& pose) {
+bool analyse_region(cv::Mat& region, cv::Point offset, cv::Size image, const GeometryParams& p, HandPose& pose,
+                    GeometryScratch* scratch) {
+  GeometryScratch local;
+  GeometryScratch& S = scratch ? *scratch : local;
   cv::Point2d c;
   double r = 0;
-  if (!palm_of(region, c, r)) return false;
+  if (!palm_of(region, c, r, S)) return false;
   // Where the region meets the image border: the side with the most pixels.
   struct Side {
     double n = 0, sx = 0, sy = 0;
@@ -76,14 +83,18 @@ bool analyse_region(cv::Mat& region, cv::Point offset, cv::Size image, const Geo
       }
   }
   if (cut) {
-    cv::Mat labels;
+    cv::Mat labels = scratch_image(S.labels, region.size(), CV_32S);
     // (the entry is measured again on the cut hand below)
     cv::connectedComponents(region, labels, 8, CV_32S);
     const int keep = labels.at<int>(cv::Point(static_cast<int>(c.x), static_cast<int>(c.y)));
-    if (keep > 0) region = (labels == keep) & region;
+    if (keep > 0) {  // only the part joined to the palm: (labels == keep) & region, in region's own pixels
+      cv::Mat joined = scratch_image(S.keep, region.size(), CV_8UC1);
+      cv::compare(labels, keep, joined, cv::CMP_EQ);
+      cv::bitwise_and(joined, region, region);
+    }
     cv::Point2d c2;
     double r2 = 0;
-    if (palm_of(region, c2, r2)) c = c2, r = r2;
+    if (palm_of(region, c2, r2, S)) c = c2, r = r2;
   }
   // Border contact left after the cut, on the side the arm entered by: ~0 for a hand cut at the wrist; wide for a
   // wall or a desk, which the cut hardly changes.

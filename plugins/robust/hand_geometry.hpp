@@ -39,9 +39,17 @@ struct GeometryParams {
   double min_run_ratio = 0.12;    ///< a crossing run must be at least this many palm radii long (arc)
 };
 
+/// Buffers analyse_region() works in, kept by a caller between frames (HandSelect, SkinAdaptive's hand score,
+/// HandShapeFeatures), so no frame allocates them again; grown to the largest region seen (scratch_image).
+struct GeometryScratch {
+  cv::Mat padded, dt, labels, keep;
+};
+
 /// Palm and arm direction of a region mask (CV_8UC1 0/255, image-sized or a crop at `offset` of an image of `image`
-/// size), the wrist cut applied in place to `region`. Returns false for an empty region.
-bool analyse_region(cv::Mat& region, cv::Point offset, cv::Size image, const GeometryParams& p, HandPose& pose);
+/// size), the wrist cut applied in place to `region` (its own pixels: the Mat keeps its buffer). Returns false for an
+/// empty region. `scratch` may be null (buffers of its own).
+bool analyse_region(cv::Mat& region, cv::Point offset, cv::Size image, const GeometryParams& p, HandPose& pose,
+                    GeometryScratch* scratch = nullptr);
 
 /// Runs of set pixels along the circle of `radius` px around `c`, leaving out `exclude_deg` around `arm_dir`;
 /// runs shorter than `min_run` px of arc are not counted.

@@ -26,11 +26,18 @@ const ParamSchema<HandSelectParams>& HandSelectParams::schema() {
 }
 
 std::vector<HandCandidate> select_hands(const cv::Mat& skin_in, const std::vector<cv::Rect>& faces, const HandSelectParams& p,
-                                        const HandPose* prev, std::string& reject) {
+                                        const HandPose* prev, std::string& reject, SelectScratch* scratch) {
+  SelectScratch local;
+  SelectScratch& S = scratch ? *scratch : local;
+  // A crop slot's buffer (scratch_image), at most six candidates a step.
+  auto slot = [](std::vector<cv::Mat>& slots, std::size_t i, cv::Size size) {
+    if (slots.size() <= i) slots.resize(i + 1);
+    return scratch_image(slots[i], size, CV_8UC1);
+  };
   if (p.work_width > 0 && skin_in.cols > p.work_width) {
     // Choose at work_width, then scale the chosen hands back up.
     const double k = static_cast<double>(p.work_width) / skin_in.cols;
-    cv::Mat small;
+    cv::Mat& small = S.small;
     cv::resize(skin_in, small, cv::Size(), k, k, cv::INTER_AREA);
     cv::threshold(small, small, 127, 255, cv::THRESH_BINARY);
     std::vector<cv::Rect> sf;
@@ -45,15 +52,19 @@ std::vector<HandCandidate> select_hands(const cv::Mat& skin_in, const std::vecto
       prev_small.palm *= k;
       prev_small.radius *= k;
     }
-    auto out = select_hands(small, sf, q, prev ? &prev_small : nullptr, reject);
+    auto out = select_hands(small, sf, q, prev ? &prev_small : nullptr, reject, &S);
     const cv::Rect image(0, 0, skin_in.cols, skin_in.rows);
-    for (auto& c : out) {
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      HandCandidate& c = out[i];
       const cv::Rect big = cv::Rect(static_cast<int>(c.box.x / k), static_cast<int>(c.box.y / k),
                                     static_cast<int>(std::ceil(c.box.width / k)), static_cast<int>(std::ceil(c.box.height / k))) & image;
-      cv::Mat up;
+      cv::Mat up = scratch_image(S.up, big.size(), CV_8UC1), on = scratch_image(S.skin_on, big.size(), CV_8UC1);
       cv::resize(c.crop, up, big.size(), 0, 0, cv::INTER_LINEAR);
-      // Back on the full-size mask: the scaled hand's pixels that are skin there.
-      c.crop = (up > 127) & (skin_in(big) > 0);
+      // Back on the full-size mask: the scaled hand's pixels that are skin there, (up > 127) & (skin > 0).
+      cv::compare(up, 127, up, cv::CMP_GT);
+      cv::compare(skin_in(big), 0, on, cv::CMP_GT);
+      c.crop = slot(S.big, i, big.size());
+      cv::bitwise_and(up, on, c.crop);
       c.box = big;
       c.area = cv::countNonZero(c.crop);
       c.pose.palm /= k;
@@ -61,9 +72,10 @@ std::vector<HandCandidate> select_hands(const cv::Mat& skin_in, const std::vecto
     }
     return out;
   }
-  cv::Mat skin = skin_in.clone();
+  cv::Mat& skin = S.skin;
+  skin_in.copyTo(skin);
   for (auto& f : faces) skin(face_and_neck(f, skin.size())).setTo(0);
-  cv::Mat labels, stats, centroids;
+  cv::Mat &labels = S.labels, &stats = S.stats, &centroids = S.centroids;
   const int n = components_with_stats(skin, labels, stats, centroids);
   const double image_area = static_cast<double>(skin.total());
   std::vector<int> big;
@@ -83,12 +95,14 @@ std::vector<HandCandidate> select_hands(const cv::Mat& skin_in, const std::vecto
   GeometryParams g;
   g.cut = p.cut;
   std::vector<HandCandidate> cands;
-  for (int i : big) {
+  for (std::size_t b = 0; b < big.size(); ++b) {
+    const int i = big[b];
     HandCandidate c;
     c.box = cv::Rect(stats.at<int>(i, cv::CC_STAT_LEFT), stats.at<int>(i, cv::CC_STAT_TOP), stats.at<int>(i, cv::CC_STAT_WIDTH),
                      stats.at<int>(i, cv::CC_STAT_HEIGHT));
-    c.crop = labels(c.box) == i;
-    if (!analyse_region(c.crop, c.box.tl(), skin.size(), g, c.pose)) continue;
+    c.crop = slot(S.crops, b, c.box.size());
+    cv::compare(labels(c.box), i, c.crop, cv::CMP_EQ);  // labels(box) == i
+    if (!analyse_region(c.crop, c.box.tl(), skin.size(), g, c.pose, &S.geometry)) continue;
     c.area = cv::countNonZero(c.crop);
     if (c.area <= 0) continue;
     const double palm_share = 3.14159265358979 * c.pose.radius * c.pose.radius / c.area;

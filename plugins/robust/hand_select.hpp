@@ -31,8 +31,17 @@ struct HandCandidate {
   double area = 0;
 };
 
-/// The whole step on one mask (what the node runs; `prev` is the previous hand for tracking, may be null).
+/// Buffers select_hands() works in, kept by a caller between frames (HandSelect, SkinAdaptive's hand score) so that
+/// no frame allocates them again. The candidates' crops live in them: valid until the next call with the same scratch.
+struct SelectScratch {
+  cv::Mat small, skin, labels, stats, centroids, up, skin_on;
+  std::vector<cv::Mat> crops, big;  ///< a candidate's crop per slot, at the work size and scaled back up
+  GeometryScratch geometry;
+};
+
+/// The whole step on one mask (what the node runs; `prev` is the previous hand for tracking, may be null; `scratch`
+/// may be null: buffers of its own).
 std::vector<HandCandidate> select_hands(const cv::Mat& skin, const std::vector<cv::Rect>& faces, const HandSelectParams& p,
-                                        const HandPose* prev, std::string& reject);
+                                        const HandPose* prev, std::string& reject, SelectScratch* scratch = nullptr);
 
 }  // namespace gf::robust

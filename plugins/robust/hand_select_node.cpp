@@ -35,9 +35,10 @@ Status HandSelectNode::process(ProcessContext& ctx) {
   std::vector<cv::Rect> faces;
   if (ctx.has(kFaces)) faces = ctx.in(kFaces).boxes;
   std::string reject;
-  auto cands = select_hands(skin, faces, p_, p_.track && have_prev_ ? &prev_ : nullptr, reject);
+  auto cands = select_hands(skin, faces, p_, p_.track && have_prev_ ? &prev_ : nullptr, reject, &scratch_);
   Mask hand;
-  hand.mask = cv::Mat::zeros(skin.size(), CV_8UC1);
+  hand.mask = hands_.get(skin.size(), CV_8UC1);
+  hand.mask.setTo(0);
   HandRegions regions;
   regions.image_size = skin.size();
   HandPoses poses;

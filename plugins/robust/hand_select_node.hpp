@@ -11,6 +11,7 @@
 // Outputs: MASK (Mask: the cut hand, holes kept), REGIONS (HandRegions: contour, box, centroid, area),
 //          POSES (HandPoses: palm, radius, arm direction, score, fingers, side)
 #include "faces.hpp"
+#include "gf/image_pool.hpp"
 #include "gf/param_schema.hpp"
 #include "hand_select.hpp"
 
@@ -32,6 +33,8 @@ class HandSelectNode : public Node {
   GeometryParams g_;
   bool have_prev_ = false;
   HandPose prev_;
+  SelectScratch scratch_;  // kept between frames: a warm node allocates no image but OpenCV's own scratch
+  ImagePool hands_;
 };
 
 }  // namespace gf::robust

@@ -6,6 +6,8 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/objdetect.hpp>
 
+#include "binary_ops.hpp"
+
 namespace gf::robust {
 
 namespace {
@@ -32,7 +34,8 @@ Features hand_shape_features(const cv::Mat& hand_mask, const HandPose& pose, con
   cv::Rect box = cv::boundingRect(hand_mask);
   // The outer contours (the rotated box and the extents read them).
   std::vector<std::vector<cv::Point>> outer;
-  if (box.area() > 0) cv::findContours(hand_mask(box).clone(), outer, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE, box.tl());
+  // (findContours leaves its input as it is since OpenCV 3.2: it traces a bordered copy of its own)
+  if (box.area() > 0) cv::findContours(hand_mask(box), outer, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE, box.tl());
   cv::Matx23d rot(1, 0, 0, 0, 1, 0);
   if (p.frame == "arm_box") {
     const double ang = std::atan2(pose.arm_dir.y, pose.arm_dir.x) * 180 / kPi - 90;  // arm -> (0, 1)
@@ -153,26 +156,29 @@ Status HandShapeFeaturesNode::process(ProcessContext& ctx) {
     return Status::ok();
   }
   const HandRegion& reg = regions.regions[idx];
-  cv::Mat mask;
+  // The node's own images, kept between frames (every pixel written before it is read).
+  cv::Mat& mask = mask_;
+  mask.create(regions.image_size, CV_8UC1);
+  mask.setTo(0);
   if (ctx.has(kMask)) {
     // Only this region's pixels (another hand may share the mask), within its box.
     const cv::Rect b = reg.box & cv::Rect(0, 0, regions.image_size.width, regions.image_size.height);
-    cv::Mat inside = cv::Mat::zeros(b.size(), CV_8UC1);
+    cv::Mat inside = scratch_image(inside_, b.size(), CV_8UC1);
+    inside.setTo(0);
     cv::drawContours(inside, std::vector<std::vector<cv::Point>>{reg.contour}, 0, cv::Scalar(255), cv::FILLED, cv::LINE_8,
                      cv::noArray(), INT_MAX, -b.tl());
-    mask = cv::Mat::zeros(regions.image_size, CV_8UC1);
     cv::Mat roi = mask(b);
     cv::bitwise_and(ctx.in(kMask).mask(b), inside, roi);
   } else {
-    mask = cv::Mat::zeros(regions.image_size, CV_8UC1);
     cv::drawContours(mask, std::vector<std::vector<cv::Point>>{reg.contour}, 0, cv::Scalar(255), cv::FILLED);
   }
   HandPose pose;
   if (ctx.has(kPoses) && ctx.in(kPoses).hands.size() > idx) {
     pose = ctx.in(kPoses).hands[idx];
   } else {
-    cv::Mat crop = mask(reg.box).clone();
-    if (!analyse_region(crop, reg.box.tl(), mask.size(), GeometryParams{}, pose)) {
+    cv::Mat crop = scratch_image(crop_, reg.box.size(), CV_8UC1);
+    mask(reg.box).copyTo(crop);
+    if (!analyse_region(crop, reg.box.tl(), mask.size(), GeometryParams{}, pose, &geometry_)) {
       Features f;
       f.reject_reason = "no_hand";
       ctx.emit(kFeatures, std::move(f));
@@ -182,7 +188,10 @@ Status HandShapeFeaturesNode::process(ProcessContext& ctx) {
     crop.copyTo(mask(reg.box));
   }
   cv::Mat gray;
-  if (ctx.has(kFrame)) cv::cvtColor(ctx.in(kFrame).bgr, gray, cv::COLOR_BGR2GRAY);
+  if (ctx.has(kFrame)) {
+    cv::cvtColor(ctx.in(kFrame).bgr, gray_, cv::COLOR_BGR2GRAY);
+    gray = gray_;
+  }
   ctx.emit(kFeatures, hand_shape_features(mask, pose, p_, gray));
   return Status::ok();
 }

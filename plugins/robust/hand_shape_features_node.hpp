@@ -45,6 +45,9 @@ class HandShapeFeaturesNode : public Node {
 
  private:
   HandShapeParams p_;
+  // Kept between frames: the hand's mask, its box's filled contour, a crop to analyse, the grey frame.
+  cv::Mat mask_, inside_, crop_, gray_;
+  GeometryScratch geometry_;
 };
 
 }  // namespace gf::robust

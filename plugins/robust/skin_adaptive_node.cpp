@@ -152,12 +152,12 @@ Status SkinAdaptiveNode::open(const Params& params) {
 
 namespace {
 // The best hand score a mask holds (0: none).
-double hand_score(const cv::Mat& mask, const std::vector<cv::Rect>& faces) {
+double hand_score(const cv::Mat& mask, const std::vector<cv::Rect>& faces, SelectScratch& scratch) {
   HandSelectParams hp;
   hp.track = false;
   hp.work_width = 160;  // a hypothesis is judged on a coarse mask
   std::string why;
-  const auto c = select_hands(mask, faces, hp, nullptr, why);
+  const auto c = select_hands(mask, faces, hp, nullptr, why, &scratch);
   return c.empty() ? 0.0 : c.front().pose.score;
 }
 }  // namespace
@@ -208,7 +208,7 @@ Status SkinAdaptiveNode::process(ProcessContext& ctx) {
     // Colour hypotheses of the person's skin, each judged by the hand its mask holds.
     hysteresis_mask(score, lo, hi, mask, &scratch_);
     blank_faces(mask);
-    double best = hand_score(mask, faces);
+    double best = hand_score(mask, faces, select_);
     const std::vector<cv::Vec3d> px = sample_chroma(ycrcb, mask, 3000);
     if (static_cast<int>(px.size()) >= ap_.min_samples && p_.clusters > 0) {
       cv::Mat data(static_cast<int>(px.size()), 3, CV_32F), labels, centres;
@@ -241,7 +241,7 @@ Status SkinAdaptiveNode::process(ProcessContext& ctx) {
         score_map(ycrcb, prior_, &h, ap_, p_.min_luma, s, &scratch_);
         hysteresis_mask(s, lo, hi, m, &scratch_);
         blank_faces(m);
-        const double sc = hand_score(m, faces);
+        const double sc = hand_score(m, faces, select_);
         if (sc > best) {
           best = sc;
           chosen = c;

@@ -20,6 +20,7 @@
 #include "faces.hpp"
 #include "gf/param_schema.hpp"
 #include "gf/image_pool.hpp"
+#include "hand_select.hpp"
 #include "skin_bayes.hpp"
 
 namespace gf::robust {
@@ -54,10 +55,11 @@ class SkinAdaptiveNode : public Node {
   PersonModel person_;
   std::string last_source_;
   // Kept between frames, so a warm node allocates no image: the work-size images, a score and mask per colour group,
-  // the hysteresis' and the table's buffers, and pools for the two full-size outputs.
+  // the hysteresis' and the table's buffers, the hand score's, and pools for the two full-size outputs.
   cv::Mat small_, ycrcb_, score_, mask_, where_, up_;
   std::vector<cv::Mat> hyp_score_, hyp_mask_;
   SkinScratch scratch_;
+  SelectScratch select_;  // the hand score's (select_hands at 160 px)
   ImagePool masks_, scores_;
 };
 

@@ -154,6 +154,42 @@ TEST(BinaryOps, RunComponentsAreTheLabellingsComponents) {
 // component alone: the same points in the same order from the same start, whether the other components are in the
 // mask or not. Speckle of every density (borders of single pixels, diagonal steps, one-pixel-wide spurs traced
 // out and back), blobs cut by every image border, a one-row and a one-column mask, an all-on mask, a lone pixel.
+TEST(BinaryOps, AScratchImageReusesItsStoreAndOutlivesIt) {
+  cv::Mat store;
+  cv::Mat a = scratch_image(store, {40, 30}, CV_32S);
+  ASSERT_EQ(a.size(), cv::Size(40, 30));
+  EXPECT_EQ(a.type(), CV_32S);
+  EXPECT_TRUE(a.isContinuous());
+  EXPECT_EQ(store.total(), 1800u);  // 1.5 times the first request
+  const uchar* memory = store.data;
+  // Smaller or up to the store's size: the same memory, no allocation.
+  cv::Mat b = scratch_image(store, {20, 50}, CV_32S);
+  EXPECT_EQ(b.data, memory);
+  EXPECT_EQ(b.size(), cv::Size(20, 50));
+  EXPECT_TRUE(b.isContinuous());
+  cv::Mat c = scratch_image(store, {45, 40}, CV_32S);
+  EXPECT_EQ(c.data, memory);
+  // Larger, or another type: a new store (the views handed out before keep the old memory alive).
+  a.setTo(7);
+  cv::Mat d = scratch_image(store, {60, 40}, CV_32S);
+  EXPECT_NE(d.data, memory);
+  EXPECT_EQ(cv::countNonZero(a != 7), 0);
+  cv::Mat e = scratch_image(store, {10, 10}, CV_8UC1);
+  EXPECT_EQ(store.type(), CV_8UC1);
+  EXPECT_EQ(e.type(), CV_8UC1);
+  // A view outlives its store.
+  e.setTo(3);
+  store.release();
+  EXPECT_EQ(cv::countNonZero(e != 3), 0);
+  EXPECT_TRUE(scratch_image(store, {0, 0}, CV_8UC1).empty());
+  // OpenCV writes into a view of the right size and type without reallocating it.
+  cv::Mat f = scratch_image(store, {16, 8}, CV_8UC1);
+  const uchar* before = f.data;
+  cv::compare(cv::Mat(8, 16, CV_8UC1, cv::Scalar(9)), 5, f, cv::CMP_GT);
+  EXPECT_EQ(f.data, before);
+  EXPECT_EQ(cv::countNonZero(f), 128);
+}
+
 TEST(BinaryOps, TheOuterBorderFromTheFirstPixelIsFindContoursExternalContour) {
   cv::RNG rng(41);
   std::vector<cv::Mat> masks = speckle_masks(rng, 60, {180, 140}, 3);

@@ -234,6 +234,76 @@ TEST(HandSelect, TheHandWinsOverABiggerBlobADeskAndAFace) {
   EXPECT_EQ(why, "too_small");
 }
 
+// A caller's kept SelectScratch (HandSelect, SkinAdaptive's hand score): over rendered masks of every size and
+// setting, with the buffers dirty from the frames before, the candidates are a fresh call's exactly (crops, boxes,
+// poses), and once warm the scratch stops growing. The crops are views of the scratch's buffers: the palm's border
+// must not be read from a neighbouring crop (a first version did: copyMakeBorder without BORDER_ISOLATED).
+TEST(HandSelect, AKeptScratchGivesWhatAFreshCallGives) {
+  synth::Renderer r(23);
+  synth::Options o;
+  o.difficulty = synth::Difficulty::Medium;
+  o.extras = synth::parse_extras({"face", "thumb", "desk"});
+  std::vector<synth::Person> persons;
+  for (int i = 0; i < 4; ++i) persons.push_back(r.sample_person(o));
+  std::vector<cv::Mat> masks;
+  for (int i = 0; i < 24; ++i) {
+    o.width = i % 3 == 0 ? 320 : 640;
+    o.height = i % 3 == 0 ? 240 : 480;
+    const synth::Rendered sc = r.render(r.sample_scene(persons[static_cast<std::size_t>(i) % 4], i % 6, o));
+    cv::Mat m;
+    cv::threshold(sc.mask, m, 0, 255, cv::THRESH_BINARY);
+    // The truth mask with a desk-coloured slab and speckle: several candidates, cut and uncut.
+    cv::rectangle(m, cv::Rect(0, m.rows * 7 / 8, m.cols / 2, m.rows / 8), cv::Scalar(255), cv::FILLED);
+    cv::RNG rng(static_cast<std::uint64_t>(i) + 1);
+    for (int k = 0; k < 12; ++k)
+      cv::circle(m, {rng.uniform(0, m.cols), rng.uniform(0, m.rows)}, rng.uniform(4, 30), cv::Scalar(255), cv::FILLED);
+    masks.push_back(m);
+  }
+  std::vector<HandSelectParams> settings(4);
+  settings[1].work_width = 0;
+  settings[2].hands = 2;
+  settings[3].work_width = 160;
+  settings[3].pick = "left";
+  std::size_t compared = 0;
+  for (std::size_t s = 0; s < settings.size(); ++s) {
+    SelectScratch kept;
+    std::size_t bytes_after_warm = 0;
+    for (std::size_t i = 0; i < masks.size(); ++i) {
+      SCOPED_TRACE(::testing::Message() << "setting " << s << " mask " << i);
+      const std::vector<cv::Rect> faces = i % 4 == 1 ? std::vector<cv::Rect>{cv::Rect(40, 30, 60, 60)} : std::vector<cv::Rect>{};
+      std::string why_kept, why_fresh;
+      const auto a = select_hands(masks[i], faces, settings[s], nullptr, why_kept, &kept);
+      const auto b = select_hands(masks[i], faces, settings[s], nullptr, why_fresh);
+      ASSERT_EQ(a.size(), b.size());
+      EXPECT_EQ(why_kept, why_fresh);
+      for (std::size_t k = 0; k < a.size(); ++k) {
+        EXPECT_EQ(a[k].box, b[k].box);
+        EXPECT_EQ(a[k].area, b[k].area);
+        ASSERT_EQ(a[k].crop.size(), b[k].crop.size());
+        EXPECT_EQ(cv::countNonZero(a[k].crop != b[k].crop), 0);
+        EXPECT_EQ(a[k].pose.palm, b[k].pose.palm);
+        EXPECT_EQ(a[k].pose.radius, b[k].pose.radius);
+        EXPECT_EQ(a[k].pose.score, b[k].pose.score);
+        EXPECT_EQ(a[k].pose.fingers, b[k].pose.fingers);
+        EXPECT_EQ(a[k].pose.cut, b[k].pose.cut);
+        ++compared;
+      }
+      // The scratch's own buffers: their total size settles (no buffer per frame).
+      std::size_t bytes = 0;
+      for (const cv::Mat* m : {&kept.small, &kept.skin, &kept.labels, &kept.up, &kept.skin_on, &kept.geometry.padded,
+                               &kept.geometry.dt, &kept.geometry.labels, &kept.geometry.keep})
+        bytes += m->total() * m->elemSize();
+      for (const auto* v : {&kept.crops, &kept.big})
+        for (const cv::Mat& m : *v) bytes += m.total() * m.elemSize();
+      if (i == masks.size() / 2) bytes_after_warm = bytes;
+      if (i > masks.size() / 2) {
+        EXPECT_LE(bytes, bytes_after_warm * 3 / 2 + 1);
+      }
+    }
+  }
+  EXPECT_GT(compared, 60u);
+}
+
 TEST(HandShapeFeatures, UnchangedByPositionScaleAndRotationOfTheHand) {
   // The same rendered hand moved, scaled and turned: its features nearer its own than another count's (what a
   // nearest-neighbour or RBF classifier needs).

@@ -71,8 +71,9 @@ struct RunOptions {
 
 /// OpenCV's own thread pool beside the graph's: with `threads` workers on C cores, OpenCV keeps at most
 /// max(1, C − threads + 1) threads (never more than it had), so the two pools do not oversubscribe the cores.
-/// `threads` 0 (one thread runs every node) leaves OpenCV as it is; −1 is one worker per core, as in Graph::run. Process-wide (cv::setNumThreads): call it before
-/// other threads use OpenCV, i.e. before Graph::create. Returns OpenCV's thread count after the call.
+/// `threads` 0 (one thread runs every node) leaves OpenCV as it is; −1 is one worker per core, as in Graph::run.
+/// Process-wide (cv::setNumThreads): call it before other threads use OpenCV, i.e. before Graph::create. Returns
+/// OpenCV's thread count after the call.
 GF_API int share_cores_with_opencv(int threads);
 
 /// What Graph::reconfigure() did: node ids by what happened to them, and the first frame the new graph sees.

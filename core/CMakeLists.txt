@@ -56,7 +56,7 @@ target_link_libraries(gestureflow_testing PUBLIC gestureflow_core)
 set_target_properties(gestureflow_testing PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME testing)
 add_library(gestureflow::testing ALIAS gestureflow_testing)
 install(TARGETS gestureflow_testing EXPORT gestureflowTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(FILES testing/node_runner.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/gf/testing)
+install(FILES testing/node_runner.hpp testing/image_counter.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/gf/testing)
 
 # The SDK: a CMake package (find_package(gestureflow)) and a pkg-config file (pkg-config gestureflow).
 include(CMakePackageConfigHelpers)

@@ -1,6 +1,7 @@
 #include "binary_ops.hpp"
 
 #include <algorithm>
+#include <climits>
 #include <cstring>
 
 #if defined(__SSE2__)
@@ -8,6 +9,7 @@
 #endif
 
 #include <opencv2/imgproc.hpp>
+#include <opencv2/imgproc/imgproc_c.h>
 
 namespace gf {
 
@@ -252,14 +254,108 @@ int components_with_stats(const cv::Mat& mask, cv::Mat& labels, cv::Mat& stats, 
   return n;
 }
 
-std::vector<cv::Point> largest_outer_contour(const cv::Mat& mask, const cv::Rect& roi, cv::Point origin) {
-  std::vector<std::vector<cv::Point>> c;
-  // No copy of ours: findContours leaves its input as it is (OpenCV >= 3.2) and traces a bordered copy of its own.
-  cv::findContours(mask(roi), c, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE, roi.tl() + origin);
-  std::vector<cv::Point> best;
-  for (auto& x : c)
-    if (x.size() > best.size()) best = std::move(x);
-  return best;
+OuterContours::OuterContours() = default;
+OuterContours::OuterContours(const OuterContours&) {}
+OuterContours& OuterContours::operator=(const OuterContours&) { return *this; }
+OuterContours::~OuterContours() {
+  if (storage_) {
+    auto* st = static_cast<CvMemStorage*>(storage_);
+    cvReleaseMemStorage(&st);
+  }
+}
+
+std::span<const std::vector<cv::Point>> OuterContours::find(const cv::Mat& mask, const cv::Rect& roi, cv::Point origin) {
+  CV_Assert(mask.type() == CV_8UC1);
+  if (roi.area() <= 0) return {};
+  // What cv::findContours does, in kept buffers: a copy of the region with a 1-pixel off border (the scanner marks
+  // the pixels it traces, and the border keeps it inside the image), the scanner on it, the contours copied out in
+  // the order of their list (RETR_EXTERNAL: no children, so findContours' tree walk is the list).
+  cv::Mat b = scratch_image(bordered_, {roi.width + 2, roi.height + 2}, CV_8UC1);
+  cv::copyMakeBorder(mask(roi), b, 1, 1, 1, 1, cv::BORDER_CONSTANT | cv::BORDER_ISOLATED, cv::Scalar(0));
+  if (!storage_) storage_ = cvCreateMemStorage(0);
+  auto* st = static_cast<CvMemStorage*>(storage_);
+  cvClearMemStorage(st);  // its blocks stay for the next call
+  CvMat img = cvMat(b);
+  CvSeq* first = nullptr;
+  const cv::Point at = roi.tl() + origin - cv::Point(1, 1);
+  cvFindContours(&img, st, &first, sizeof(CvContour), CV_RETR_EXTERNAL, CV_CHAIN_APPROX_NONE, cvPoint(at.x, at.y));
+  std::size_t n = 0;
+  for (CvSeq* c = first; c; c = c->h_next, ++n) {
+    if (found_.size() <= n) found_.emplace_back();
+    std::vector<cv::Point>& out = found_[n];
+    out.resize(static_cast<std::size_t>(c->total));
+    if (c->total > 0) cvCvtSeqToArray(c, out.data());
+  }
+  return {found_.data(), n};
+}
+
+std::vector<cv::Point> largest_outer_contour(const cv::Mat& mask, const cv::Rect& roi, cv::Point origin,
+                                             OuterContours* scratch) {
+  OuterContours local;
+  OuterContours& s = scratch ? *scratch : local;
+  const std::vector<cv::Point>* best = nullptr;
+  for (const std::vector<cv::Point>& x : s.find(mask, roi, origin))
+    if (!best || x.size() > best->size()) best = &x;
+  return best ? *best : std::vector<cv::Point>{};
+}
+
+void chamfer_distance_5x5(const cv::Mat& src, cv::Mat& dist, cv::Mat& temp) {
+  CV_Assert(src.type() == CV_8UC1);
+  const int W = src.cols, H = src.rows;
+  dist.create(src.size(), CV_32F);
+  if (W == 0 || H == 0) return;
+  // OpenCV's mask for DIST_L2 at 5 x 5, in 16.16 fixed point (rounded as cvRound does).
+  constexpr int kShift = 16;
+  const auto fix = [](float v) { return static_cast<unsigned>(cvRound(v * (1 << kShift))); };  // in float, as OpenCV
+  const unsigned hv = fix(1.0f), diag = fix(1.4f), knight = fix(2.1969f);
+  const unsigned far = UINT_MAX - knight;  // beyond reach (only where no off pixel is)
+  const float scale = 1.f / (1 << kShift);
+  constexpr int B = 2;  // two far rows and columns around the image
+  const int TW = W + 2 * B;
+  cv::Mat t = scratch_image(temp, {TW, H + 2 * B}, CV_32SC1);
+  const auto row = [&](int y) { return reinterpret_cast<unsigned*>(t.ptr<int>(y + B)) + B; };
+  for (int y : {-2, -1, H, H + 1}) std::fill_n(row(y) - B, TW, far);
+  for (int y = 0; y < H; ++y) {
+    const uchar* s = src.ptr<uchar>(y);
+    unsigned* r = row(y);
+    const unsigned *u1 = row(y - 1), *u2 = row(y - 2);
+    r[-1] = r[-2] = r[W] = r[W + 1] = far;
+    for (int x = 0; x < W; ++x) {
+      if (!s[x]) {
+        r[x] = 0;
+        continue;
+      }
+      unsigned m = u2[x - 1] + knight;
+      m = std::min(m, u2[x + 1] + knight);
+      m = std::min(m, u1[x - 2] + knight);
+      m = std::min(m, u1[x - 1] + diag);
+      m = std::min(m, u1[x] + hv);
+      m = std::min(m, u1[x + 1] + diag);
+      m = std::min(m, u1[x + 2] + knight);
+      m = std::min(m, r[x - 1] + hv);
+      r[x] = std::min(m, far);
+    }
+  }
+  for (int y = H - 1; y >= 0; --y) {
+    unsigned* r = row(y);
+    const unsigned *d1 = row(y + 1), *d2 = row(y + 2);
+    float* d = dist.ptr<float>(y);
+    for (int x = W - 1; x >= 0; --x) {
+      unsigned m = r[x];
+      if (m > hv) {
+        m = std::min(m, d2[x + 1] + knight);
+        m = std::min(m, d2[x - 1] + knight);
+        m = std::min(m, d1[x + 2] + knight);
+        m = std::min(m, d1[x + 1] + diag);
+        m = std::min(m, d1[x] + hv);
+        m = std::min(m, d1[x - 1] + diag);
+        m = std::min(m, d1[x - 2] + knight);
+        m = std::min(m, r[x + 1] + hv);
+        r[x] = m;
+      }
+      d[x] = static_cast<float>(m * scale);
+    }
+  }
 }
 
 std::vector<cv::Point> outer_border(const cv::Mat& mask, cv::Point start, cv::Point origin) {

@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <memory>
 #include <new>
+#include <span>
 #include <utility>
 #include <vector>
 
@@ -59,11 +60,33 @@ struct RunComponents {
   void paint(int c, cv::Mat& out, cv::Size size) const;
 };
 
+/// The outer contours of a mask's on pixels, found in buffers a caller keeps between frames: the same points in the
+/// same order as cv::findContours(mask(roi), c, RETR_EXTERNAL, CHAIN_APPROX_NONE, roi.tl() + origin), without the
+/// per-call allocations of that call (its bordered copy of the mask, its storage, a vector per contour). It runs the
+/// same border following (OpenCV's contour scanner, through its C interface) on a bordered copy it keeps. A copy of
+/// an OuterContours is a fresh, empty one (nothing in it is worth copying).
+class OuterContours {
+ public:
+  OuterContours();
+  OuterContours(const OuterContours&);
+  OuterContours& operator=(const OuterContours&);
+  ~OuterContours();
+  /// The contours of `mask(roi)` (CV_8UC1; any non-zero pixel is on), in image coordinates (`origin`: where
+  /// mask(0, 0) lies in the image); none for an empty `roi`. Valid until the next call on this object.
+  std::span<const std::vector<cv::Point>> find(const cv::Mat& mask, const cv::Rect& roi, cv::Point origin = {0, 0});
+
+ private:
+  cv::Mat bordered_;
+  void* storage_ = nullptr;  ///< the scanner's CvMemStorage, cleared (its blocks kept) by each call
+  std::vector<std::vector<cv::Point>> found_;  ///< the first n of them are the contours; all keep their capacity
+};
+
 /// Per-frame buffers a caller keeps between frames (the gating nodes do), so no frame allocates them again. Any
 /// function taking one also works without (nullptr: its own buffers).
 struct GateScratch {
   cv::Mat labels, stats, centroids, ones, sum, filtered, morph;
   RunComponents runs;
+  OuterContours contours;
 };
 
 /// A `size` image of `type` in `store`'s memory: a scratch image whose size changes from call to call without an
@@ -100,9 +123,18 @@ int largest_component(const cv::Mat& mask, int min_area, cv::Mat& out, int& tota
 /// labels only (cv::connectedComponents), then one pass over them for the stats.
 int components_with_stats(const cv::Mat& mask, cv::Mat& labels, cv::Mat& stats, cv::Mat& centroids);
 
-/// The longest outer contour of the on pixels inside `roi` (all pixels, image coordinates); empty when none.
-/// `origin`: where mask(0, 0) lies in the image, for a mask that is a crop of it.
-std::vector<cv::Point> largest_outer_contour(const cv::Mat& mask, const cv::Rect& roi, cv::Point origin = {0, 0});
+/// The longest outer contour of the on pixels inside `roi` (all pixels, image coordinates); empty when none; of two
+/// as long, cv::findContours' first. `origin`: where mask(0, 0) lies in the image, for a mask that is a crop of it.
+/// `scratch` (kept by the caller; may be null) spares the search's allocations.
+std::vector<cv::Point> largest_outer_contour(const cv::Mat& mask, const cv::Rect& roi, cv::Point origin = {0, 0},
+                                             OuterContours* scratch = nullptr);
+
+/// cv::distanceTransform(src, dist, DIST_L2, DIST_MASK_5): Borgefors' 5 x 5 chamfer distance to the nearest off pixel,
+/// with OpenCV's weights (1, 1.4 and 2.1969 in 16.16 fixed point), one forward and one backward pass, the same values
+/// wherever `src` (CV_8UC1) has an off pixel. `dist` becomes CV_32F of `src`'s size (a scratch_image of that size and
+/// type is written in place); `temp` is the passes' buffer, kept by the caller (grown, never shrunk: no allocation once
+/// it is large enough), where OpenCV allocates one each call.
+void chamfer_distance_5x5(const cv::Mat& src, cv::Mat& dist, cv::Mat& temp);
 
 /// The outer border of the 8-connected component whose first on pixel in raster order is `start`, as
 /// cv::findContours(RETR_EXTERNAL, CHAIN_APPROX_NONE) traces it: the same points from the same start in the same order

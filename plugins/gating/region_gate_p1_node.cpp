@@ -46,7 +46,7 @@ void region_gate_p1_labelled(const cv::Mat& skin, const GateP1Params& p, cv::Mat
                    stats.at<int>(best, cv::CC_STAT_WIDTH), stats.at<int>(best, cv::CC_STAT_HEIGHT));
   r.area = stats.at<int>(best, cv::CC_STAT_AREA);
   r.centroid = cv::Point2d(centroids.at<double>(best, 0), centroids.at<double>(best, 1));
-  r.contour = largest_outer_contour(hand, r.box);
+  r.contour = largest_outer_contour(hand, r.box, {0, 0}, &b.contours);
   regions.regions.push_back(std::move(r));
 }
 

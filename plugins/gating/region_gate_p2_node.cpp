@@ -32,7 +32,7 @@ void region_gate_p2(const cv::Mat& skin, const GateP2Params& p, cv::Mat& hand, H
   const cv::Moments m = cv::moments(hand, true);
   r.area = m.m00;
   r.centroid = m.m00 > 0 ? cv::Point2d(m.m10 / m.m00, m.m01 / m.m00) : cv::Point2d(tight.x, tight.y);
-  if (p.contour) r.contour = largest_outer_contour(hand, tight);
+  if (p.contour) r.contour = largest_outer_contour(hand, tight, {0, 0}, &b.contours);
   regions.regions.push_back(std::move(r));
 }
 

@@ -18,7 +18,7 @@ bool palm_of(const cv::Mat& region, cv::Point2d& c, double& r, GeometryScratch& 
   cv::Mat padded = scratch_image(s.padded, size, CV_8UC1), dt = scratch_image(s.dt, size, CV_32F);
   // Isolated: a region that is a view of a larger buffer (scratch_image) must not take its parent's pixels as border.
   cv::copyMakeBorder(region, padded, 1, 1, 1, 1, cv::BORDER_CONSTANT | cv::BORDER_ISOLATED, cv::Scalar(0));
-  cv::distanceTransform(padded, dt, cv::DIST_L2, cv::DIST_MASK_5);
+  chamfer_distance_5x5(padded, dt, s.dt_temp);  // cv::distanceTransform(DIST_L2, DIST_MASK_5), its buffer kept
   double mx = 0;
   cv::Point at;
   cv::minMaxLoc(dt, nullptr, &mx, nullptr, &at);

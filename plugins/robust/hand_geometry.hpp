@@ -42,7 +42,7 @@ struct GeometryParams {
 /// Buffers analyse_region() works in, kept by a caller between frames (HandSelect, SkinAdaptive's hand score,
 /// HandShapeFeatures), so no frame allocates them again; grown to the largest region seen (scratch_image).
 struct GeometryScratch {
-  cv::Mat padded, dt, labels, keep;
+  cv::Mat padded, dt, dt_temp, labels, keep;
 };
 
 /// Palm and arm direction of a region mask (CV_8UC1 0/255, image-sized or a crop at `offset` of an image of `image`

@@ -50,7 +50,7 @@ Status HandSelectNode::process(ProcessContext& ctx) {
       cv::Mat roi = hand.mask(c.box);
       cv::bitwise_or(roi, c.crop, roi);
       HandRegion r;
-      r.contour = largest_outer_contour(c.crop, cv::Rect(0, 0, c.crop.cols, c.crop.rows), c.box.tl());
+      r.contour = largest_outer_contour(c.crop, cv::Rect(0, 0, c.crop.cols, c.crop.rows), c.box.tl(), &contours_);
       r.box = cv::boundingRect(r.contour.empty() ? std::vector<cv::Point>{c.box.tl()} : r.contour);
       const cv::Moments m = cv::moments(c.crop, true);
       r.area = m.m00;

@@ -10,6 +10,7 @@
 // Inputs:  MASK (Mask, skin), FACES (Faces, optional)
 // Outputs: MASK (Mask: the cut hand, holes kept), REGIONS (HandRegions: contour, box, centroid, area),
 //          POSES (HandPoses: palm, radius, arm direction, score, fingers, side)
+#include "binary_ops.hpp"
 #include "faces.hpp"
 #include "gf/image_pool.hpp"
 #include "gf/param_schema.hpp"
@@ -35,6 +36,7 @@ class HandSelectNode : public Node {
   HandPose prev_;
   SelectScratch scratch_;  // kept between frames: a warm node allocates no image but OpenCV's own scratch
   ImagePool hands_;
+  OuterContours contours_;  // the regions' contours are found in it
 };
 
 }  // namespace gf::robust

@@ -27,15 +27,16 @@ const ParamSchema<HandShapeParams>& HandShapeParams::schema() {
   return s;
 }
 
-Features hand_shape_features(const cv::Mat& hand_mask, const HandPose& pose, const HandShapeParams& p, const cv::Mat& gray) {
+Features hand_shape_features(const cv::Mat& hand_mask, const HandPose& pose, const HandShapeParams& p, const cv::Mat& gray,
+                             OuterContours* contours) {
   Features f;
   // The crop's frame: the palm's (rotated by the arm, scaled by the palm radius), the hand's upright bounding square
   // (box), or its bounding square once rotated so the arm points down (arm_box).
   cv::Rect box = cv::boundingRect(hand_mask);
   // The outer contours (the rotated box and the extents read them).
-  std::vector<std::vector<cv::Point>> outer;
-  // (findContours leaves its input as it is since OpenCV 3.2: it traces a bordered copy of its own)
-  if (box.area() > 0) cv::findContours(hand_mask(box), outer, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE, box.tl());
+  // (cv::findContours(RETR_EXTERNAL, CHAIN_APPROX_NONE)'s contours, in the caller's buffers when it keeps them)
+  OuterContours local;
+  const std::span<const std::vector<cv::Point>> outer = (contours ? *contours : local).find(hand_mask, box);
   cv::Matx23d rot(1, 0, 0, 0, 1, 0);
   if (p.frame == "arm_box") {
     const double ang = std::atan2(pose.arm_dir.y, pose.arm_dir.x) * 180 / kPi - 90;  // arm -> (0, 1)
@@ -192,7 +193,7 @@ Status HandShapeFeaturesNode::process(ProcessContext& ctx) {
     cv::cvtColor(ctx.in(kFrame).bgr, gray_, cv::COLOR_BGR2GRAY);
     gray = gray_;
   }
-  ctx.emit(kFeatures, hand_shape_features(mask, pose, p_, gray));
+  ctx.emit(kFeatures, hand_shape_features(mask, pose, p_, gray, &contours_));
   return Status::ok();
 }
 

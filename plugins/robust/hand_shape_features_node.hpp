@@ -17,6 +17,7 @@
 //          with holes; else the filled contour), FRAME (Frame, optional: adds app*)
 // Outputs: FEATURES (Features)
 #include "gf/param_schema.hpp"
+#include "binary_ops.hpp"
 #include "hand_geometry.hpp"
 
 namespace gf::robust {
@@ -30,7 +31,9 @@ struct HandShapeParams {
 
 /// The feature vector of one hand (what the node emits for it).
 /// `gray` (CV_8UC1, may be empty) adds app1..appN: HOG of the normalised grey crop inside the (dilated) hand.
-Features hand_shape_features(const cv::Mat& hand_mask, const HandPose& pose, const HandShapeParams& p, const cv::Mat& gray = {});
+/// `contours` (kept by the caller; may be null) is where the hand's outer contours are found.
+Features hand_shape_features(const cv::Mat& hand_mask, const HandPose& pose, const HandShapeParams& p, const cv::Mat& gray = {},
+                             OuterContours* contours = nullptr);
 
 class HandShapeFeaturesNode : public Node {
  public:
@@ -48,6 +51,7 @@ class HandShapeFeaturesNode : public Node {
   // Kept between frames: the hand's mask, its box's filled contour, a crop to analyse, the grey frame.
   cv::Mat mask_, inside_, crop_, gray_;
   GeometryScratch geometry_;
+  OuterContours contours_;
 };
 
 }  // namespace gf::robust

@@ -5,6 +5,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "binary_ops.hpp"
 #include "gf/log.hpp"
 #include "gf/trainer.hpp"
 #include "hand_select.hpp"
@@ -201,7 +202,8 @@ Status SkinAdaptiveNode::process(ProcessContext& ctx) {
     for (auto& b : faces)
       cv::ellipse(where, cv::Point(b.x + b.width / 2, b.y + b.height / 2 + b.height / 10),
                   cv::Size(std::max(1, b.width * 3 / 10), std::max(1, b.height * 4 / 10)), 0, 0, 360, cv::Scalar(255), cv::FILLED);
-    where &= score >= lo;
+    cv::compare(score, lo, at_least_, cv::CMP_GE);  // where &= score >= lo, in a kept buffer
+    cv::bitwise_and(where, at_least_, where);
     if (person_.update(sample_chroma(ycrcb, where), prior_, ap_, nullptr)) score_map(ycrcb, prior_, &person_, ap_, p_.min_luma, score, &scratch_);
     hysteresis_mask(score, lo, hi, mask, &scratch_);
   } else if (p_.adapt == "hand" || p_.adapt == "face_or_hand") {
@@ -211,7 +213,8 @@ Status SkinAdaptiveNode::process(ProcessContext& ctx) {
     double best = hand_score(mask, faces, select_);
     const std::vector<cv::Vec3d> px = sample_chroma(ycrcb, mask, 3000);
     if (static_cast<int>(px.size()) >= ap_.min_samples && p_.clusters > 0) {
-      cv::Mat data(static_cast<int>(px.size()), 3, CV_32F), labels, centres;
+      // (the samples in a kept buffer: up to 3000 rows, a frame's worth of bytes at 320 x 240)
+      cv::Mat data = scratch_image(samples_, cv::Size(3, static_cast<int>(px.size())), CV_32F), labels, centres;
       for (int i = 0; i < data.rows; ++i) {
         data.at<float>(i, 0) = static_cast<float>(px[static_cast<std::size_t>(i)][0]);
         data.at<float>(i, 1) = static_cast<float>(px[static_cast<std::size_t>(i)][1]);
@@ -260,7 +263,8 @@ Status SkinAdaptiveNode::process(ProcessContext& ctx) {
     static const cv::Mat ke = cv::getStructuringElement(cv::MORPH_ELLIPSE, {9, 9});
     cv::Mat& where = where_;
     cv::erode(mask, where, ke);
-    where &= score >= hi;
+    cv::compare(score, hi, at_least_, cv::CMP_GE);  // where &= score >= hi, in a kept buffer
+    cv::bitwise_and(where, at_least_, where);
     if (person_.update(sample_chroma(ycrcb, where), prior_, ap_, nullptr)) score_map(ycrcb, prior_, &person_, ap_, p_.min_luma, score, &scratch_);
     hysteresis_mask(score, lo, hi, mask, &scratch_);
   } else {

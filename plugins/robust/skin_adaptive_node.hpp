@@ -56,7 +56,7 @@ class SkinAdaptiveNode : public Node {
   std::string last_source_;
   // Kept between frames, so a warm node allocates no image: the work-size images, a score and mask per colour group,
   // the hysteresis' and the table's buffers, the hand score's, and pools for the two full-size outputs.
-  cv::Mat small_, ycrcb_, score_, mask_, where_, up_;
+  cv::Mat small_, ycrcb_, score_, mask_, where_, at_least_, up_, samples_;
   std::vector<cv::Mat> hyp_score_, hyp_mask_;
   SkinScratch scratch_;
   SelectScratch select_;  // the hand score's (select_hands at 160 px)

@@ -1,4 +1,6 @@
 // RegionGateP1 on drawn regions with known answers, against cv::connectedComponentsWithStats and findContours.
+#include <cstring>
+
 #include <gtest/gtest.h>
 
 #include <opencv2/imgproc.hpp>
@@ -223,6 +225,99 @@ TEST(BinaryOps, TheOuterBorderFromTheFirstPixelIsFindContoursExternalContour) {
   }
   EXPECT_GT(traced, 5000);
   EXPECT_GT(long_ones, 20);
+}
+
+// OuterContours is cv::findContours(RETR_EXTERNAL, CHAIN_APPROX_NONE): the same contours, points and order, on
+// speckle and blobs, outlines with islands inside (not outer: left out by both), random regions of interest and
+// origins, one object reused for every call (fewer contours than the call before, larger and smaller regions), and
+// the longest contour the same with and without a kept scratch.
+TEST(BinaryOps, OuterContoursAreFindContoursExternalOnes) {
+  cv::RNG rng(57);
+  std::vector<cv::Mat> masks = speckle_masks(rng, 80, {220, 160}, 2);
+  cv::Mat nested = cv::Mat::zeros(60, 80, CV_8UC1);
+  cv::rectangle(nested, {5, 5}, {70, 50}, cv::Scalar(255), 3);
+  cv::circle(nested, {35, 28}, 8, cv::Scalar(255), cv::FILLED);  // an island in the ring's hole
+  cv::circle(nested, {76, 56}, 2, cv::Scalar(255), cv::FILLED);
+  masks.push_back(nested);
+  masks.push_back(cv::Mat(1, 77, CV_8UC1, cv::Scalar(9)));  // on pixels that are not 255
+  masks.push_back(cv::Mat(65, 1, CV_8UC1, cv::Scalar(255)));
+  masks.push_back(cv::Mat::zeros(30, 40, CV_8UC1));
+  masks.push_back(cv::Mat(480, 640, CV_8UC1, cv::Scalar(255)));
+  OuterContours kept;
+  int calls = 0, contours = 0;
+  for (std::size_t t = 0; t < masks.size(); ++t) {
+    SCOPED_TRACE("mask " + std::to_string(t));
+    const cv::Mat& m = masks[t];
+    for (int k = 0; k < 4; ++k) {
+      cv::Rect roi(0, 0, m.cols, m.rows);
+      if (k > 0) {
+        const int x = rng.uniform(0, m.cols), y = rng.uniform(0, m.rows);
+        roi = cv::Rect(x, y, rng.uniform(1, m.cols - x + 1), rng.uniform(1, m.rows - y + 1));
+      }
+      const cv::Point origin = k % 2 ? cv::Point(rng.uniform(-20, 20), rng.uniform(-20, 20)) : cv::Point(0, 0);
+      std::vector<std::vector<cv::Point>> expected;
+      cv::findContours(m(roi), expected, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE, roi.tl() + origin);
+      const auto got = kept.find(m, roi, origin);
+      ASSERT_EQ(got.size(), expected.size()) << "roi " << roi;
+      for (std::size_t i = 0; i < got.size(); ++i) ASSERT_EQ(got[i], expected[i]) << "roi " << roi << ", contour " << i;
+      std::vector<cv::Point> longest;
+      for (auto& c : expected)
+        if (c.size() > longest.size()) longest = c;
+      EXPECT_EQ(largest_outer_contour(m, roi, origin, &kept), longest);
+      EXPECT_EQ(largest_outer_contour(m, roi, origin), longest);
+      ++calls;
+      contours += static_cast<int>(expected.size());
+    }
+  }
+  EXPECT_TRUE(kept.find(masks[0], cv::Rect(3, 3, 0, 5)).empty());
+  const OuterContours copy = kept;  // a fresh one, which works
+  EXPECT_EQ(OuterContours(copy).find(nested, {0, 0, 80, 60}).size(), 2u);
+  EXPECT_GT(calls, 300);
+  EXPECT_GT(contours, 5000);
+}
+
+// chamfer_distance_5x5 is cv::distanceTransform(DIST_L2, DIST_MASK_5) value for value: speckle, blobs, a mask with a
+// single off pixel, one row, one column, one pixel, an off border (the palm's padded crops), sizes that shrink and
+// grow with one kept buffer, into a scratch view.
+TEST(BinaryOps, TheChamferDistanceIsDistanceTransformsFiveByFive) {
+  cv::RNG rng(61);
+  std::vector<cv::Mat> masks = speckle_masks(rng, 60, {200, 150}, 3);
+  cv::Mat one_off(120, 90, CV_8UC1, cv::Scalar(255));
+  one_off.at<uchar>(77, 13) = 0;
+  masks.push_back(one_off);
+  masks.push_back(cv::Mat(1, 50, CV_8UC1, cv::Scalar(255)).clone());
+  masks.back().at<uchar>(0, 0) = 0;
+  cv::Mat col(70, 1, CV_8UC1, cv::Scalar(255));
+  col.at<uchar>(69, 0) = 0;
+  masks.push_back(col);
+  masks.push_back(cv::Mat::zeros(1, 1, CV_8UC1));
+  cv::Mat blob = cv::Mat::zeros(480, 640, CV_8UC1);
+  cv::ellipse(blob, {300, 260}, {200, 150}, 20, 0, 360, cv::Scalar(255), cv::FILLED);
+  cv::Mat padded;
+  cv::copyMakeBorder(blob(cv::Rect(100, 110, 400, 300)), padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, cv::Scalar(0));
+  masks.push_back(blob);
+  masks.push_back(padded);
+  cv::Mat temp, store;
+  int pixels = 0;
+  for (std::size_t t = 0; t < masks.size(); ++t) {
+    SCOPED_TRACE("mask " + std::to_string(t));
+    const cv::Mat& m = masks[t];
+    if (cv::countNonZero(m) == static_cast<int>(m.total())) continue;  // no off pixel: "far" differs by version
+    cv::Mat expected;
+    cv::distanceTransform(m, expected, cv::DIST_L2, cv::DIST_MASK_5);
+    cv::Mat got = scratch_image(store, m.size(), CV_32F);
+    const uchar* before = got.data;
+    chamfer_distance_5x5(m, got, temp);
+    EXPECT_EQ(got.data, before);  // written in place
+    ASSERT_EQ(got.size(), expected.size());
+    ASSERT_EQ(got.type(), CV_32F);
+    ASSERT_EQ(std::memcmp(got.clone().data, expected.data, expected.total() * sizeof(float)), 0);
+    cv::Mat fresh, fresh_temp;
+    chamfer_distance_5x5(m, fresh, fresh_temp);
+    ASSERT_EQ(cv::countNonZero(fresh != expected), 0);
+    pixels += static_cast<int>(m.total());
+  }
+  EXPECT_GT(pixels, 500000);
 }
 
 namespace {

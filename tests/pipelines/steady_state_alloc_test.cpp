@@ -10,6 +10,7 @@
 #include "contour_hu_fingertips_node.hpp"
 #include "node_runner.hpp"
 #include "hand_renderer.hpp"
+#include "image_counter.hpp"
 #include "region_gate_p1_node.hpp"
 #include "region_gate_p2_node.hpp"
 #include "skin_rgb_hsv_node.hpp"
@@ -19,33 +20,8 @@ using namespace gf;
 
 namespace {
 
-/// Counts the matrix allocations of at least `bytes` bytes (data the Mat owns).
-class ImageCounter : public cv::MatAllocator {
- public:
-  explicit ImageCounter(std::size_t bytes) : base_(cv::Mat::getStdAllocator()), bytes_(bytes) {}
-  cv::UMatData* allocate(int dims, const int* sizes, int type, void* data, size_t* step, cv::AccessFlag flags,
-                         cv::UMatUsageFlags usage) const override {
-    cv::UMatData* u = base_->allocate(dims, sizes, type, data, step, flags, usage);
-    if (!data && u && u->size >= bytes_) count.fetch_add(1);
-    return u;
-  }
-  bool allocate(cv::UMatData* u, cv::AccessFlag flags, cv::UMatUsageFlags usage) const override {
-    return base_->allocate(u, flags, usage);
-  }
-  void deallocate(cv::UMatData* u) const override { base_->deallocate(u); }
-  mutable std::atomic<int> count{0};
-
- private:
-  cv::MatAllocator* base_;
-  std::size_t bytes_;
-};
-
-// The hook for a scope; the allocator before it comes back after (OpenCV 4.6 has no null default).
-struct Installed {
-  explicit Installed(cv::MatAllocator* a) : before(cv::Mat::getDefaultAllocator()) { cv::Mat::setDefaultAllocator(a); }
-  ~Installed() { cv::Mat::setDefaultAllocator(before); }
-  cv::MatAllocator* before;
-};
+using gf::testing::ImageCounter;
+using Installed = gf::testing::InstalledAllocator;
 
 std::vector<cv::Mat> scenes(int n, unsigned seed) {
   synth::Renderer r(seed);

@@ -14,6 +14,7 @@
 #include "hand_renderer.hpp"
 #include "hand_select.hpp"
 #include "hand_shape_features_node.hpp"
+#include "image_counter.hpp"
 #include "io_env.hpp"
 #include "skin_bayes.hpp"
 
@@ -498,4 +499,93 @@ TEST(FaceDetect, FindsThePersonsOwnShadedFaceAndNothingElse) {
   EXPECT_EQ(faces, 15);
   EXPECT_EQ(found, on_face);  // no false face
   EXPECT_GE(on_face, 5);
+}
+
+// The robust nodes in steady state, as the paper pipelines' are (SteadyState.PaperNodes…): once warm (a first pass
+// over the scenes), a frame allocates no image-sized matrix (a quarter of the frame's pixels in bytes, as the bench counts) in FaceDetect,
+// SkinAdaptive (three of its adaptations), HandSelect or HandShapeFeatures, on 640 x 480 scenes with a face, a thumb
+// and a desk; HandSelect and HandShapeFeatures, warm and dirty, emit what fresh nodes give on the same input.
+TEST(SteadyState, RobustNodesAllocateNoImagesOnceWarmAndEmitWhatFreshOnesGive) {
+  test::load_plugins();
+  if (!have_cascade()) GTEST_SKIP() << "opencv-data is not installed (apt-get install opencv-data): FaceDetect test skipped";
+  synth::Renderer r(5);
+  synth::Options o;
+  o.difficulty = synth::Difficulty::Medium;
+  o.extras = synth::parse_extras({"face", "thumb", "desk"});
+  std::vector<synth::Person> persons;
+  for (int i = 0; i < 4; ++i) persons.push_back(r.sample_person(o));
+  std::vector<cv::Mat> frames;
+  for (int i = 0; i < 30; ++i) frames.push_back(r.render(r.sample_scene(persons[static_cast<std::size_t>(i) % 4], i % 6, o)).bgr);
+  gf::testing::ImageCounter images(frames[0].total() / 4);
+  int compared = 0, hands = 0;
+  for (const char* adapt : {"{}", "{adapt: skin}", "{adapt: hand}"}) {
+    SCOPED_TRACE(adapt);
+    NodeRunner faces("FaceDetect"), skin("SkinAdaptive", adapt), hand("HandSelect", "{track: false}"), shape("HandShapeFeatures");
+    for (auto* n : {&faces, &skin, &hand, &shape}) ASSERT_TRUE(n->ok()) << n->error();
+    std::map<std::string, int> allocations;
+    // Twice over the scenes: the buffers that only grow have met the largest crops of these scenes in the first pass.
+    for (std::size_t i = 0; i < 2 * frames.size(); ++i) {
+      SCOPED_TRACE(i);
+      const bool warm = i >= frames.size();
+      auto step = [&](NodeRunner& n, const char* name) {
+        gf::testing::InstalledAllocator hook(&images);
+        const int before = images.count.load();
+        ASSERT_TRUE(n.run().is_ok());
+        if (warm) allocations[name] += images.count.load() - before;
+      };
+      Frame f;
+      f.bgr = frames[i % frames.size()];
+      f.source = "scenes";
+      faces.push("FRAME", f);
+      step(faces, "FaceDetect");
+      const Faces fc = faces.last<Faces>("FACES");
+      skin.push("FRAME", f);
+      skin.push("FACES", fc);
+      step(skin, "SkinAdaptive");
+      const Mask sm = skin.last<Mask>("MASK");
+      hand.push("MASK", sm);
+      hand.push("FACES", fc);
+      step(hand, "HandSelect");
+      const Mask hm = hand.last<Mask>("MASK");
+      const HandRegions hr = hand.last<HandRegions>("REGIONS");
+      const HandPoses hp = hand.last<HandPoses>("POSES");
+      shape.push("REGIONS", hr);
+      shape.push("POSES", hp);
+      shape.push("MASK", hm);
+      shape.push("FRAME", f);
+      step(shape, "HandShapeFeatures");
+      const Features feat = shape.last<Features>("FEATURES");
+      for (auto* n : {&faces, &skin, &hand, &shape}) n->clear_outputs();
+
+      if (!warm) continue;
+      NodeRunner fresh_hand("HandSelect", "{track: false}"), fresh_shape("HandShapeFeatures");
+      fresh_hand.push("MASK", sm);
+      fresh_hand.push("FACES", fc);
+      ASSERT_TRUE(fresh_hand.run().is_ok());
+      const HandRegions fr = fresh_hand.last<HandRegions>("REGIONS");
+      EXPECT_EQ(cv::countNonZero(fresh_hand.last<Mask>("MASK").mask != hm.mask), 0);
+      ASSERT_EQ(fr.regions.size(), hr.regions.size());
+      for (std::size_t k = 0; k < fr.regions.size(); ++k) {
+        EXPECT_EQ(fr.regions[k].contour, hr.regions[k].contour);
+        EXPECT_EQ(fr.regions[k].box, hr.regions[k].box);
+      }
+      EXPECT_EQ(fr.reject_reason, hr.reject_reason);
+      fresh_shape.push("REGIONS", hr);
+      fresh_shape.push("POSES", hp);
+      fresh_shape.push("MASK", hm);
+      fresh_shape.push("FRAME", f);
+      ASSERT_TRUE(fresh_shape.run().is_ok());
+      const Features ff = fresh_shape.last<Features>("FEATURES");
+      EXPECT_EQ(ff.values, feat.values);
+      EXPECT_EQ(ff.reject_reason, feat.reject_reason);
+      ++compared;
+      hands += hr.regions.empty() ? 0 : 1;
+    }
+    for (const char* name : {"FaceDetect", "SkinAdaptive", "HandSelect", "HandShapeFeatures"}) {
+      std::printf("%-18s %-16s %d image allocations in %zu frames\n", name, adapt, allocations[name], frames.size());
+      EXPECT_EQ(allocations[name], 0) << name;
+    }
+  }
+  EXPECT_EQ(compared, 90);
+  EXPECT_GT(hands, 60);  // most frames have a hand, so the contours and the palm's distances ran
 }

@@ -21,6 +21,7 @@ cmake --install "$BUILD" --prefix "$PREFIX" >"$WORK/install.log"
 test -f "$PREFIX/lib/cmake/gestureflow/gestureflowConfig.cmake"
 test -f "$PREFIX/lib/pkgconfig/gestureflow.pc"
 test -f "$PREFIX/include/gf/testing/node_runner.hpp"
+test -f "$PREFIX/include/gf/testing/image_counter.hpp"
 test -f "$PREFIX/lib/libgestureflow_testing.a"
 test -x "$PREFIX/bin/gestureflow"
 GF=$PREFIX/bin/gestureflow

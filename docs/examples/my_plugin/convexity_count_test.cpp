@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "convexity_count.hpp"
+#include "image_counter.hpp"
 #include "node_runner.hpp"
 
 namespace {
@@ -59,4 +60,25 @@ TEST(ConvexityFingerCount, RejectedRegionsStayRejectedAndBadParamsAreRefused) {
   gf::testing::NodeRunner bad(my_plugin::ConvexityFingerCount::spec(), [] { return std::make_unique<my_plugin::ConvexityFingerCount>(); },
                               "{min_depth: 2}");
   EXPECT_FALSE(bad.ok());
+}
+
+// Once warm, a frame allocates no image in the node (what the shipped nodes' SteadyState tests check).
+TEST(ConvexityFingerCount, AllocatesNoImageOnceWarm) {
+  const gf::HandRegions r = hand(4);
+  gf::testing::ImageCounter images(320 * 320 / 4);  // a quarter of the frame's pixels in bytes
+  gf::testing::NodeRunner run(my_plugin::ConvexityFingerCount::spec(), [] { return std::make_unique<my_plugin::ConvexityFingerCount>(); });
+  ASSERT_TRUE(run.ok()) << run.error();
+  int warm_allocations = 0;
+  for (int i = 0; i < 10; ++i) {
+    run.push("REGIONS", r);
+    const int before = images.count.load();
+    {
+      gf::testing::InstalledAllocator hook(&images);
+      ASSERT_TRUE(run.run().is_ok());
+    }
+    if (i >= 2) warm_allocations += images.count.load() - before;
+    EXPECT_EQ(run.last<gf::Features>("FEATURES").values.at(0), 4);
+    run.clear_outputs();
+  }
+  EXPECT_EQ(warm_allocations, 0);
 }

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds gestureflow with sanitizers and runs test suites there.
 #   bash tools/sanitize.sh                        ASan + UBSan over every test suite (the long end-to-end tests too)
-#   bash tools/sanitize.sh --quick                the same without the long end-to-end tests (what CI runs)
+#   bash tools/sanitize.sh --quick                the same without the long end-to-end tests
+#   bash tools/sanitize.sh --long                 only those long end-to-end tests (CI runs --quick and --long)
 #   bash tools/sanitize.sh SUITE[:FILTER] ...     ASan + UBSan on those suites (gtest filter after the colon)
 #   bash tools/sanitize.sh --thread [SUITE[:FILTER] ...]
 #                                                 ThreadSanitizer (build-tsan/); default (what CI runs): the
@@ -20,6 +21,7 @@ mode=address
 quick=0
 if [ "${1:-}" = --thread ]; then mode=thread; shift; fi
 if [ "${1:-}" = --quick ]; then quick=1; shift; fi
+if [ "${1:-}" = --long ]; then quick=2; shift; fi
 build_only=0
 no_build=0
 if [ "${1:-}" = --build-only ]; then build_only=1; shift; fi
@@ -70,10 +72,18 @@ else
     done
   fi
 fi
+if [ $quick = 2 ] && [ $# = 0 ]; then  # --long: the suites that have long tests
+  suites=()
+  for s in "${ALL_SUITES[@]}"; do
+    skip_var=QUICK_SKIP_$s
+    [ -n "${!skip_var:-}" ] && suites+=("$s")
+  done
+fi
 targets=()
 for s in "${suites[@]}"; do
   skip_var=QUICK_SKIP_${s%%:*}
   [ $quick = 1 ] && [ "${!skip_var:-}" = '*' ] && continue  # not run: not built
+  [ $quick = 2 ] && [ -z "${!skip_var:-}" ] && continue      # no long tests
   targets+=("${s%%:*}")
 done
 # ASan runs every suite: the command and every plugin are built beside them. A TSan run builds only its suites: each
@@ -95,7 +105,11 @@ if [ $no_build = 0 ]; then
 fi
 [ $build_only = 1 ] && exit 0
 # Full unwinding on malloc: fast unwinding leaves frames of third-party libraries unnamed, so suppressions miss.
-export ASAN_OPTIONS=detect_leaks=1:fast_unwind_on_malloc=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+# --long unwinds fast (1.5x faster: 140 s instead of 216 s for the 2,000-image gallery): its tests drive code the
+# other tests check with full stacks, and none of them has needed a suppression that fast unwinding misses.
+unwind=0
+[ $quick = 2 ] && unwind=1
+export ASAN_OPTIONS=detect_leaks=1:fast_unwind_on_malloc=$unwind UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 export LSAN_OPTIONS=suppressions=$PWD/tools/lsan.supp
 # A data race or a lock-order inversion fails the suite (exit 66), with both stacks.
 export TSAN_OPTIONS="halt_on_error=1 exitcode=66 second_deadlock_stack=1 suppressions=$PWD/tools/tsan.supp"
@@ -116,6 +130,13 @@ for s in "${suites[@]}"; do
       continue
     fi
     [ -n "$skip" ] && filter="$filter-$skip"
+  elif [ $quick = 2 ]; then
+    skip_var=QUICK_SKIP_$suite
+    filter=${!skip_var:-}
+    if [ -z "$filter" ]; then
+      echo "== $suite: no long end-to-end tests (--long runs only those)"
+      continue
+    fi
   fi
   echo "== $suite ($mode sanitizer, filter $filter)"
   t0=$SECONDS

@@ -59,6 +59,20 @@ bool camera_present() {
   return false;
 }
 
+// A sanitizer build runs the command several times slower: a time bound below is this many times wider there
+// (asan_long_readme_tests; the plain build keeps the bound as written).
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr double kSlower = 4;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+constexpr double kSlower = 4;
+#else
+constexpr double kSlower = 1;
+#endif
+#else
+constexpr double kSlower = 1;
+#endif
+
 }  // namespace
 
 TEST(Readme, EveryGestureflowCommandRunsAsWritten) {
@@ -129,7 +143,7 @@ TEST(Readme, EveryGestureflowCommandRunsAsWritten) {
     if (needs_camera) {
       EXPECT_EQ(rc, 1) << out;
       EXPECT_TRUE(has(out, "cannot open camera") && has(out, "no camera devices present")) << out;
-      EXPECT_LT(s, 2.0);
+      EXPECT_LT(s, 2.0 * kSlower);
       continue;
     }
     ASSERT_EQ(rc, 0) << out;

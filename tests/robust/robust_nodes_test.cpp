@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "faces.hpp"
+#include "gf/image_pool.hpp"
 #include "node_runner.hpp"
 #include "hand_geometry.hpp"
 #include "hand_renderer.hpp"
@@ -583,7 +584,10 @@ TEST(SteadyState, RobustNodesAllocateNoImagesOnceWarmAndEmitWhatFreshOnesGive) {
     }
     for (const char* name : {"FaceDetect", "SkinAdaptive", "HandSelect", "HandShapeFeatures"}) {
       std::printf("%-18s %-16s %d image allocations in %zu frames\n", name, adapt, allocations[name], frames.size());
-      EXPECT_EQ(allocations[name], 0) << name;
+      // (In a ThreadSanitizer build the pools hand out a new buffer every time: gf::ImagePool::reuses().)
+      if (gf::ImagePool::reuses()) {
+        EXPECT_EQ(allocations[name], 0) << name;
+      }
     }
   }
   EXPECT_EQ(compared, 90);

@@ -249,7 +249,9 @@ TEST_F(CompareCli, ReadsAFileWrittenByResultsWriter) {
     EXPECT_EQ(j["node_cpu_ms"].size(), j["node_ms"].size()) << line;
     for (auto& [node, cpu] : j["node_cpu_ms"].items()) {
       EXPECT_GE(cpu.get<double>(), 0.0) << node;
-      EXPECT_LE(cpu.get<double>(), j["node_ms"][node].get<double>() + 0.05) << node << " " << line;
+      // + 0.25 ms: the kernel's thread CPU time can run ahead of the wall clock after a context switch (up to 67 us
+      // measured; 0.05 ms failed under ThreadSanitizer in a CI run: 3.886 ms of CPU in 3.821 ms; Scheduler.CpuTime…)
+      EXPECT_LE(cpu.get<double>(), j["node_ms"][node].get<double>() + 0.25) << node << " " << line;
     }
     ++lines;
   }

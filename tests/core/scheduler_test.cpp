@@ -115,7 +115,10 @@ TEST(Scheduler, CpuTimeIsMeasuredOnlyWhenAskedAndLeavesOutTheWaits) {
       }
       for (const TraceEntry& e : t) {
         EXPECT_GE(e.cpu_us, 0.f) << e.node;
-        EXPECT_LE(e.cpu_us, e.process_us + 50.f) << e.node;  // the clocks are read one after the other
+        // The CPU clock's reads enclose the wall clock's, but the kernel's thread CPU time can run ahead of the wall
+        // clock after a context switch: up to 67 us over 20,000 short windows on a loaded 2-core machine (a CI run
+        // failed a 50 us margin in compare's test). 250 us still catches a figure that is not this thread's time.
+        EXPECT_LE(e.cpu_us, e.process_us + 250.f) << e.node;
       }
       EXPECT_GE(t[2].process_us, 3000.f);
       EXPECT_LT(t[2].cpu_us, 1500.f);  // 3 ms asleep cost no CPU (measured ≈ 0.02 ms)

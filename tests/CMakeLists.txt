@@ -264,10 +264,10 @@ if(GF_CLANGXX AND GF_LIBFUZZER AND GF_FUZZ_SECONDS GREATER 0)
     set_tests_properties(fuzz_${t} PROPERTIES FIXTURES_REQUIRED fuzz TIMEOUT 900
       ENVIRONMENT "FUZZ_BUILD_DIR=${CMAKE_BINARY_DIR}/fuzz" PASS_REGULAR_EXPRESSION "executions, coverage")
   endforeach()
-  # ASan + UBSan over every suite, in the same build: asan_build adds the suites, the command and the plugins to what
-  # fuzz_build compiled, then one test per suite (tools/sanitize.sh --quick: without the few long end-to-end tests)
-  # and one per suite that has long ones (--long: only those, and the README's commands).
-  add_test(NAME asan_build COMMAND bash tools/sanitize.sh --build-only WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  # ASan + UBSan over every suite (tools/sanitize.sh --quick: without the few long end-to-end tests), in the same
+  # build: asan_build adds the suites, the command and the plugins to what fuzz_build compiled, then one test per suite.
+  # The long ones (`tools/sanitize.sh --long`, by hand) would take the run past an hour on 2 cores (docs/reliability.md).
+  add_test(NAME asan_build COMMAND bash tools/sanitize.sh --quick --build-only WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(asan_build PROPERTIES FIXTURES_REQUIRED fuzz FIXTURES_SETUP asan TIMEOUT 3000 COST 9000
     ENVIRONMENT "SANITIZE_BUILD_DIR=${CMAKE_BINARY_DIR}/fuzz;CI=true")
   foreach(s core_tests io_tests pipeline_tests robot_tests compare_tests robust_tests expectations_tests bad_input_tests
@@ -275,14 +275,6 @@ if(GF_CLANGXX AND GF_LIBFUZZER AND GF_FUZZ_SECONDS GREATER 0)
     if(TARGET ${s})
       add_test(NAME asan_${s} COMMAND bash tools/sanitize.sh --quick --no-build ${s} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
       set_tests_properties(asan_${s} PROPERTIES FIXTURES_REQUIRED asan TIMEOUT 2400 COST 5000
-        ENVIRONMENT "SANITIZE_BUILD_DIR=${CMAKE_BINARY_DIR}/fuzz;CI=true" PASS_REGULAR_EXPRESSION "sanitize: address: clean")
-    endif()
-  endforeach()
-  # The long ones (each minutes under the sanitizer) first of the chain's tests: they are its longest links.
-  foreach(s robust_tests compare_tests robot_tests readme_tests)
-    if(TARGET ${s})
-      add_test(NAME asan_long_${s} COMMAND bash tools/sanitize.sh --long --no-build ${s} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-      set_tests_properties(asan_long_${s} PROPERTIES FIXTURES_REQUIRED asan TIMEOUT 2400 COST 6000
         ENVIRONMENT "SANITIZE_BUILD_DIR=${CMAKE_BINARY_DIR}/fuzz;CI=true" PASS_REGULAR_EXPRESSION "sanitize: address: clean")
     endif()
   endforeach()

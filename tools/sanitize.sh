@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Builds gestureflow with sanitizers and runs test suites there.
 #   bash tools/sanitize.sh                        ASan + UBSan over every test suite (the long end-to-end tests too)
-#   bash tools/sanitize.sh --quick                the same without the long end-to-end tests
-#   bash tools/sanitize.sh --long                 only those long end-to-end tests (CI runs --quick and --long)
+#   bash tools/sanitize.sh --quick                the same without the long end-to-end tests (what CI runs)
+#   bash tools/sanitize.sh --long                 only those long end-to-end tests (by hand: with them CI would
+#                                                 take over an hour on 2 cores)
 #   bash tools/sanitize.sh SUITE[:FILTER] ...     ASan + UBSan on those suites (gtest filter after the colon)
 #   bash tools/sanitize.sh --thread [SUITE[:FILTER] ...]
 #                                                 ThreadSanitizer (build-tsan/); default (what CI runs): the

@@ -19,10 +19,10 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 mode=address
-quick=0
+subset=all  # all, quick (without the long end-to-end tests) or long (only those)
 if [ "${1:-}" = --thread ]; then mode=thread; shift; fi
-if [ "${1:-}" = --quick ]; then quick=1; shift; fi
-if [ "${1:-}" = --long ]; then quick=2; shift; fi
+if [ "${1:-}" = --quick ]; then subset=quick; shift; fi
+if [ "${1:-}" = --long ]; then subset=long; shift; fi
 build_only=0
 no_build=0
 if [ "${1:-}" = --build-only ]; then build_only=1; shift; fi
@@ -73,7 +73,7 @@ else
     done
   fi
 fi
-if [ $quick = 2 ] && [ $# = 0 ]; then  # --long: the suites that have long tests
+if [ $subset = long ] && [ $# = 0 ]; then  # --long: the suites that have long tests
   suites=()
   for s in "${ALL_SUITES[@]}"; do
     skip_var=QUICK_SKIP_$s
@@ -83,8 +83,8 @@ fi
 targets=()
 for s in "${suites[@]}"; do
   skip_var=QUICK_SKIP_${s%%:*}
-  [ $quick = 1 ] && [ "${!skip_var:-}" = '*' ] && continue  # not run: not built
-  [ $quick = 2 ] && [ -z "${!skip_var:-}" ] && continue      # no long tests
+  [ $subset = quick ] && [ "${!skip_var:-}" = '*' ] && continue  # not run: not built
+  [ $subset = long ] && [ -z "${!skip_var:-}" ] && continue      # no long tests
   targets+=("${s%%:*}")
 done
 # ASan runs every suite: the command and every plugin are built beside them. A TSan run builds only its suites: each
@@ -109,7 +109,7 @@ fi
 # --long unwinds fast (1.5x faster: 140 s instead of 216 s for the 2,000-image gallery): its tests drive code the
 # other tests check with full stacks, and none of them has needed a suppression that fast unwinding misses.
 unwind=0
-[ $quick = 2 ] && unwind=1
+[ $subset = long ] && unwind=1
 export ASAN_OPTIONS=detect_leaks=1:fast_unwind_on_malloc=$unwind UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 export LSAN_OPTIONS=suppressions=$PWD/tools/lsan.supp
 # A data race or a lock-order inversion fails the suite (exit 66), with both stacks.
@@ -123,7 +123,7 @@ for s in "${suites[@]}"; do
   suite=${s%%:*}
   filter='*'
   [ "$suite" != "$s" ] && filter=${s#*:}
-  if [ $quick = 1 ]; then
+  if [ $subset = quick ]; then
     skip_var=QUICK_SKIP_$suite
     skip=${!skip_var:-}
     if [ "$skip" = '*' ]; then
@@ -131,7 +131,7 @@ for s in "${suites[@]}"; do
       continue
     fi
     [ -n "$skip" ] && filter="$filter-$skip"
-  elif [ $quick = 2 ]; then
+  elif [ $subset = long ]; then
     skip_var=QUICK_SKIP_$suite
     filter=${!skip_var:-}
     if [ -z "$filter" ]; then

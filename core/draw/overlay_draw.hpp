@@ -23,6 +23,9 @@ struct OverlayInputs {
 
 /// The annotated image (a new buffer; the frame is not touched).
 cv::Mat draw_overlay(const OverlayInputs& in);
+/// Paints the outline of `mask`'s non-zero pixels into `img` (same size): the pixels within t/2 outside the edge
+/// and within t - t/2 inside it (a t-pixel band, as a contour line t pixels thick would cover).
+void mask_outline(cv::Mat& img, const cv::Mat& mask, int t, const cv::Scalar& color = cv::Scalar(0, 220, 0));
 
 /// The overlay ports, shared by both overlay nodes (typed constants, gf/port.hpp).
 struct OverlayPorts {

@@ -467,6 +467,56 @@ TEST(CompareGallery, TwoThousandImagesFourPipelinesPageUnder3MB) {
   EXPECT_GT(middle, corner + 60);  // the overlay photo
 }
 
+// The gallery's candidates are held while the run goes on and only those the gallery shows are drawn at the end; with
+// no memory to hold them (--gallery-memory 0) they are drawn as they come, and the page is the same. (The default,
+// 128 MB, sits between: here it draws 56 for 48 shown.)
+TEST(CompareGallery, DrawsOnlyWhatItShowsAndTheSameWithoutMemoryToHoldCandidates) {
+  gf::test::TempDir dir("compare_drawn");
+  const std::string cli = std::string(GF_CLI) + " ", pipes = std::string(GF_SOURCE_DIR) + "/pipelines/";
+  std::string out;
+  ASSERT_EQ(gf::test::shell(cli + "synth -q --out " + dir.str("data") + " --per-class 25 --seed 4 2>&1", out), 0) << out;
+  struct Run {
+    std::size_t drawn = 0, during = 0, never = 0;
+    std::vector<std::string> shown;  // pipeline/frame/row of every gallery entry
+    std::map<std::string, std::string> files;  // full-size overlays, by name
+  };
+  auto run = [&](const std::string& tag, const std::string& extra) {
+    Run r;
+    std::string log;
+    EXPECT_EQ(gf::test::shell(cli + "-v compare --dataset " + dir.str("data/manifest.csv") + " " + pipes +
+                                  "p1_tips_rule_digits.yaml " + pipes + "p2_rules_digits.yaml --bootstrap 10 --json " +
+                                  dir.str(tag + ".json") + " --html " + dir.str(tag + "/page.html") + extra + " 2>&1",
+                              log),
+              0)
+        << log;
+    std::smatch m;
+    const std::regex line(R"((\d+) pictures drawn \((\d+) during the run\), (\d+) gallery candidates never drawn)");
+    EXPECT_TRUE(std::regex_search(log, m, line)) << log;
+    if (m.size() == 4) r.drawn = std::stoul(m[1]), r.during = std::stoul(m[2]), r.never = std::stoul(m[3]);
+    const json j = read_json(dir.str(tag + ".json"));
+    for (auto& p : j["pipelines"])
+      for (auto& w : p["worst"])
+        r.shown.push_back(p["name"].get<std::string>() + "/" + std::to_string(w["frame"].get<std::uint64_t>()) + "/" +
+                          w["row"].get<std::string>());
+    for (auto& e : fs::recursive_directory_iterator(dir.str(tag + "/page_files")))
+      if (e.is_regular_file())
+        r.files[fs::relative(e.path(), dir.str(tag + "/page_files")).string()] = gf::test::read_file(e.path().string());
+    return r;
+  };
+  const Run held = run("held", " --gallery-memory 1024");  // room for every candidate
+  ASSERT_GT(held.shown.size(), 10u);
+  EXPECT_EQ(held.drawn, held.shown.size()) << "a picture drawn that the gallery does not show";
+  EXPECT_EQ(held.during, 0u);
+  EXPECT_GT(held.never, held.drawn) << "most candidates are pushed out or not shown";
+  EXPECT_EQ(held.files.size(), held.shown.size());
+  const Run now = run("now", " --gallery-memory 0");
+  EXPECT_EQ(now.shown, held.shown);
+  EXPECT_GT(now.during, 0u);
+  EXPECT_GE(now.drawn, now.shown.size());
+  EXPECT_EQ(now.files.size(), held.files.size());
+  for (auto& [name, bytes] : held.files) EXPECT_TRUE(now.files.count(name) && now.files.at(name) == bytes) << name;
+}
+
 TEST_F(CompareCli, ComparesOnAVideoWithItsLabelTrack) {
   std::string out;
   const std::string video = dir_->str("seq.avi");

@@ -17,6 +17,7 @@
 #include "gf/results.hpp"
 #include "io_env.hpp"
 #include "node_runner.hpp"
+#include "overlay_draw.hpp"
 
 namespace fs = std::filesystem;
 using namespace gf;
@@ -167,6 +168,61 @@ TEST(OverlayWriter, WritesPngSequenceAndVideo) {
                                   nullptr, {{"f", [&](const Packet&) { ++n; }}});
   EXPECT_TRUE(back.ok);
   EXPECT_EQ(n, 5u);
+}
+
+// The mask outline is a band t pixels wide on the mask's edge: t/2 outside it, the rest inside.
+TEST(OverlayDraw, TheMaskOutlineIsABandOnTheEdgeOfTheMask) {
+  const cv::Scalar green(0, 220, 0);
+  auto painted = [&](const cv::Mat& mask, int t) {
+    cv::Mat img(mask.size(), CV_8UC3, cv::Scalar(0, 0, 0)), p;
+    mask_outline(img, mask, t, green);
+    cv::inRange(img, green, green, p);
+    return p;
+  };
+  // A rectangle, by hand: a pixel is painted when it is outside and at most t/2 away (chessboard distance), or
+  // inside and at most t - t/2 from the first pixel outside.
+  cv::Mat rect = cv::Mat::zeros(40, 50, CV_8UC1);
+  const cv::Rect r(12, 10, 20, 16);
+  rect(r).setTo(7);  // any non-zero value is "on"
+  for (int t : {1, 2, 3, 4, 5}) {
+    const cv::Mat p = painted(rect, t);
+    const int out = t / 2, in = t - out;
+    int wrong = 0;
+    for (int y = 0; y < rect.rows; ++y)
+      for (int x = 0; x < rect.cols; ++x) {
+        const bool inside = r.contains({x, y});
+        const int dout = std::max({r.x - x, x - (r.x + r.width - 1), r.y - y, y - (r.y + r.height - 1)});
+        const int din = std::min({x - r.x + 1, r.x + r.width - x, y - r.y + 1, r.y + r.height - y});
+        const bool expect = inside ? din <= in : dout <= out;
+        wrong += expect != (p.at<uchar>(y, x) != 0);
+      }
+    EXPECT_EQ(wrong, 0) << "t " << t;
+  }
+  // A speckled mask at t = 2 is OpenCV's morphological gradient (3x3 dilation minus 3x3 erosion, off beyond the
+  // border), and every pixel of every outer contour findContours traces is painted, at the image's edge too (the line
+  // drawContours would draw runs along them).
+  cv::Mat speckle(120, 160, CV_8UC1);
+  cv::RNG rng(5);
+  rng.fill(speckle, cv::RNG::UNIFORM, 0, 256);
+  speckle = speckle > 150;
+  cv::Mat grad;
+  cv::morphologyEx(speckle, grad, cv::MORPH_GRADIENT, cv::Mat(), {-1, -1}, 1, cv::BORDER_CONSTANT, cv::Scalar(0));
+  EXPECT_EQ(cv::countNonZero(painted(speckle, 2) != grad), 0);
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(speckle.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  ASSERT_GT(contours.size(), 100u);
+  for (int t : {1, 2, 3}) {
+    const cv::Mat p = painted(speckle, t);
+    std::size_t missed = 0;
+    for (auto& c : contours)
+      for (auto& q : c) missed += p.at<uchar>(q) == 0;
+    EXPECT_EQ(missed, 0u) << "t " << t;
+  }
+  // Pixels away from any edge keep their colour.
+  cv::Mat img(rect.size(), CV_8UC3, cv::Scalar(1, 2, 3));
+  mask_outline(img, rect, 2);
+  EXPECT_EQ(img.at<cv::Vec3b>(0, 0), cv::Vec3b(1, 2, 3));
+  EXPECT_EQ(img.at<cv::Vec3b>(r.y + 8, r.x + 10), cv::Vec3b(1, 2, 3));
 }
 
 TEST(OverlayImage, DrawsWhatOverlayWriterDrawsWithATitleBarAbove) {

@@ -17,6 +17,7 @@
 #include <mutex>
 #include <set>
 #include <thread>
+#include <unordered_map>
 
 #include <opencv2/imgproc.hpp>
 
@@ -48,7 +49,7 @@ struct CompareArgs {
   std::vector<std::string> inputs, sets;
   std::string dataset, classes, labels_map, train_split, json_out, html_out, overlays, results_out;
   std::string models = "out/compare/models", grid = "full";
-  int bootstrap = 1000, gallery = 3, threads = -1, in_flight = 1;
+  int bootstrap = 1000, gallery = 3, gallery_memory = 128, threads = -1, in_flight = 1;
   unsigned seed = 1;
   bool retrain = false;
 };
@@ -63,7 +64,7 @@ constexpr int kThumbWidth = 320;  // the gallery's thumbnails, inline in the pag
 struct Worst {
   ResultRecord rec;
   double rank = 0;
-  std::string jpeg, file;  // the overlay (full size, JPEG), the --overlays file
+  std::string jpeg, thumb, file;  // the overlay (full size, JPEG), its thumbnail (JPEG), the --overlays file
   std::uint64_t tie = 0;    // spreads equal ranks over the data (rule pipelines all answer with score 1)
   std::string row;          // in the gallery: the truth class, or "rejected"
   std::size_t of = 0;       // frames like it: the same truth and answer (or reason)
@@ -490,7 +491,8 @@ struct Partial {
   Packet mask, regions, features;
 };
 
-// The frame's overlay as JPEG bytes in w.jpeg (when `jpeg`), also written to --overlays DIR/PIPELINE/ when asked.
+// The frame's overlay as JPEG bytes in w.jpeg and its thumbnail in w.thumb (when `jpeg`), also written to --overlays
+// DIR/PIPELINE/ when asked.
 void draw_worst(Worst& w, const Frame& frame, const Gesture& gs, const Partial& part, const std::string& overlays,
                 const std::string& pipeline, bool jpeg = true) {
   OverlayInputs oi;
@@ -504,6 +506,11 @@ void draw_worst(Worst& w, const Frame& frame, const Gesture& gs, const Partial& 
   if (jpeg) {
     media::encode(".jpg", img, buf, {media::kJpegQuality, 90});
     w.jpeg.assign(buf.begin(), buf.end());
+    cv::Mat small;
+    const int tw = std::min(img.cols, kThumbWidth);
+    cv::resize(img, small, {tw, std::max(1, img.rows * tw / std::max(1, img.cols))}, 0, 0, cv::INTER_AREA);
+    media::encode(".jpg", small, buf, {media::kJpegQuality, 72});
+    w.thumb.assign(buf.begin(), buf.end());
   }
   if (overlays.empty()) return;
   media::encode(".png", img, buf);
@@ -550,9 +557,12 @@ void collect_failures(const RunResult& rr, const SourcePlan& sp, std::vector<Ent
 
 // Draws and encodes the gallery's and --overlays' pictures on a thread of its own, so drawing is not on the graph's
 // threads (the pipelines' measured path). A gallery candidate is in its pipeline's buckets already (they keep the
-// worst few whatever order they come in); by the time its turn comes it may have been pushed out by worse ones, and
-// then it is not drawn at all (with --overlays only its file is written). At most `kMaxQueued` pictures wait (each
-// holds its frame); past that the observer waits for the drawer.
+// worst few of each kind of mistake whatever order they come in), and most are pushed out by worse ones later or are
+// not among those the gallery shows: so a candidate is held, not drawn, and dropped when it is pushed out. At the
+// end, the held candidates the gallery shows are drawn (on the calling thread too: the graph is done). While the held
+// candidates keep more than --gallery-memory of images, the oldest are drawn during the run. With --overlays every
+// mistake is drawn as it comes (its file is written; its gallery picture too while it is still a candidate). At most
+// `kMaxQueued` pictures wait to be drawn (each holds its frame); past that the observer waits for the drawer.
 class Drawer {
  public:
   struct Job {
@@ -563,27 +573,94 @@ class Drawer {
     Buckets* buckets = nullptr;  // the candidate's buckets (nullptr: --overlays only)
     std::string pipeline;
   };
-  Drawer(std::mutex& buckets_mu, const std::string& overlays)
-      : buckets_mu_(buckets_mu), overlays_(overlays), thread_([this] { loop(); }) {}
-  ~Drawer() { finish(); }
+  struct Counts {
+    std::size_t drawn = 0, early = 0, dropped = 0;  // pictures drawn, of them during the run; candidates never drawn
+  };
+  Drawer(std::mutex& buckets_mu, const std::string& overlays, std::size_t held_bytes)
+      : buckets_mu_(buckets_mu), overlays_(overlays), budget_(held_bytes), thread_([this] { loop(); }) {}
+  ~Drawer() { finish(0); }
+  // Call without buckets_mu_ held.
   void add(Job j) {
+    if (!j.buckets || !overlays_.empty()) return enqueue(std::move(j));
+    std::vector<Job> spill;
+    {
+      std::lock_guard blk(buckets_mu_);
+      // Only the new candidate's own kind of mistake can have pushed one out.
+      const auto key = bucket_of(j.w.rec);
+      for (auto it = held_.begin(); it != held_.end();)
+        if (it->buckets == j.buckets && bucket_of(it->w.rec) == key && !member(*it->buckets, it->w)) {
+          count(*it, -1);
+          it = held_.erase(it);
+          ++counts_.dropped;
+        } else {
+          ++it;
+        }
+      count(j, +1);
+      held_.push_back(std::move(j));
+      while (held_bytes_ > budget_ && !held_.empty()) {
+        count(held_.front(), -1);
+        spill.push_back(std::move(held_.front()));
+        held_.pop_front();
+      }
+    }
+    for (auto& x : spill) enqueue(std::move(x));
+  }
+  /// Once the run is over: draws the candidates the gallery of `n` a row shows that are still held or queued (on this
+  /// thread and the drawer's), then stops the drawer's thread.
+  void finish(int n) {
+    std::deque<Job> last;
+    {
+      std::scoped_lock both(buckets_mu_, mu_);
+      // What each pipeline's gallery shows: the rows' order (the classes) does not change which frames those are.
+      std::set<const Buckets*> seen;
+      for (auto* q : {&held_, &q_})
+        for (const Job& j : *q)
+          if (j.buckets && seen.insert(j.buckets).second)
+            for (const Worst& w : pick_gallery(*j.buckets, {}, n)) shown_.insert({j.buckets, w.rec.frame});
+      final_ = true;
+      for (Job& j : held_)
+        if (shown_.count({j.buckets, j.w.rec.frame})) last.push_back(std::move(j));
+        else ++counts_.dropped;
+      held_.clear();
+      held_bytes_ = 0;
+      refs_.clear();
+    }
+    {
+      std::lock_guard lk(mu_);
+      for (auto& x : last) q_.push_back(std::move(x));  // past kMaxQueued: they are in memory already
+      done_ = true;
+    }
+    cv_.notify_all();
+    loop();
+    if (thread_.joinable()) thread_.join();
+  }
+  /// After finish().
+  Counts counts() const { return counts_; }
+
+ private:
+  static constexpr std::size_t kMaxQueued = 64;
+  // The images a held candidate keeps, counted once however many candidates share them (the pipelines of one
+  // frame share its image and truth mask). Call with buckets_mu_ held.
+  void count(const Job& j, int d) {
+    auto one = [&](const cv::Mat& m) {
+      if (m.empty()) return;
+      int& n = refs_[m.datastart];
+      if ((d > 0 && n++ == 0) || (d < 0 && --n == 0)) {
+        const std::size_t b = static_cast<std::size_t>(m.dataend - m.datastart);
+        held_bytes_ = d > 0 ? held_bytes_ + b : held_bytes_ - b;
+      }
+      if (n == 0) refs_.erase(m.datastart);
+    };
+    one(j.frame.bgr);
+    one(j.frame.truth_mask);
+    if (!j.part.mask.empty()) one(j.part.mask.get<Mask>().mask);
+  }
+  void enqueue(Job j) {
     std::unique_lock lk(mu_);
     room_.wait(lk, [&] { return q_.size() < kMaxQueued; });
     q_.push_back(std::move(j));
     cv_.notify_one();
   }
-  /// Draws what is queued and stops the thread.
-  void finish() {
-    {
-      std::lock_guard lk(mu_);
-      done_ = true;
-    }
-    cv_.notify_one();
-    if (thread_.joinable()) thread_.join();
-  }
-
- private:
-  static constexpr std::size_t kMaxQueued = 64;
   // The candidate's entry in its bucket, if it is still one of the worst few (call with buckets_mu_ held).
   static Worst* member(Buckets& b, const Worst& w) {
     auto it = b.find(bucket_of(w.rec));
@@ -604,13 +681,19 @@ class Drawer {
       bool in_gallery = false;
       if (j.buckets) {
         std::lock_guard blk(buckets_mu_);
-        in_gallery = member(*j.buckets, j.w) != nullptr;
+        in_gallery = member(*j.buckets, j.w) != nullptr && (!final_ || shown_.count({j.buckets, j.w.rec.frame}));
+        if (!in_gallery && overlays_.empty()) ++counts_.dropped;
+        if (in_gallery || !overlays_.empty()) ++counts_.drawn, counts_.early += !final_;
+      } else {
+        std::lock_guard blk(buckets_mu_);
+        ++counts_.drawn, counts_.early += !final_;
       }
       if (in_gallery || !overlays_.empty()) draw_worst(j.w, j.frame, j.gs, j.part, overlays_, j.pipeline, in_gallery);
       if (in_gallery) {
         std::lock_guard blk(buckets_mu_);
         if (Worst* m = member(*j.buckets, j.w)) {
           m->jpeg = std::move(j.w.jpeg);
+          m->thumb = std::move(j.w.thumb);
           m->file = j.w.file;
         }
       }
@@ -619,9 +702,16 @@ class Drawer {
   }
   std::mutex& buckets_mu_;
   std::string overlays_;
+  std::size_t budget_;
   std::mutex mu_;
   std::condition_variable cv_, room_;
   std::deque<Job> q_;
+  std::deque<Job> held_;  // guarded by buckets_mu_
+  std::size_t held_bytes_ = 0;  // the images they keep
+  std::unordered_map<const uchar*, int> refs_;
+  Counts counts_;  // guarded by buckets_mu_
+  bool final_ = false;  // the run is over: only what the galleries show is drawn (guarded by buckets_mu_)
+  std::set<std::pair<const Buckets*, std::uint64_t>> shown_;
   bool done_ = false;
   std::thread thread_;
 };
@@ -654,9 +744,9 @@ RunOutcome run_live(const SourcePlan& sp, std::vector<Entry*>& live, const Compa
     return media::video_frame_count(sp.path);
   }();
   Progress bar("compare", total);
-  const bool want_images = a.gallery > 0 || !a.overlays.empty();
+  const bool want_images = (a.gallery > 0 && !a.html_out.empty()) || !a.overlays.empty();  // the gallery is in the page
   std::optional<Drawer> drawer;
-  if (want_images) drawer.emplace(mu, a.overlays);
+  if (want_images) drawer.emplace(mu, a.overlays, static_cast<std::size_t>(a.gallery_memory) << 20);
 
   graph->observe(kFrames, [&](const Packet& p) {
     const Frame& f = p.get<Frame>();
@@ -736,7 +826,9 @@ RunOutcome run_live(const SourcePlan& sp, std::vector<Entry*>& live, const Compa
         en.records.push_back(std::move(r));
         bar.update(static_cast<long long>(++records / live.size()));
       }
-      if (draw) drawer->add({std::move(w), std::move(frame), gs, std::move(part), keep ? &en.buckets : nullptr, en.name});
+      if (draw)
+        drawer->add({std::move(w), std::move(frame), gs, std::move(part),
+                     keep && !a.html_out.empty() ? &en.buckets : nullptr, en.name});
     });
   }
   if (!a.overlays.empty()) {
@@ -751,7 +843,13 @@ RunOutcome run_live(const SourcePlan& sp, std::vector<Entry*>& live, const Compa
     StopOnSignal on_signal(graph.get());
     rr = graph->run(ro_opts);
   }
-  if (drawer) drawer->finish();  // the pictures still queued
+  if (drawer) {
+    const double t = steady_seconds();
+    drawer->finish(a.gallery);  // the held candidates and the pictures still queued that the galleries show
+    const auto c = drawer->counts();
+    log().debug("compare: {} pictures drawn ({} during the run), {} gallery candidates never drawn; {:.2f} s to finish",
+                c.drawn, c.early, c.dropped, steady_seconds() - t);
+  }
   bar.done();
   const GraphStats st = graph->stats();
   out.wall_s = st.wall_s;
@@ -1137,13 +1235,7 @@ void write_outputs(const CompareArgs& a, const json& rep, const std::vector<Entr
       for (const Worst& w : gallery_of(e, classes, a.gallery)) {
         GalleryImage gi;
         if (!w.jpeg.empty()) {
-          const cv::Mat full = media::decode(std::vector<uchar>(w.jpeg.begin(), w.jpeg.end()), media::kReadColor);
-          cv::Mat small;
-          const int tw = std::min(full.cols, kThumbWidth);
-          cv::resize(full, small, {tw, std::max(1, full.rows * tw / std::max(1, full.cols))}, 0, 0, cv::INTER_AREA);
-          std::vector<uchar> buf;
-          media::encode(".jpg", small, buf, {media::kJpegQuality, 72});
-          gi.thumb.assign(buf.begin(), buf.end());
+          gi.thumb = w.thumb;
           const ResultRecord& r = w.rec;
           char name[160];
           std::snprintf(name, sizeof name, "%06llu_%s_as_%s.jpg", static_cast<unsigned long long>(r.frame), truth_of(r).c_str(),
@@ -1271,6 +1363,11 @@ std::function<int()> add_compare_command(CLI::App& app, std::function<bool()> lo
                  "kinds of mistake first) and N per rejection reason")
       ->default_val(3)
       ->check(CLI::Range(0, 1000));
+  c->add_option("--gallery-memory", a->gallery_memory,
+                 "MB of images the gallery's candidates may hold until the run ends, when only those the gallery shows "
+                 "are drawn; past it the oldest are drawn during the run")
+      ->default_val(128)
+      ->check(CLI::Range(0, 1 << 20));
   c->add_option("--in-flight", a->in_flight,
                 "frames in the pipelines at once: 1 times each frame alone (end-to-end = response time); 0 = free-running")
       ->default_val(1)

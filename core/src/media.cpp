@@ -91,6 +91,13 @@ bool write(const std::string& path, const cv::Mat& img, const std::vector<int>& 
   return image().write(path, img, params);
 }
 cv::Mat read(const std::string& path, int flags) { return image().read(path, flags); }
+void prepare_image_codecs() {
+  try {
+    std::vector<unsigned char> out;
+    image().encode(".png", cv::Mat(1, 1, CV_8UC1, cv::Scalar(0)), out, {});
+  } catch (...) {
+  }
+}
 
 std::unique_ptr<VideoWriter> open_video_writer(const std::string& path, int fourcc, double fps, cv::Size size) {
   return video().open_writer(path, fourcc, fps, size);

@@ -1,6 +1,7 @@
 #include "image_folder_source_node.hpp"
 
 #include "gf/image_decode.hpp"
+#include "gf/media.hpp"
 
 #include <algorithm>
 #include <cstdint>
@@ -102,6 +103,7 @@ Status ImageFolderSourceNode::open(const Params& p) {
   next_ = dispatched_ = skipped_ = emitted_ = 0;
   stop_ = false;
   if (threads > 1 && end_ > 1) {
+    media::prepare_image_codecs();  // OpenCV's codec list built here, not by the first two workers at once
     ahead_ = 2 * static_cast<std::size_t>(threads);
     for (int t = 0; t < threads; ++t) workers_.emplace_back([this] { worker(); });
   }

@@ -41,6 +41,11 @@ GF_API bool encode(const std::string& ext, const cv::Mat& img, std::vector<unsig
 GF_API bool write(const std::string& path, const cv::Mat& img, const std::vector<int>& params = {});
 /// cv::imread.
 GF_API cv::Mat read(const std::string& path, int flags);
+/// Loads the image module and lets OpenCV build its list of codecs on the calling thread, before that thread starts
+/// decoding threads: OpenCV builds the list on first use behind a function-local static, and ThreadSanitizer cannot
+/// see the uninstrumented library's check of that static, so a first use racing on two threads is reported (seen in
+/// a CI run of `gestureflow train`). Never throws: a module that cannot load says so on the first decode.
+GF_API void prepare_image_codecs();
 /// cv::IMWRITE_JPEG_QUALITY and cv::IMREAD_* without including imgcodecs.hpp.
 inline constexpr int kJpegQuality = 1;
 inline constexpr int kReadColor = 1, kReadGrayscale = 0;

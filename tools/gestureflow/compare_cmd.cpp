@@ -572,6 +572,7 @@ class Drawer {
     Partial part;
     Buckets* buckets = nullptr;  // the candidate's buckets (nullptr: --overlays only)
     std::string pipeline;
+    const Bucket* kind = nullptr;  // its kind of mistake's bucket, while held (std::map's nodes do not move)
   };
   struct Counts {
     std::size_t drawn = 0, early = 0, dropped = 0;  // pictures drawn, of them during the run; candidates never drawn
@@ -586,9 +587,9 @@ class Drawer {
     {
       std::lock_guard blk(buckets_mu_);
       // Only the new candidate's own kind of mistake can have pushed one out.
-      const auto key = bucket_of(j.w.rec);
+      j.kind = &j.buckets->at(bucket_of(j.w.rec));
       for (auto it = held_.begin(); it != held_.end();)
-        if (it->buckets == j.buckets && bucket_of(it->w.rec) == key && !member(*it->buckets, it->w)) {
+        if (it->kind == j.kind && !member(*it->buckets, it->w)) {
           count(*it, -1);
           it = held_.erase(it);
           ++counts_.dropped;
@@ -678,17 +679,16 @@ class Drawer {
       q_.pop_front();
       room_.notify_one();
       lk.unlock();
-      bool in_gallery = false;
-      if (j.buckets) {
+      bool in_gallery = false, draw = false;
+      {
         std::lock_guard blk(buckets_mu_);
-        in_gallery = member(*j.buckets, j.w) != nullptr && (!final_ || shown_.count({j.buckets, j.w.rec.frame}));
-        if (!in_gallery && overlays_.empty()) ++counts_.dropped;
-        if (in_gallery || !overlays_.empty()) ++counts_.drawn, counts_.early += !final_;
-      } else {
-        std::lock_guard blk(buckets_mu_);
-        ++counts_.drawn, counts_.early += !final_;
+        if (j.buckets)
+          in_gallery = member(*j.buckets, j.w) != nullptr && (!final_ || shown_.count({j.buckets, j.w.rec.frame}));
+        draw = in_gallery || !overlays_.empty();  // a job without buckets comes from --overlays
+        if (draw) ++counts_.drawn, counts_.early += !final_;
+        else ++counts_.dropped;
       }
-      if (in_gallery || !overlays_.empty()) draw_worst(j.w, j.frame, j.gs, j.part, overlays_, j.pipeline, in_gallery);
+      if (draw) draw_worst(j.w, j.frame, j.gs, j.part, overlays_, j.pipeline, in_gallery);
       if (in_gallery) {
         std::lock_guard blk(buckets_mu_);
         if (Worst* m = member(*j.buckets, j.w)) {
@@ -744,7 +744,8 @@ RunOutcome run_live(const SourcePlan& sp, std::vector<Entry*>& live, const Compa
     return media::video_frame_count(sp.path);
   }();
   Progress bar("compare", total);
-  const bool want_images = (a.gallery > 0 && !a.html_out.empty()) || !a.overlays.empty();  // the gallery is in the page
+  const bool gallery_pictures = a.gallery > 0 && !a.html_out.empty();  // the gallery is in the page
+  const bool want_images = gallery_pictures || !a.overlays.empty();
   std::optional<Drawer> drawer;
   if (want_images) drawer.emplace(mu, a.overlays, static_cast<std::size_t>(a.gallery_memory) << 20);
 
@@ -828,7 +829,7 @@ RunOutcome run_live(const SourcePlan& sp, std::vector<Entry*>& live, const Compa
       }
       if (draw)
         drawer->add({std::move(w), std::move(frame), gs, std::move(part),
-                     keep && !a.html_out.empty() ? &en.buckets : nullptr, en.name});
+                     keep && gallery_pictures ? &en.buckets : nullptr, en.name});
     });
   }
   if (!a.overlays.empty()) {

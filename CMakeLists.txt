@@ -38,6 +38,9 @@ find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
+# libdeflate: the PNG fast path's inflate (gf/png_decode.hpp), Debian's libdeflate-dev.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)
 
 # gf_add_plugin(NAME [COMPONENT C] SOURCES...): one shared library per plugin folder, loaded at run time. COMPONENT
 # is the install component, hence the .deb it ships in: `main` (gestureflow) unless given (`ros`: gestureflow-ros).

@@ -13,6 +13,7 @@ add_library(gestureflow_core SHARED
   src/dataset.cpp
   src/label_track.cpp
   src/image_decode.cpp
+  src/png_decode.cpp
   src/crash.cpp
   src/image_pool.cpp
   src/media.cpp
@@ -21,7 +22,7 @@ target_include_directories(gestureflow_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(gestureflow_core
   PUBLIC ${OpenCV_LIBS} yaml-cpp spdlog::spdlog Threads::Threads
-  PRIVATE ${CMAKE_DL_LIBS} nlohmann_json::nlohmann_json)
+  PRIVATE ${CMAKE_DL_LIBS} nlohmann_json::nlohmann_json PkgConfig::LIBDEFLATE)
 target_include_directories(gestureflow_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 set_target_properties(gestureflow_core PROPERTIES OUTPUT_NAME gestureflow_core VERSION ${PROJECT_VERSION} SOVERSION 0
                       EXPORT_NAME core)

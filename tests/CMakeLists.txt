@@ -84,9 +84,11 @@ add_executable(io_tests
   io/sources_test.cpp
   io/synth_test.cpp
   io/sinks_test.cpp
-  io/media_test.cpp)
+  io/media_test.cpp
+  io/png_decode_test.cpp)
 target_include_directories(io_tests PRIVATE core)
-target_link_libraries(io_tests PRIVATE gestureflow_testing gestureflow_render gestureflow_draw GTest::gtest GTest::gtest_main)
+target_link_libraries(io_tests PRIVATE gestureflow_testing gestureflow_render gestureflow_draw GTest::gtest GTest::gtest_main
+  PkgConfig::LIBDEFLATE)
 gf_test_definitions(io_tests)
 add_dependencies(io_tests gestureflow gf_basic gf_sources gf_video gf_synth gf_sinks gf_test_nodes)
 gtest_discover_tests(io_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

@@ -16,7 +16,7 @@ done
 PKGS=(
   build-essential cmake ninja-build pkg-config clang dpkg-dev
   libopencv-dev opencv-data libyaml-cpp-dev libspdlog-dev libcli11-dev nlohmann-json3-dev
-  libsvm-dev libsvm-tools libbullet-dev cyclonedds-dev cyclonedds-tools
+  libsvm-dev libsvm-tools libbullet-dev libdeflate-dev cyclonedds-dev cyclonedds-tools
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 missing=()

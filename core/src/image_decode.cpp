@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "gf/media.hpp"
+#include "gf/png_decode.hpp"
 
 namespace gf {
 
@@ -76,6 +77,7 @@ DecodedImage decode_image(const std::vector<unsigned char>& bytes, double max_pi
     return r;
   }
   try {
+    if (decode_png_fast(bytes.data(), bytes.size(), false, r.bgr)) return r;
     r.bgr = media::decode(bytes, media::kReadColor);
   } catch (const cv::Exception& e) {
     r.bgr.release();
@@ -84,6 +86,25 @@ DecodedImage decode_image(const std::vector<unsigned char>& bytes, double max_pi
     r.error = e.what();
   }
   return r;
+}
+
+cv::Mat decode_mask(const std::vector<unsigned char>& bytes, cv::Size expect) {
+  cv::Mat m;
+  if (bytes.empty() || !image_format(bytes.data(), bytes.size())) return m;
+  if (const auto dims = declared_image_size(bytes.data(), bytes.size());
+      dims && (dims->first != static_cast<std::uint64_t>(expect.width) ||
+               dims->second != static_cast<std::uint64_t>(expect.height)))
+    return m;
+  try {
+    if (decode_png_fast(bytes.data(), bytes.size(), true, m)) return m;
+    m = media::decode(bytes, media::kReadGrayscale);
+  } catch (const cv::Exception&) {
+    m.release();
+  } catch (const media::MediaUnavailable&) {
+    m.release();
+  }
+  if (!m.empty() && m.size() != expect) m.release();
+  return m;
 }
 
 }  // namespace gf

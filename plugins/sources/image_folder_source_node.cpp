@@ -142,8 +142,8 @@ ImageFolderSourceNode::Loaded ImageFolderSourceNode::load(std::size_t i) const {
       return l;
     }
     if (!it.mask_path.empty()) {
-      f.truth_mask = media::read(it.mask_path, media::kReadGrayscale);
-      if (f.truth_mask.empty() || f.truth_mask.size() != f.bgr.size()) {
+      f.truth_mask = decode_mask(read_bytes(it.mask_path), f.bgr.size());
+      if (f.truth_mask.empty()) {
         l.note = "mask " + it.mask_path + " is unreadable or of another size; frame kept without mask";
         f.truth_mask.release();
       } else {

@@ -54,3 +54,8 @@ add_executable(nao_bench nao_bench.cpp)
 target_link_libraries(nao_bench PRIVATE gf_nao_sim)
 add_test(NAME nao_bench_quick COMMAND nao_bench --quick)
 set_tests_properties(nao_bench_quick PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "NaoBullet real-time factor")
+
+add_executable(decode_bench decode_bench.cpp)
+target_link_libraries(decode_bench PRIVATE gestureflow_core gestureflow_render benchmark::benchmark)
+add_test(NAME decode_bench_quick COMMAND decode_bench --quick)
+set_tests_properties(decode_bench_quick PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "the same pixels, checked")

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <optional>
@@ -116,10 +117,21 @@ Status ImageFolderSourceNode::open(const Params& p) {
 
 namespace {
 
-// The whole file (empty when it cannot be read): read once, for the header check and for the decoder.
+// The whole file (empty when it cannot be read): read once, for the header check and for the decoder. One read of
+// the size the file has (a byte-at-a-time stream iterator took 3% of a compare's CPU time); a file that cannot
+// tell its size is read as a stream, and a file that grew while being read is read on to its end.
 std::vector<uchar> read_bytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  return std::vector<uchar>(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  if (!in) return {};
+  std::error_code ec;
+  const auto st = std::filesystem::status(path, ec);
+  const std::uintmax_t size = !ec && std::filesystem::is_regular_file(st) ? std::filesystem::file_size(path, ec) : 0;
+  if (ec || size == 0) return std::vector<uchar>(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  std::vector<uchar> bytes(static_cast<std::size_t>(size));
+  in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(size));
+  bytes.resize(static_cast<std::size_t>(in.gcount()));
+  if (in) bytes.insert(bytes.end(), std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  return bytes;
 }
 
 }  // namespace

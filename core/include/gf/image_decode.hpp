@@ -32,7 +32,7 @@ GF_API const char* image_format(const unsigned char* bytes, std::size_t n);
 /// Decodes to 8-bit BGR (16-bit, grey and 4-channel images are converted), refusing images whose header declares
 /// more than `max_pixels` pixels and files of any other format than image_format() names (OpenCV would otherwise
 /// choose among all its decoders by content, DICOM and JPEG 2000 included). Never throws.
-/// PNGs go through decode_png_fast (gf/png_decode.hpp) first: the same pixels, about twice as fast.
+/// PNGs go through decode_png_fast (gf/png_decode.hpp) first: the same pixels, 1.8x as fast for an RGB photo.
 GF_API DecodedImage decode_image(const std::vector<unsigned char>& bytes, double max_pixels);
 
 /// A truth mask's bytes as 8-bit grey (cv::imdecode with IMREAD_GRAYSCALE, through decode_png_fast for PNGs), for

@@ -60,6 +60,24 @@ const char* image_format(const unsigned char* h, std::size_t n) {
   return nullptr;
 }
 
+namespace {
+// The file's pixels into `out` (8-bit BGR, or grey): the PNG fast path, else OpenCV. The decoder's exception text
+// when it threw (`out` then empty), "" otherwise.
+std::string decode_checked(const std::vector<unsigned char>& bytes, bool grey, cv::Mat& out) {
+  try {
+    if (decode_png_fast(bytes.data(), bytes.size(), grey, out)) return {};
+    out = media::decode(bytes, grey ? media::kReadGrayscale : media::kReadColor);
+  } catch (const cv::Exception& e) {
+    out.release();
+    return e.what();
+  } catch (const media::MediaUnavailable& e) {
+    out.release();
+    return e.what();
+  }
+  return {};
+}
+}  // namespace
+
 DecodedImage decode_image(const std::vector<unsigned char>& bytes, double max_pixels) {
   DecodedImage r;
   if (bytes.empty()) return r;
@@ -76,15 +94,7 @@ DecodedImage decode_image(const std::vector<unsigned char>& bytes, double max_pi
     r.declared_h = dims->second;
     return r;
   }
-  try {
-    if (decode_png_fast(bytes.data(), bytes.size(), false, r.bgr)) return r;
-    r.bgr = media::decode(bytes, media::kReadColor);
-  } catch (const cv::Exception& e) {
-    r.bgr.release();
-    r.error = e.what();
-  } catch (const media::MediaUnavailable& e) {
-    r.error = e.what();
-  }
+  r.error = decode_checked(bytes, false, r.bgr);
   return r;
 }
 
@@ -95,14 +105,7 @@ cv::Mat decode_mask(const std::vector<unsigned char>& bytes, cv::Size expect) {
       dims && (dims->first != static_cast<std::uint64_t>(expect.width) ||
                dims->second != static_cast<std::uint64_t>(expect.height)))
     return m;
-  try {
-    if (decode_png_fast(bytes.data(), bytes.size(), true, m)) return m;
-    m = media::decode(bytes, media::kReadGrayscale);
-  } catch (const cv::Exception&) {
-    m.release();
-  } catch (const media::MediaUnavailable&) {
-    m.release();
-  }
+  decode_checked(bytes, true, m);
   if (!m.empty() && m.size() != expect) m.release();
   return m;
 }

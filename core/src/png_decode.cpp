@@ -44,7 +44,7 @@ struct Scratch {
 
 // The Sub filter with the pixel to the left carried in registers: each byte waits on an add, not on a store of
 // the byte three before it (the common filter: libpng's writer picks it for photos and synthetic scenes alike).
-template <std::size_t Bpp>  // 1 or 2 bytes a pixel; 3 and 4 are written out below
+template <std::size_t Bpp>  // 1, 2 or 4 bytes a pixel; 3 is written out below (GCC makes this loop 4x slower for 3)
 void unsub(u8* c, std::size_t len) {
   u8 left[Bpp] = {};
   for (std::size_t x = 0; x < len; x += Bpp)
@@ -69,16 +69,7 @@ void unfilter(u8* c, const u8* prev, std::size_t len, std::size_t bpp, u8 filter
           }
           break;
         }
-        default: {
-          u8 r = 0, g = 0, b = 0, a = 0;
-          for (std::size_t x = 0; x < len; x += 4) {
-            c[x] = r = static_cast<u8>(c[x] + r);
-            c[x + 1] = g = static_cast<u8>(c[x + 1] + g);
-            c[x + 2] = b = static_cast<u8>(c[x + 2] + b);
-            c[x + 3] = a = static_cast<u8>(c[x + 3] + a);
-          }
-          break;
-        }
+        default: unsub<4>(c, len); break;
       }
       break;
     case 2:
@@ -219,8 +210,8 @@ bool decode_png_fast(const unsigned char* bytes, std::size_t n, bool grey, cv::M
   if ((z[0] & 0x0f) != 8 || (z[0] >> 4) > 7) return false;
   if ((z[0] >> 4) < 7 && raw_size > (std::size_t{1} << ((z[0] >> 4) + 8))) return false;
 
-  if (raw.size() < raw_size) raw.resize(raw_size);
   if (scratch.inflater == nullptr) return false;
+  if (raw.size() < raw_size) raw.resize(raw_size);
   std::size_t used_in = 0, made = 0;
   if (libdeflate_zlib_decompress_ex(scratch.inflater, z, idat_bytes, raw.data(), raw_size, &used_in, &made) !=
           LIBDEFLATE_SUCCESS ||

@@ -1,9 +1,15 @@
 #include "overlay_draw.hpp"
 
+#include <array>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 
 #include <opencv2/imgproc.hpp>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "gf/media.hpp"
 
@@ -45,6 +51,52 @@ double FpsMeter::tick(double ts) {
   }
   last_ = ts;
   return fps_;
+}
+
+PackedMask pack_mask(const cv::Mat& mask) {
+  CV_Assert(mask.type() == CV_8UC1);
+  PackedMask p;
+  p.size = mask.size();
+  p.bits = cv::Mat::zeros(mask.rows, (mask.cols + 7) / 8, CV_8UC1);
+  for (int y = 0; y < mask.rows; ++y) {
+    const uchar* m = mask.ptr<uchar>(y);
+    uchar* b = p.bits.ptr<uchar>(y);
+    int x = 0;
+#if defined(__SSE2__)
+    const __m128i zero = _mm_setzero_si128();
+    for (; x + 16 <= mask.cols; x += 16) {  // bit i of the movemask is pixel x + i: two bytes, low first
+      const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(m + x));
+      const unsigned on = ~static_cast<unsigned>(_mm_movemask_epi8(_mm_cmpeq_epi8(v, zero))) & 0xFFFFu;
+      b[x / 8] = static_cast<uchar>(on & 0xFFu);
+      b[x / 8 + 1] = static_cast<uchar>(on >> 8);
+    }
+#endif
+    for (; x < mask.cols; ++x)
+      if (m[x]) b[x / 8] = static_cast<uchar>(b[x / 8] | (1u << (x % 8)));
+  }
+  return p;
+}
+
+cv::Mat unpack_mask(const PackedMask& p) {
+  if (p.bits.empty()) return {};
+  // Each byte's 8 pixels at once, from a table of the 256 bytes' pixels.
+  static const std::array<std::uint64_t, 256> table = [] {
+    std::array<std::uint64_t, 256> t{};
+    for (unsigned v = 0; v < 256; ++v)
+      for (unsigned b = 0; b < 8; ++b)
+        if (v & (1u << b)) t[v] |= std::uint64_t{0xFF} << (8 * b);  // pixel b is byte b in memory (little-endian)
+    return t;
+  }();
+  static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the table's bytes are pixels in memory order");
+  cv::Mat m(p.size, CV_8UC1);
+  const int whole = p.size.width / 8;
+  for (int y = 0; y < m.rows; ++y) {
+    const uchar* b = p.bits.ptr<uchar>(y);
+    uchar* out = m.ptr<uchar>(y);
+    for (int i = 0; i < whole; ++i) std::memcpy(out + 8 * i, &table[b[i]], 8);
+    for (int x = 8 * whole; x < p.size.width; ++x) out[x] = (b[x / 8] >> (x % 8)) & 1u ? 255 : 0;
+  }
+  return m;
 }
 
 static void label(cv::Mat& img, const std::string& text, cv::Point org, double scale, const cv::Scalar& color) {

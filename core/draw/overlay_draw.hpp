@@ -27,6 +27,18 @@ cv::Mat draw_overlay(const OverlayInputs& in);
 /// and within t - t/2 inside it (a t-pixel band, as a contour line t pixels thick would cover).
 void mask_outline(cv::Mat& img, const cv::Mat& mask, int t, const cv::Scalar& color = cv::Scalar(0, 220, 0));
 
+/// A mask's on pixels (non-zero) as bits, 8 a byte: what the overlay draws of a mask (its outline, the truth's
+/// contours) from an eighth of its memory. compare holds its gallery's candidates this way until it knows which it
+/// shows. `bits` is rows x ceil(cols / 8) bytes; bit b of byte x of a row is pixel 8x + b.
+struct PackedMask {
+  cv::Mat bits;
+  cv::Size size;
+};
+/// `mask` must be CV_8UC1 (any step: a ROI is fine).
+PackedMask pack_mask(const cv::Mat& mask);
+/// The mask again: 255 where it was non-zero, 0 elsewhere (a new buffer; empty for an empty PackedMask).
+cv::Mat unpack_mask(const PackedMask& p);
+
 /// The overlay ports, shared by both overlay nodes (typed constants, gf/port.hpp).
 struct OverlayPorts {
   static constexpr In<Frame> kFrame{"FRAME", "the frame to annotate"};

@@ -225,6 +225,59 @@ TEST(OverlayDraw, TheMaskOutlineIsABandOnTheEdgeOfTheMask) {
   EXPECT_EQ(img.at<cv::Vec3b>(r.y + 8, r.x + 10), cv::Vec3b(1, 2, 3));
 }
 
+TEST(OverlayDraw, APackedMaskHoldsWhichPixelsAreOnAndDrawsTheSameOverlay) {
+  cv::RNG rng(21);
+  int checked = 0;
+  for (int w : {1, 7, 8, 9, 15, 16, 17, 31, 33, 640, 641})
+    for (int density : {0, 3, 50, 97, 100}) {
+      cv::Mat m(1 + w % 13, w, CV_8UC1), on;
+      for (int y = 0; y < m.rows; ++y)
+        for (int x = 0; x < m.cols; ++x)
+          m.at<uchar>(y, x) = rng.uniform(0, 100) < density ? static_cast<uchar>(rng.uniform(1, 256)) : 0;
+      const PackedMask p = pack_mask(m);
+      ASSERT_EQ(p.size, m.size());
+      ASSERT_EQ(p.bits.cols, (w + 7) / 8);
+      // Pixel 8x + b is bit b of byte x.
+      for (int y = 0; y < m.rows; ++y)
+        for (int x = 0; x < m.cols; ++x)
+          ASSERT_EQ((p.bits.at<uchar>(y, x / 8) >> (x % 8)) & 1, m.at<uchar>(y, x) != 0) << w << " " << x << "," << y;
+      const cv::Mat back = unpack_mask(p);
+      cv::compare(m, 0, on, cv::CMP_NE);  // 255 where non-zero, as OpenCV writes a comparison
+      ASSERT_EQ(back.size(), m.size());
+      EXPECT_EQ(cv::norm(back, on, cv::NORM_INF), 0) << w << " " << density;
+      ++checked;
+    }
+  EXPECT_EQ(checked, 55);
+  // A ROI (rows with a step wider than the row) packs its own pixels.
+  cv::Mat big(50, 90, CV_8UC1);
+  rng.fill(big, cv::RNG::UNIFORM, 0, 3);
+  const cv::Mat roi = big(cv::Rect(5, 4, 37, 20));
+  cv::Mat on_roi;
+  cv::compare(roi, 0, on_roi, cv::CMP_NE);
+  EXPECT_EQ(cv::norm(unpack_mask(pack_mask(roi)), on_roi, cv::NORM_INF), 0);
+  EXPECT_TRUE(unpack_mask(PackedMask{}).empty());
+  // compare's gallery draws a held candidate from its packed masks: the same overlay as from the masks themselves,
+  // whose on pixels need not be 255.
+  cv::Mat img(240, 320, CV_8UC3), truth = cv::Mat::zeros(240, 320, CV_8UC1), skin(240, 320, CV_8UC1);
+  rng.fill(img, cv::RNG::UNIFORM, 0, 256);
+  cv::ellipse(truth, {160, 120}, {60, 90}, 15, 0, 360, cv::Scalar(1), cv::FILLED);
+  rng.fill(skin, cv::RNG::UNIFORM, 0, 256);
+  skin.setTo(0, skin < 180);
+  const Frame f{img, "f", std::string("3"), truth};
+  const Mask sm{skin};
+  OverlayInputs a;
+  a.frame = &f;
+  a.mask = &sm;
+  const Frame fp{img, "f", std::string("3"), unpack_mask(pack_mask(truth))};
+  const Mask smp{unpack_mask(pack_mask(skin))};
+  OverlayInputs b;
+  b.frame = &fp;
+  b.mask = &smp;
+  const cv::Mat da = draw_overlay(a), db = draw_overlay(b);
+  EXPECT_GT(cv::norm(da, img, cv::NORM_INF), 0) << "the overlay drew something";
+  EXPECT_EQ(cv::norm(da, db, cv::NORM_INF), 0);
+}
+
 TEST(OverlayImage, DrawsWhatOverlayWriterDrawsWithATitleBarAbove) {
   test::load_plugins();
   cv::Mat img(120, 160, CV_8UC3, cv::Scalar(90, 90, 90));

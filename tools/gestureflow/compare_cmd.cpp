@@ -4,6 +4,7 @@
 #include "compare_cmd.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -15,7 +16,9 @@
 #include <condition_variable>
 #include <deque>
 #include <mutex>
+#include <optional>
 #include <set>
+#include <system_error>
 #include <thread>
 #include <unordered_map>
 
@@ -415,8 +418,14 @@ void insert(Buckets& b, Worst w, int keep) {
 // What the gallery shows: per truth class (in `classes` order) up to n of its wrong answers, the most frequent
 // kinds of mistake first (one of each kind in turn, the worst of each first); then per rejection reason up to n
 // rejected frames, one truth class after the other.
-std::vector<Worst> pick_gallery(const Buckets& b, const std::vector<std::string>& classes, int n) {
-  std::vector<Worst> out;
+// What a gallery of n a row shows, as (kind of mistake, place in its worst few, row) in the page's order.
+struct Pick {
+  const Bucket* kind;
+  std::size_t i;
+  std::string row;
+};
+std::vector<Pick> gallery_picks(const Buckets& b, const std::vector<std::string>& classes, int n) {
+  std::vector<Pick> out;
   auto round_robin = [&](std::vector<const Bucket*> ks, const std::string& row) {
     std::stable_sort(ks.begin(), ks.end(), [](auto* x, auto* y) { return x->count > y->count; });
     int taken = 0;
@@ -424,10 +433,7 @@ std::vector<Worst> pick_gallery(const Buckets& b, const std::vector<std::string>
       bool any = false;
       for (auto* k : ks)
         if (i < k->best.size() && taken < n) {
-          Worst w = k->best[i];
-          w.row = row;
-          w.of = k->count;
-          out.push_back(std::move(w));
+          out.push_back({k, i, row});
           ++taken;
           any = true;
         }
@@ -452,6 +458,17 @@ std::vector<Worst> pick_gallery(const Buckets& b, const std::vector<std::string>
     for (auto& [key, k] : b)
       if (key.first == reason) ks.push_back(&k);
     round_robin(ks, "rejected");
+  }
+  return out;
+}
+
+std::vector<Worst> pick_gallery(const Buckets& b, const std::vector<std::string>& classes, int n) {
+  std::vector<Worst> out;
+  for (const Pick& p : gallery_picks(b, classes, n)) {
+    Worst w = p.kind->best[p.i];
+    w.row = p.row;
+    w.of = p.kind->count;
+    out.push_back(std::move(w));
   }
   return out;
 }
@@ -573,6 +590,7 @@ class Drawer {
     Buckets* buckets = nullptr;  // the candidate's buckets (nullptr: --overlays only)
     std::string pipeline;
     const Bucket* kind = nullptr;  // its kind of mistake's bucket, while held (std::map's nodes do not move)
+    PackedMask truth_bits, mask_bits;  // while held: its truth and skin masks as bits (an eighth of their bytes)
   };
   struct Counts {
     std::size_t drawn = 0, early = 0, dropped = 0;  // pictures drawn, of them during the run; candidates never drawn
@@ -583,6 +601,7 @@ class Drawer {
   // Call without buckets_mu_ held.
   void add(Job j) {
     if (!j.buckets || !overlays_.empty()) return enqueue(std::move(j));
+    compact(j);
     std::vector<Job> spill;
     {
       std::lock_guard blk(buckets_mu_);
@@ -617,7 +636,7 @@ class Drawer {
       for (auto* q : {&held_, &q_})
         for (const Job& j : *q)
           if (j.buckets && seen.insert(j.buckets).second)
-            for (const Worst& w : pick_gallery(*j.buckets, {}, n)) shown_.insert({j.buckets, w.rec.frame});
+            for (const Pick& p : gallery_picks(*j.buckets, {}, n)) shown_.insert({j.buckets, p.kind->best[p.i].rec.frame});
       final_ = true;
       for (Job& j : held_)
         if (shown_.count({j.buckets, j.w.rec.frame})) last.push_back(std::move(j));
@@ -640,6 +659,27 @@ class Drawer {
 
  private:
   static constexpr std::size_t kMaxQueued = 64;
+  // A held candidate keeps its masks as bits: the overlay draws only which of their pixels are on, and a 640x480
+  // frame's candidates from 4 pipelines held 2.5 MB with their masks as bytes, 1.2 MB as bits, so twice as many fit
+  // in --gallery-memory and fewer are drawn during the run only to be pushed out later. pack_mask costs about a read
+  // of the mask (25-60 us at 640x480, measured on a busy machine), as score_mask's pass over it does just before.
+  // Its skin mask's packet goes back to the node's pool.
+  static void compact(Job& j) {
+    if (!j.frame.truth_mask.empty() && j.frame.truth_mask.type() == CV_8UC1) {
+      j.truth_bits = pack_mask(j.frame.truth_mask);
+      j.frame.truth_mask.release();
+    }
+    if (!j.part.mask.empty() && j.part.mask.get<Mask>().mask.type() == CV_8UC1) {
+      j.mask_bits = pack_mask(j.part.mask.get<Mask>().mask);
+      j.part.mask = Packet();
+    }
+  }
+  static void restore(Job& j) {
+    if (!j.truth_bits.bits.empty()) j.frame.truth_mask = unpack_mask(j.truth_bits);
+    if (!j.mask_bits.bits.empty()) j.part.mask = Packet::make(Mask{unpack_mask(j.mask_bits)}, j.w.rec.frame, 0.0);
+    j.truth_bits = {};
+    j.mask_bits = {};
+  }
   // The images a held candidate keeps, counted once however many candidates share them (the pipelines of one
   // frame share its image and truth mask). Call with buckets_mu_ held.
   void count(const Job& j, int d) {
@@ -655,6 +695,8 @@ class Drawer {
     one(j.frame.bgr);
     one(j.frame.truth_mask);
     if (!j.part.mask.empty()) one(j.part.mask.get<Mask>().mask);
+    one(j.truth_bits.bits);
+    one(j.mask_bits.bits);
   }
   void enqueue(Job j) {
     std::unique_lock lk(mu_);
@@ -688,7 +730,10 @@ class Drawer {
         if (draw) ++counts_.drawn, counts_.early += !final_;
         else ++counts_.dropped;
       }
-      if (draw) draw_worst(j.w, j.frame, j.gs, j.part, overlays_, j.pipeline, in_gallery);
+      if (draw) {
+        restore(j);
+        draw_worst(j.w, j.frame, j.gs, j.part, overlays_, j.pipeline, in_gallery);
+      }
       if (in_gallery) {
         std::lock_guard blk(buckets_mu_);
         if (Worst* m = member(*j.buckets, j.w)) {
@@ -829,7 +874,7 @@ RunOutcome run_live(const SourcePlan& sp, std::vector<Entry*>& live, const Compa
       }
       if (draw)
         drawer->add({std::move(w), std::move(frame), gs, std::move(part),
-                     keep && gallery_pictures ? &en.buckets : nullptr, en.name});
+                     keep && gallery_pictures ? &en.buckets : nullptr, en.name, nullptr, {}, {}});
     });
   }
   if (!a.overlays.empty()) {
@@ -1035,6 +1080,30 @@ void write_file(const std::string& path, const std::string& text, const char* wh
   }
 }
 
+// write_file for each (path, bytes) on up to 4 threads; the first failure (in list order) is thrown once all are done.
+void write_files(const std::vector<std::pair<std::string, std::string>>& files, const char* what) {
+  std::vector<std::optional<Failure>> failed(files.size());
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (std::size_t i; (i = next++) < files.size();) try {
+        write_file(files[i].first, files[i].second, what);
+      } catch (const Failure& f) {
+        failed[i] = f;
+      } catch (const std::exception& e) {
+        failed[i] = Failure{kRuntime, files[i].first + ": cannot write the " + what + " (" + e.what() + ")"};
+      }
+  };
+  std::vector<std::thread> pool;
+  try {
+    for (std::size_t t = 1; t < std::min<std::size_t>(4, files.size()); ++t) pool.emplace_back(work);
+  } catch (const std::system_error&) {  // no thread to be had: the ones started and this one write them all
+  }
+  work();
+  for (auto& t : pool) t.join();
+  for (auto& f : failed)
+    if (f) throw *f;
+}
+
 std::string now_iso() {
   std::time_t t = std::time(nullptr);
   char b[32];
@@ -1228,26 +1297,29 @@ void write_outputs(const CompareArgs& a, const json& rep, const std::vector<Entr
     const std::string folder = page.stem().string() + "_files";
     const auto classes = rep["dataset"]["classes"].get<std::vector<std::string>>();
     std::map<std::string, std::vector<GalleryImage>> images;
-    std::size_t written = 0;
+    std::vector<std::pair<std::string, std::string>> files;  // path, bytes
     for (auto& e : entries) {
       std::string safe = e.name;
       for (char& c : safe)
         if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_' && c != '.') c = '_';
-      for (const Worst& w : gallery_of(e, classes, a.gallery)) {
+      for (Worst& w : gallery_of(e, classes, a.gallery)) {
         GalleryImage gi;
         if (!w.jpeg.empty()) {
-          gi.thumb = w.thumb;
+          gi.thumb = std::move(w.thumb);
           const ResultRecord& r = w.rec;
           char name[160];
           std::snprintf(name, sizeof name, "%06llu_%s_as_%s.jpg", static_cast<unsigned long long>(r.frame), truth_of(r).c_str(),
                         rejection(r) ? ("rejected-" + reason_of(r)).c_str() : r.gesture->c_str());
           gi.href = folder + "/" + safe + "/" + name;
-          write_file((page.parent_path() / gi.href).string(), w.jpeg, "gallery image");
-          ++written;
+          files.emplace_back((page.parent_path() / gi.href).string(), std::move(w.jpeg));
         }
         images[e.name].push_back(std::move(gi));
       }
     }
+    // Each file is written whole (a temporary file, fsync, rename), on a few threads: one after another, the 114
+    // pictures of a 600-image comparison of 4 pipelines took 0.16 s under strace, 0.12 s on 4 threads.
+    write_files(files, "gallery image");
+    const std::size_t written = files.size();
     write_file(a.html_out, render_compare_html(rep, images), "HTML report");
     std::cout << "html: " << a.html_out;
     if (written) std::cout << " (its " << written << " full-size gallery images in " << (page.parent_path() / folder).string() << "/)";

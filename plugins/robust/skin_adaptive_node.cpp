@@ -185,6 +185,7 @@ Status SkinAdaptiveNode::process(ProcessContext& ctx) {
     }
   cv::Mat &ycrcb = ycrcb_, &score = score_, &mask = mask_;
   cv::cvtColor(small, ycrcb, cv::COLOR_BGR2YCrCb);
+  table_cells(ycrcb, cells_);  // every score_map of this frame computes only the table entries its pixels read
   // The score and mask chosen so far: the first hypothesis's, or a colour group's (hand adaptation).
   cv::Mat* score_at = &score;
   cv::Mat* mask_at = &mask;
@@ -193,7 +194,7 @@ Status SkinAdaptiveNode::process(ProcessContext& ctx) {
     if (p_.mask_faces)
       for (auto& b : faces) m(face_and_neck(b, m.size())).setTo(0);
   };
-  score_map(ycrcb, prior_, &person_, ap_, p_.min_luma, score, &scratch_);
+  score_map(ycrcb, prior_, &person_, ap_, p_.min_luma, score, &scratch_, &cells_);
   const bool use_face = (p_.adapt == "face" || p_.adapt == "face_or_hand") && !faces.empty();
   if (use_face) {
     cv::Mat& where = where_;
@@ -204,7 +205,7 @@ Status SkinAdaptiveNode::process(ProcessContext& ctx) {
                   cv::Size(std::max(1, b.width * 3 / 10), std::max(1, b.height * 4 / 10)), 0, 0, 360, cv::Scalar(255), cv::FILLED);
     cv::compare(score, lo, at_least_, cv::CMP_GE);  // where &= score >= lo, in a kept buffer
     cv::bitwise_and(where, at_least_, where);
-    if (person_.update(sample_chroma(ycrcb, where), prior_, ap_, nullptr)) score_map(ycrcb, prior_, &person_, ap_, p_.min_luma, score, &scratch_);
+    if (person_.update(sample_chroma(ycrcb, where), prior_, ap_, nullptr)) score_map(ycrcb, prior_, &person_, ap_, p_.min_luma, score, &scratch_, &cells_);
     hysteresis_mask(score, lo, hi, mask, &scratch_);
   } else if (p_.adapt == "hand" || p_.adapt == "face_or_hand") {
     // Colour hypotheses of the person's skin, each judged by the hand its mask holds.
@@ -241,7 +242,7 @@ Status SkinAdaptiveNode::process(ProcessContext& ctx) {
         if (!h.update(group, prior_, once, nullptr)) continue;
         cv::Mat& s = hyp_score_[static_cast<std::size_t>(c)];
         cv::Mat& m = hyp_mask_[static_cast<std::size_t>(c)];
-        score_map(ycrcb, prior_, &h, ap_, p_.min_luma, s, &scratch_);
+        score_map(ycrcb, prior_, &h, ap_, p_.min_luma, s, &scratch_, &cells_);
         hysteresis_mask(s, lo, hi, m, &scratch_);
         blank_faces(m);
         const double sc = hand_score(m, faces, select_);
@@ -265,7 +266,7 @@ Status SkinAdaptiveNode::process(ProcessContext& ctx) {
     cv::erode(mask, where, ke);
     cv::compare(score, hi, at_least_, cv::CMP_GE);  // where &= score >= hi, in a kept buffer
     cv::bitwise_and(where, at_least_, where);
-    if (person_.update(sample_chroma(ycrcb, where), prior_, ap_, nullptr)) score_map(ycrcb, prior_, &person_, ap_, p_.min_luma, score, &scratch_);
+    if (person_.update(sample_chroma(ycrcb, where), prior_, ap_, nullptr)) score_map(ycrcb, prior_, &person_, ap_, p_.min_luma, score, &scratch_, &cells_);
     hysteresis_mask(score, lo, hi, mask, &scratch_);
   } else {
     hysteresis_mask(score, lo, hi, mask, &scratch_);

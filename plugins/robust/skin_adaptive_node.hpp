@@ -59,6 +59,7 @@ class SkinAdaptiveNode : public Node {
   cv::Mat small_, ycrcb_, score_, mask_, where_, at_least_, up_, samples_;
   std::vector<cv::Mat> hyp_score_, hyp_mask_;
   SkinScratch scratch_;
+  std::vector<std::uint16_t> cells_;  // the frame's score table entries (table_cells)
   SelectScratch select_;  // the hand score's (select_hands at 160 px)
   ImagePool masks_, scores_;
 };

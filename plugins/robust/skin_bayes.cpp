@@ -1,6 +1,9 @@
 #include "skin_bayes.hpp"
 
+#include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -38,12 +41,6 @@ cv::Mat log_density(const cv::Mat& counts) {
 }
 
 }  // namespace
-
-double Gauss2::mahal2(double cb, double cr) const {
-  const double det = cov(0, 0) * cov(1, 1) - cov(0, 1) * cov(1, 0);
-  const double a = cb - mean[0], b = cr - mean[1];
-  return (a * a * cov(1, 1) - 2 * a * b * cov(0, 1) + b * b * cov(0, 0)) / det;
-}
 
 SkinHistogram fit_histogram(const std::vector<cv::Vec3b>& skin, const std::vector<cv::Vec3b>& other) {
   if (skin.size() < 100 || other.size() < 100)
@@ -216,26 +213,43 @@ bool PersonModel::update(const std::vector<cv::Vec3d>& samples, const SkinPrior&
   return true;
 }
 
+void table_cells(const cv::Mat& ycrcb, std::vector<std::uint16_t>& cells) {
+  CV_Assert(ycrcb.type() == CV_8UC3);
+  std::array<uchar, 128 * 128> used{};
+  for (int y = 0; y < ycrcb.rows; ++y) {
+    const uchar* q = ycrcb.ptr<uchar>(y);
+    for (int x = 0; x < ycrcb.cols; ++x, q += 3) used[static_cast<std::size_t>((q[2] >> 1) * 128 + (q[1] >> 1))] = 1;
+  }
+  cells.clear();
+  for (std::size_t i = 0; i < used.size(); ++i)
+    if (used[i]) cells.push_back(static_cast<std::uint16_t>(i));
+}
+
 void score_map(const cv::Mat& ycrcb, const SkinPrior& prior, const PersonModel* person, const AdaptParams& p, int min_luma,
-               cv::Mat& out, SkinScratch* scratch) {
+               cv::Mat& out, SkinScratch* scratch, const std::vector<std::uint16_t>* cells) {
   // One byte table per (cb, cr) pair for this model state, at 2 units a step (128 x 128: cheap to rebuild for every
-  // colour hypothesis); the per-pixel work is a lookup.
+  // colour hypothesis); the per-pixel work is a lookup. With `cells`, only the entries the frame's pixels read.
   cv::Mat local;
   cv::Mat& lut = scratch ? scratch->lut : local;
-  lut.create(128, 128, CV_8UC1);  // every entry written below
+  lut.create(128, 128, CV_8UC1);  // every entry the pixels read is written below
   const bool adapt = person && person->held();
   const double k2 = p.person_radius * p.person_radius;
-  for (int b = 0; b < 128; ++b) {
-    const int cb = 2 * b;
+  const auto entry = [&](int b, int r) {
+    const int cb = 2 * b, cr = 2 * r;
     const float* l0 = prior.llr.ptr<float>(cb);
     const float* l1 = prior.llr.ptr<float>(cb + 1);
-    uchar* o = lut.ptr<uchar>(b);
-    for (int r = 0; r < 128; ++r) {
-      const int cr = 2 * r;
-      double s = 0.25 * (l0[cr] + l0[cr + 1] + l1[cr] + l1[cr + 1]);
-      if (adapt) s = (1 - p.lambda) * s + p.lambda * 0.5 * (k2 - std::min(person->gauss().mahal2(cb + 0.5, cr + 0.5), 64.0));
-      o[r] = static_cast<uchar>(score_byte(s));
-    }
+    double s = 0.25 * (l0[cr] + l0[cr + 1] + l1[cr] + l1[cr + 1]);
+    if (adapt) s = (1 - p.lambda) * s + p.lambda * 0.5 * (k2 - std::min(person->gauss().mahal2(cb + 0.5, cr + 0.5), 64.0));
+    return static_cast<uchar>(score_byte(s));
+  };
+  // The table through a local pointer: read through the Mat, its data and step were loaded again for every pixel
+  // below (a byte store may alias them).
+  uchar* table = lut.ptr<uchar>(0);  // 128 x 128, continuous
+  if (cells) {
+    for (const std::uint16_t c : *cells) table[c] = entry(c >> 7, c & 127);
+  } else {
+    for (int b = 0; b < 128; ++b)
+      for (int r = 0; r < 128; ++r) table[b * 128 + r] = entry(b, r);
   }
   // Luma gate: too dark to tell, or (with a person model) outside the person's band.
   uchar ok[256];
@@ -246,33 +260,36 @@ void score_map(const cv::Mat& ycrcb, const SkinPrior& prior, const PersonModel* 
   }
   for (int v = 0; v < 256; ++v) ok[v] = v >= lo && v <= hi;
   out.create(ycrcb.size(), CV_8UC1);
+  const int w = ycrcb.cols;
   for (int y = 0; y < ycrcb.rows; ++y) {
     const uchar* q = ycrcb.ptr<uchar>(y);
     uchar* o = out.ptr<uchar>(y);
-    for (int x = 0; x < ycrcb.cols; ++x, q += 3) o[x] = ok[q[0]] ? lut.ptr<uchar>(q[2] >> 1)[q[1] >> 1] : 0;
+    for (int x = 0; x < w; ++x, q += 3) o[x] = ok[q[0]] ? table[(q[2] >> 1) * 128 + (q[1] >> 1)] : 0;
   }
 }
 
 void hysteresis_mask(const cv::Mat& score, int low, int high, cv::Mat& mask, SkinScratch* scratch) {
   SkinScratch local;
   SkinScratch& b = scratch ? *scratch : local;
-  cv::Mat &weak = b.weak, &labels = b.labels;
-  cv::compare(score, cv::Scalar(low), weak, cv::CMP_GE);
-  const int n = cv::connectedComponents(weak, labels, 8, CV_32S);
-  std::vector<uchar> keep(static_cast<std::size_t>(n), 0);
-  for (int y = 0; y < score.rows; ++y) {
-    const uchar* s = score.ptr<uchar>(y);
-    const int* l = labels.ptr<int>(y);
-    for (int x = 0; x < score.cols; ++x)
-      if (s[x] >= high) keep[static_cast<std::size_t>(l[x])] = 1;
+  cv::compare(score, cv::Scalar(low), b.weak, cv::CMP_GE);
+  RunComponents& rc = b.runs;
+  rc.build(b.weak);
+  // A component is kept when one of its runs holds a strong pixel (the strong pixels are weak ones too).
+  b.keep.assign(rc.comps.size(), 0);
+  for (const RunComponents::Run& r : rc.runs) {
+    uchar& k = b.keep[static_cast<std::size_t>(r.comp)];
+    if (k) continue;
+    const uchar* s = score.ptr<uchar>(r.y);
+    for (int x = r.x0; x < r.x1; ++x)
+      if (s[x] >= high) {
+        k = 1;
+        break;
+      }
   }
-  keep[0] = 0;
-  mask.create(score.size(), CV_8UC1);
-  for (int y = 0; y < score.rows; ++y) {
-    const int* l = labels.ptr<int>(y);
-    uchar* m = mask.ptr<uchar>(y);
-    for (int x = 0; x < score.cols; ++x) m[x] = keep[static_cast<std::size_t>(l[x])] ? 255 : 0;
-  }
+  zero_mask(mask, score.size());
+  for (const RunComponents::Run& r : rc.runs)
+    if (b.keep[static_cast<std::size_t>(r.comp)])
+      std::memset(mask.ptr<uchar>(r.y) + r.x0, 255, static_cast<std::size_t>(r.x1 - r.x0));
   static const cv::Mat k3 = cv::getStructuringElement(cv::MORPH_ELLIPSE, {3, 3});
   static const cv::Mat k5 = cv::getStructuringElement(cv::MORPH_ELLIPSE, {5, 5});
   cv::morphologyEx(mask, b.opened, cv::MORPH_OPEN, k3);

@@ -14,11 +14,14 @@
 // the bound that keeps it off a beige wall or a desk; Sigma_f's eigenvalues clamped to [min_var, the prior's];
 // then mu <- (1 - rate) mu + rate mu_f, Sigma likewise (rate 1: this frame only). See docs/robust.md.
 #include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
 #include <opencv2/core.hpp>
 #include <yaml-cpp/yaml.h>
+
+#include "binary_ops.hpp"
 
 namespace gf::robust {
 
@@ -39,7 +42,11 @@ SkinHistogram read_histogram(const std::string& path);
 struct Gauss2 {
   cv::Vec2d mean{117.4361, 156.5599};
   cv::Matx22d cov{160.1301, 12.1430, 12.1430, 299.4574};
-  double mahal2(double cb, double cr) const;
+  double mahal2(double cb, double cr) const {  // inline: score_map's table calls it 16,384 times a hypothesis
+    const double det = cov(0, 0) * cov(1, 1) - cov(0, 1) * cov(1, 0);
+    const double a = cb - mean[0], b = cr - mean[1];
+    return (a * a * cov(1, 1) - 2 * a * b * cov(0, 1) + b * b * cov(0, 0)) / det;
+  }
 };
 
 /// The prior: LLR per (cb, cr) byte pair, CV_32FC1 256 x 256, and the skin distribution's mean/cov (the bound of
@@ -80,17 +87,39 @@ class PersonModel {
 /// Buffers a caller keeps between frames (SkinAdaptive does) so score_map and hysteresis_mask allocate nothing once
 /// warm; either works without one (nullptr: buffers of its own).
 struct SkinScratch {
-  cv::Mat lut, weak, labels, opened;
+  cv::Mat lut, weak, opened;
+  RunComponents runs;        ///< hysteresis_mask's components of the weak pixels
+  std::vector<uchar> keep;  ///< per component: it holds a strong pixel
 };
 
 /// Score image (CV_8UC1): 128 + 16 * score, clamped to 0..255 (so 128 = even odds, one unit = 1/16 nat), through a
 /// table at 2 (Cb, Cr) units a step. Pixels with luma under `min_luma` (or outside the person's luma band) score 0.
 /// `ycrcb` is OpenCV's YCrCb of the frame.
+/// `cells` (from table_cells of the same `ycrcb`): only the table entries its pixels read are computed, the same
+/// scores from a fraction of the work when one frame is scored under several models (SkinAdaptive's colour
+/// hypotheses).
 void score_map(const cv::Mat& ycrcb, const SkinPrior& prior, const PersonModel* person, const AdaptParams& p,
-               int min_luma, cv::Mat& out, SkinScratch* scratch = nullptr);
-inline int score_byte(double s) { return std::clamp(static_cast<int>(std::lround(128 + 16 * s)), 0, 255); }
+               int min_luma, cv::Mat& out, SkinScratch* scratch = nullptr,
+               const std::vector<std::uint16_t>* cells = nullptr);
+/// The table entries score_map reads for `ycrcb`'s pixels ((cb >> 1) * 128 + (cr >> 1)), ascending.
+void table_cells(const cv::Mat& ycrcb, std::vector<std::uint16_t>& cells);
+/// std::lround(128 + 16 * s) clamped to 0..255, without a call to libm: score_map makes a 128 x 128 table of these for
+/// every colour hypothesis. The same as lround for |x| < 1e9 (a double's fraction x - trunc(x) is exact, and halves
+/// round away from zero as lround rounds them); NaN gives 0, as lround's LONG_MIN did; beyond 1e9 (scores are a few
+/// tens of nats, never there) the end of the sign's side, where lround's value cast to int wrapped.
+inline int score_byte(double s) {
+  const double x = 128 + 16 * s;
+  if (!(x > -1e9 && x < 1e9)) return x > 0 ? 255 : 0;
+  long long t = static_cast<long long>(x);  // toward zero
+  const double f = x - static_cast<double>(t);
+  if (f >= 0.5) ++t;
+  else if (f <= -0.5) --t;
+  return static_cast<int>(std::clamp<long long>(t, 0, 255));
+}
 
-/// Hysteresis: pixels >= low that are connected to a pixel >= high; then a 3x3 open and a 5x5 close.
+/// Hysteresis: pixels >= low that are 8-connected to a pixel >= high; then a 3x3 open and a 5x5 close. The
+/// components are runs (RunComponents), where cv::connectedComponents labelled every pixel: the same mask, 2.4x
+/// faster at 320 x 240.
 void hysteresis_mask(const cv::Mat& score, int low, int high, cv::Mat& mask, SkinScratch* scratch = nullptr);
 
 /// (cb, cr, y) of the pixels of `ycrcb` where `where` is set, at most `max_n` of them spread evenly.

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 
 #include <opencv2/imgproc.hpp>
 
@@ -164,6 +165,107 @@ TEST(SkinBayes, HysteresisKeepsWeakSkinJoinedToStrongSkin) {
   EXPECT_LE(cv::countNonZero(mask != ref), 4);  // the open/close round the square's four corner pixels
 }
 
+TEST(SkinBayes, HysteresisIsTheLabellingOfEveryPixelOnRandomScores) {
+  // The former implementation, plainly: cv::connectedComponents over the weak pixels, a component kept when it holds
+  // a strong pixel, then the same open and close.
+  auto reference = [](const cv::Mat& score, int low, int high) {
+    cv::Mat weak = score >= low, labels;
+    const int n = cv::connectedComponents(weak, labels, 8, CV_32S);
+    std::vector<uchar> keep(static_cast<std::size_t>(n), 0);
+    for (int y = 0; y < score.rows; ++y)
+      for (int x = 0; x < score.cols; ++x)
+        if (score.at<uchar>(y, x) >= high) keep[static_cast<std::size_t>(labels.at<int>(y, x))] = 1;
+    keep[0] = 0;
+    cv::Mat mask(score.size(), CV_8UC1);
+    for (int y = 0; y < score.rows; ++y)
+      for (int x = 0; x < score.cols; ++x) mask.at<uchar>(y, x) = keep[static_cast<std::size_t>(labels.at<int>(y, x))] ? 255 : 0;
+    cv::morphologyEx(mask, mask, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_ELLIPSE, {3, 3}));
+    cv::morphologyEx(mask, mask, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_ELLIPSE, {5, 5}));
+    return mask;
+  };
+  cv::RNG rng(17);
+  SkinScratch scratch;  // kept between calls, as SkinAdaptive keeps it
+  int cases = 0, kept_some = 0;
+  for (cv::Size sz : {cv::Size(1, 1), cv::Size(7, 3), cv::Size(64, 5), cv::Size(65, 40), cv::Size(160, 120), cv::Size(320, 240)})
+    for (int k = 0; k < 6; ++k) {
+      // Smoothed noise (blobs of every size, touching diagonally too) plus salt.
+      cv::Mat noise(sz, CV_32F), score;
+      rng.fill(noise, cv::RNG::UNIFORM, 0, 255);
+      if (k % 2) cv::GaussianBlur(noise, noise, {0, 0}, 1 + k);
+      cv::normalize(noise, noise, 0, 255, cv::NORM_MINMAX);
+      noise.convertTo(score, CV_8U);
+      for (int i = 0; i < sz.area() / 50; ++i) score.at<uchar>(rng.uniform(0, sz.height), rng.uniform(0, sz.width)) = 255;
+      const int low = rng.uniform(60, 160), high = low + rng.uniform(0, 80);
+      cv::Mat got;
+      hysteresis_mask(score, low, high, got, k % 3 ? &scratch : nullptr);
+      const cv::Mat want = reference(score, low, high);
+      ASSERT_EQ(got.size(), want.size());
+      EXPECT_EQ(cv::countNonZero(got != want), 0) << sz << " k " << k << " low " << low << " high " << high;
+      kept_some += cv::countNonZero(want) > 0;
+      ++cases;
+    }
+  // Scores at the thresholds' edges only (low - 1, low, high - 1, high) in small blocks that touch at corners too.
+  for (int k = 0; k < 12; ++k) {
+    const cv::Size sz(33 + 40 * k, 17 + 10 * k);
+    const int low = 100, high = k % 4 ? 150 : 100;  // high == low too
+    const uchar levels[4] = {uchar(low - 1), uchar(low), uchar(high - 1), uchar(high)};
+    cv::Mat score(sz, CV_8UC1, cv::Scalar(0));
+    for (int i = 0; i < sz.area() / 6; ++i)
+      cv::rectangle(score, cv::Rect(rng.uniform(0, sz.width), rng.uniform(0, sz.height), rng.uniform(1, 4), rng.uniform(1, 4)),
+                    cv::Scalar(levels[rng.uniform(0, 4)]), cv::FILLED);
+    cv::Mat got;
+    hysteresis_mask(score, low, high, got, &scratch);
+    const cv::Mat want = reference(score, low, high);
+    EXPECT_EQ(cv::countNonZero(got != want), 0) << sz << " k " << k;
+    kept_some += cv::countNonZero(want) > 0;
+    ++cases;
+  }
+  EXPECT_EQ(cases, 48);
+  EXPECT_GT(kept_some, 30);
+}
+
+TEST(SkinBayes, ScoresFromTheFramesTableCellsAreTheWholeTables) {
+  const SkinPrior prior = SkinPrior::classic();
+  AdaptParams ap;
+  ap.max_shift = 100;
+  cv::RNG rng(8);
+  SkinScratch scratch;
+  std::vector<std::uint16_t> cells;
+  for (int k = 0; k < 8; ++k) {
+    cv::Mat bgr(60 + 10 * k, 80 + 13 * k, CV_8UC3), ycrcb;
+    rng.fill(bgr, cv::RNG::UNIFORM, cv::Scalar(40, 60, 90), cv::Scalar(140 + 10 * k, 170, 230));
+    cv::cvtColor(bgr, ycrcb, cv::COLOR_BGR2YCrCb);
+    table_cells(ycrcb, cells);
+    ASSERT_FALSE(cells.empty());
+    EXPECT_TRUE(std::is_sorted(cells.begin(), cells.end()));
+    EXPECT_LT(cells.size(), 128u * 128u / 2) << "a frame reads a part of the table";
+    PersonModel person;
+    const cv::Mat where = cv::Mat(ycrcb.size(), CV_8UC1, cv::Scalar(255));
+    ASSERT_TRUE(person.update(sample_chroma(ycrcb, where), prior, ap, nullptr));
+    for (const PersonModel* pm : {static_cast<const PersonModel*>(nullptr), static_cast<const PersonModel*>(&person)}) {
+      cv::Mat whole, part;
+      score_map(ycrcb, prior, pm, ap, 30, whole);
+      score_map(ycrcb, prior, pm, ap, 30, part, &scratch, &cells);  // the scratch's table holds the last frame's too
+      EXPECT_EQ(cv::countNonZero(whole != part), 0) << k;
+    }
+  }
+}
+
+TEST(SkinBayes, ScoreByteRoundsAsLround) {
+  for (double s = -10; s <= 10; s += 1.0 / 64)  // every half (16 s + 128 = k + 0.5) and many between
+    ASSERT_EQ(score_byte(s), std::clamp(static_cast<int>(std::lround(128 + 16 * s)), 0, 255)) << s;
+  cv::RNG rng(3);
+  for (int i = 0; i < 100000; ++i) {
+    const double s = rng.uniform(-12.0, 12.0);
+    ASSERT_EQ(score_byte(s), std::clamp(static_cast<int>(std::lround(128 + 16 * s)), 0, 255)) << s;
+  }
+  for (double s : {std::nextafter(-7.96875, 0.0), -7.96875, std::nextafter(0.03125, 1.0), 0.03125, std::nextafter(0.03125, 0.0)})
+    EXPECT_EQ(score_byte(s), std::clamp(static_cast<int>(std::lround(128 + 16 * s)), 0, 255)) << s;
+  EXPECT_EQ(score_byte(std::numeric_limits<double>::quiet_NaN()), 0);
+  EXPECT_EQ(score_byte(1e300), 255);
+  EXPECT_EQ(score_byte(-1e300), 0);
+}
+
 TEST(HandGeometry, PalmArmAndWristCutOfADrawnHand) {
   for (double rot : {0.0, 30.0, -35.0}) {
     cv::Mat m = drawn_hand({320, 240}, {160, 120}, 22, 3, true, rot);
@@ -292,9 +394,12 @@ TEST(HandSelect, AKeptScratchGivesWhatAFreshCallGives) {
       }
       // The scratch's own buffers: their total size settles (no buffer per frame).
       std::size_t bytes = 0;
-      for (const cv::Mat* m : {&kept.small, &kept.skin, &kept.labels, &kept.up, &kept.skin_on, &kept.geometry.padded,
+      for (const cv::Mat* m : {&kept.small, &kept.skin, &kept.up, &kept.skin_on, &kept.geometry.padded,
                                &kept.geometry.dt, &kept.geometry.labels, &kept.geometry.keep})
         bytes += m->total() * m->elemSize();
+      bytes += kept.runs.runs.capacity() * sizeof(RunComponents::Run) +
+               kept.runs.comps.capacity() * sizeof(RunComponents::Component) + kept.runs.parent.capacity() * sizeof(int) +
+               kept.first_block.capacity() * sizeof(std::uint64_t);
       for (const auto* v : {&kept.crops, &kept.big})
         for (const cv::Mat& m : *v) bytes += m.total() * m.elemSize();
       if (i == masks.size() / 2) bytes_after_warm = bytes;

@@ -132,14 +132,26 @@ void RunComponents::build(const cv::Mat& mask) {
   }
 }
 
-void RunComponents::paint(int c, cv::Mat& out, cv::Size size) const {
-  zero_mask(out, size);
+void RunComponents::paint(int c, cv::Mat& out, cv::Rect roi) const {
+  zero_mask(out, roi.size());
   if (c < 0 || c >= static_cast<int>(comps.size())) return;
-  // Only the rows the component spans: the runs are in row order.
+  // Only the rows the component spans inside roi: the runs are in row order.
   const Component& k = comps[static_cast<std::size_t>(c)];
-  auto it = std::lower_bound(runs.begin(), runs.end(), k.y0, [](const Run& r, int y) { return r.y < y; });
-  for (; it != runs.end() && it->y <= k.y1; ++it)
-    if (it->comp == c) std::memset(out.ptr<uchar>(it->y) + it->x0, 255, static_cast<std::size_t>(it->x1 - it->x0));
+  const int y0 = std::max(k.y0, roi.y), y1 = std::min(k.y1, roi.y + roi.height - 1);
+  auto it = std::lower_bound(runs.begin(), runs.end(), y0, [](const Run& r, int y) { return r.y < y; });
+  for (; it != runs.end() && it->y <= y1; ++it) {
+    if (it->comp != c) continue;
+    const int x0 = std::max(it->x0, roi.x), x1 = std::min(it->x1, roi.x + roi.width);
+    if (x0 < x1) std::memset(out.ptr<uchar>(it->y - roi.y) + (x0 - roi.x), 255, static_cast<std::size_t>(x1 - x0));
+  }
+}
+
+void RunComponents::first_blocks(std::vector<std::uint64_t>& key) const {
+  key.assign(comps.size(), UINT64_MAX);
+  for (const Run& r : runs) {
+    std::uint64_t& b = key[static_cast<std::size_t>(r.comp)];
+    b = std::min(b, (static_cast<std::uint64_t>(r.y >> 1) << 32) | static_cast<std::uint32_t>(r.x0 >> 1));
+  }
 }
 
 void binary_median(const cv::Mat& mask, cv::Mat& out, int k, GateScratch* s) {

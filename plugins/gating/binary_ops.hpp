@@ -57,7 +57,13 @@ struct RunComponents {
   /// Finds the components of `mask` (CV_8UC1), replacing what an earlier call found; the buffers are kept.
   void build(const cv::Mat& mask);
   /// `out` = the 0/255 mask of component `c` (of `size`, every pixel written).
-  void paint(int c, cv::Mat& out, cv::Size size) const;
+  void paint(int c, cv::Mat& out, cv::Size size) const { paint(c, out, cv::Rect({0, 0}, size)); }
+  /// `out` = the 0/255 mask of component `c`'s pixels inside `roi`, in roi coordinates (of roi's size, every pixel
+  /// written; a buffer of that size and type is written in place).
+  void paint(int c, cv::Mat& out, cv::Rect roi) const;
+  /// Per component, its first 2 x 2 block in the raster order of blocks (rows 2k and 2k + 1, columns 2j and 2j + 1)
+  /// as (k << 32 | j). Ascending, these keys are cv::connectedComponents' (8-way) label order: it labels by blocks.
+  void first_blocks(std::vector<std::uint64_t>& key) const;
 };
 
 /// The outer contours of a mask's on pixels, found in buffers a caller keeps between frames: the same points in the

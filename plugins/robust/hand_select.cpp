@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include <opencv2/imgproc.hpp>
 
@@ -75,13 +76,23 @@ std::vector<HandCandidate> select_hands(const cv::Mat& skin_in, const std::vecto
   cv::Mat& skin = S.skin;
   skin_in.copyTo(skin);
   for (auto& f : faces) skin(face_and_neck(f, skin.size())).setTo(0);
-  cv::Mat &labels = S.labels, &stats = S.stats, &centroids = S.centroids;
-  const int n = components_with_stats(skin, labels, stats, centroids);
+  // The 8-connected components as runs (RunComponents) instead of a label per pixel. The large ones are taken in the
+  // order of cv::connectedComponents' labels (used here before), so that candidates of equal area sort as they always
+  // did: by each component's first 2 x 2 block in the raster order of blocks (RunComponents::first_blocks; the label
+  // order on 3,000 random masks of 178,339 components, and BinaryOps.FirstBlocksAscendingAreTheLabellingsLabelOrder tests it).
+  RunComponents& rc = S.runs;
+  rc.build(skin);
+  std::vector<std::uint64_t>& first_block = S.first_block;
+  rc.first_blocks(first_block);
   const double image_area = static_cast<double>(skin.total());
-  std::vector<int> big;
-  for (int i = 1; i < n; ++i)
-    if (stats.at<int>(i, cv::CC_STAT_AREA) >= p.min_area_ratio * image_area) big.push_back(i);
-  if (n <= 1) {
+  std::vector<int> big;  // components, in label order
+  for (std::size_t i = 0; i < rc.comps.size(); ++i)
+    if (rc.comps[i].area >= p.min_area_ratio * image_area) big.push_back(static_cast<int>(i));
+  std::sort(big.begin(), big.end(), [&](int a, int b) {
+    return first_block[static_cast<std::size_t>(a)] < first_block[static_cast<std::size_t>(b)];
+  });
+  const auto comp = [&](int i) -> const RunComponents::Component& { return rc.comps[static_cast<std::size_t>(i)]; };
+  if (rc.comps.empty()) {
     reject = "no_skin";
     return {};
   }
@@ -90,7 +101,7 @@ std::vector<HandCandidate> select_hands(const cv::Mat& skin_in, const std::vecto
     return {};
   }
   // The six largest are enough candidates.
-  std::sort(big.begin(), big.end(), [&](int a, int b) { return stats.at<int>(a, cv::CC_STAT_AREA) > stats.at<int>(b, cv::CC_STAT_AREA); });
+  std::sort(big.begin(), big.end(), [&](int a, int b) { return comp(a).area > comp(b).area; });
   if (big.size() > 6) big.resize(6);
   GeometryParams g;
   g.cut = p.cut;
@@ -98,10 +109,9 @@ std::vector<HandCandidate> select_hands(const cv::Mat& skin_in, const std::vecto
   for (std::size_t b = 0; b < big.size(); ++b) {
     const int i = big[b];
     HandCandidate c;
-    c.box = cv::Rect(stats.at<int>(i, cv::CC_STAT_LEFT), stats.at<int>(i, cv::CC_STAT_TOP), stats.at<int>(i, cv::CC_STAT_WIDTH),
-                     stats.at<int>(i, cv::CC_STAT_HEIGHT));
+    c.box = comp(i).box();
     c.crop = slot(S.crops, b, c.box.size());
-    cv::compare(labels(c.box), i, c.crop, cv::CMP_EQ);  // labels(box) == i
+    rc.paint(i, c.crop, c.box);  // the component's pixels in its box (what labels(box) == i gave)
     if (!analyse_region(c.crop, c.box.tl(), skin.size(), g, c.pose, &S.geometry)) continue;
     c.area = cv::countNonZero(c.crop);
     if (c.area <= 0) continue;

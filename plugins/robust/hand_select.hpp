@@ -5,9 +5,11 @@
 // torso) x 1.5 when an arm enters from the bottom or a side and the wrist cut leaves at most 5 palm radii of border
 // contact (x 0.5 when more is left: a wall or a desk, not an arm) x (1 + 0.3 min(fingers, 5)) x 0.6 when the palm circle covers under 15% or over 80%
 // of the hand x 1.5 near the previous hand (track); the best kept, or the best two (left, right).
+#include <cstdint>
 #include <string>
 #include <vector>
 
+#include "binary_ops.hpp"
 #include "gf/param_schema.hpp"
 #include "hand_geometry.hpp"
 
@@ -34,7 +36,9 @@ struct HandCandidate {
 /// Buffers select_hands() works in, kept by a caller between frames (HandSelect, SkinAdaptive's hand score) so that
 /// no frame allocates them again. The candidates' crops live in them: valid until the next call with the same scratch.
 struct SelectScratch {
-  cv::Mat small, skin, labels, stats, centroids, up, skin_on;
+  cv::Mat small, skin, up, skin_on;
+  RunComponents runs;                     ///< the mask's components
+  std::vector<std::uint64_t> first_block;  ///< per component: its first 2 x 2 block (row pair << 32 | column pair)
   std::vector<cv::Mat> crops, big;  ///< a candidate's crop per slot, at the work size and scaled back up
   GeometryScratch geometry;
 };

@@ -1,4 +1,5 @@
 // RegionGateP1 on drawn regions with known answers, against cv::connectedComponentsWithStats and findContours.
+#include <algorithm>
 #include <cstring>
 
 #include <gtest/gtest.h>
@@ -147,15 +148,58 @@ TEST(BinaryOps, RunComponentsAreTheLabellingsComponents) {
       cv::Mat painted;
       rc.paint(static_cast<int>(c), painted, m.size());
       EXPECT_EQ(cv::countNonZero(painted != (labels == label)), 0);
+      // Inside a box (its own, or one that cuts it or misses it): the same pixels, in the box's coordinates.
+      for (const cv::Rect roi : {k.box(), cv::Rect(k.x0 + k.box().width / 2, k.y0 + 1, k.box().width, 3) & cv::Rect({0, 0}, m.size()),
+                                 cv::Rect(0, 0, 1, 1)}) {
+        if (roi.empty()) continue;
+        cv::Mat part;
+        rc.paint(static_cast<int>(c), part, roi);
+        ASSERT_EQ(part.size(), roi.size());
+        EXPECT_EQ(cv::countNonZero(part != (labels(roi) == label)), 0) << roi;
+      }
     }
     for (int l = 1; l < n; ++l) EXPECT_EQ(seen[static_cast<std::size_t>(l)], 1) << "label " << l;
   }
 }
 
-// The traced outer border of each component is cv::findContours' (RETR_EXTERNAL, CHAIN_APPROX_NONE) contour of that
-// component alone: the same points in the same order from the same start, whether the other components are in the
-// mask or not. Speckle of every density (borders of single pixels, diagonal steps, one-pixel-wide spurs traced
-// out and back), blobs cut by every image border, a one-row and a one-column mask, an all-on mask, a lone pixel.
+TEST(BinaryOps, FirstBlocksAscendingAreTheLabellingsLabelOrder) {
+  // HandSelect takes its candidates in cv::connectedComponents' label order from the runs: over random masks of
+  // every density and blob size (thin diagonal chains, single pixels, components sharing row pairs), sorting the
+  // components by first_blocks gives the labelling's order, and their areas and boxes are its stats.
+  cv::RNG rng(2);
+  RunComponents rc;
+  std::vector<std::uint64_t> key;
+  std::size_t comps = 0;
+  for (int k = 0; k < 400; ++k) {
+    const cv::Size sz(1 + rng.uniform(0, 160), 1 + rng.uniform(0, 120));
+    cv::Mat noise(sz, CV_32F);
+    rng.fill(noise, cv::RNG::UNIFORM, 0, 1);
+    if (k % 3) cv::GaussianBlur(noise, noise, {0, 0}, 0.5 + k % 5);
+    double lo, hi;
+    cv::minMaxLoc(noise, &lo, &hi);
+    const cv::Mat m = noise > lo + (hi - lo) * (0.3 + 0.4 * (k % 7) / 6.0);
+    cv::Mat labels, stats, centroids;
+    const int n = cv::connectedComponentsWithStats(m, labels, stats, centroids, 8, CV_32S);
+    rc.build(m);
+    ASSERT_EQ(static_cast<int>(rc.comps.size()), n - 1) << k;
+    rc.first_blocks(key);
+    std::vector<int> order(rc.comps.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+    std::sort(order.begin(), order.end(), [&](int a, int b) { return key[static_cast<std::size_t>(a)] < key[static_cast<std::size_t>(b)]; });
+    for (int l = 1; l < n; ++l) {
+      const RunComponents::Component& c = rc.comps[static_cast<std::size_t>(order[static_cast<std::size_t>(l - 1)])];
+      ASSERT_EQ(c.area, stats.at<int>(l, cv::CC_STAT_AREA)) << "mask " << k << " label " << l;
+      ASSERT_EQ(c.box(), cv::Rect(stats.at<int>(l, cv::CC_STAT_LEFT), stats.at<int>(l, cv::CC_STAT_TOP),
+                                  stats.at<int>(l, cv::CC_STAT_WIDTH), stats.at<int>(l, cv::CC_STAT_HEIGHT)))
+          << "mask " << k << " label " << l;
+      // and the label's pixels are the component's first pixel's
+      ASSERT_EQ(labels.at<int>(c.y0, c.first_x), l) << "mask " << k;
+    }
+    comps += rc.comps.size();
+  }
+  EXPECT_GT(comps, 10000u);
+}
+
 TEST(BinaryOps, AScratchImageReusesItsStoreAndOutlivesIt) {
   cv::Mat store;
   cv::Mat a = scratch_image(store, {40, 30}, CV_32S);
@@ -192,6 +236,10 @@ TEST(BinaryOps, AScratchImageReusesItsStoreAndOutlivesIt) {
   EXPECT_EQ(cv::countNonZero(f), 128);
 }
 
+// The traced outer border of each component is cv::findContours' (RETR_EXTERNAL, CHAIN_APPROX_NONE) contour of that
+// component alone: the same points in the same order from the same start, whether the other components are in the
+// mask or not. Speckle of every density (borders of single pixels, diagonal steps, one-pixel-wide spurs traced
+// out and back), blobs cut by every image border, a one-row and a one-column mask, an all-on mask, a lone pixel.
 TEST(BinaryOps, TheOuterBorderFromTheFirstPixelIsFindContoursExternalContour) {
   cv::RNG rng(41);
   std::vector<cv::Mat> masks = speckle_masks(rng, 60, {180, 140}, 3);

@@ -4,7 +4,6 @@
 #include "compare_cmd.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -18,7 +17,6 @@
 #include <mutex>
 #include <optional>
 #include <set>
-#include <system_error>
 #include <thread>
 #include <unordered_map>
 
@@ -415,15 +413,15 @@ void insert(Buckets& b, Worst w, int keep) {
   if (static_cast<int>(v.size()) > keep) v.pop_back();
 }
 
-// What the gallery shows: per truth class (in `classes` order) up to n of its wrong answers, the most frequent
-// kinds of mistake first (one of each kind in turn, the worst of each first); then per rejection reason up to n
-// rejected frames, one truth class after the other.
-// What a gallery of n a row shows, as (kind of mistake, place in its worst few, row) in the page's order.
+// One picture of the gallery: its kind of mistake, its place in that kind's worst few, and its row.
 struct Pick {
   const Bucket* kind;
   std::size_t i;
   std::string row;
 };
+// What the gallery shows, in the page's order: per truth class (in `classes` order) up to n of its wrong answers, the
+// most frequent kinds of mistake first (one of each kind in turn, the worst of each first); then per rejection reason
+// up to n rejected frames, one truth class after the other.
 std::vector<Pick> gallery_picks(const Buckets& b, const std::vector<std::string>& classes, int n) {
   std::vector<Pick> out;
   auto round_robin = [&](std::vector<const Bucket*> ks, const std::string& row) {
@@ -462,6 +460,7 @@ std::vector<Pick> gallery_picks(const Buckets& b, const std::vector<std::string>
   return out;
 }
 
+// The gallery's pictures themselves (gallery_picks' order), each with its row and its kind's count.
 std::vector<Worst> pick_gallery(const Buckets& b, const std::vector<std::string>& classes, int n) {
   std::vector<Worst> out;
   for (const Pick& p : gallery_picks(b, classes, n)) {
@@ -1080,30 +1079,6 @@ void write_file(const std::string& path, const std::string& text, const char* wh
   }
 }
 
-// write_file for each (path, bytes) on up to 4 threads; the first failure (in list order) is thrown once all are done.
-void write_files(const std::vector<std::pair<std::string, std::string>>& files, const char* what) {
-  std::vector<std::optional<Failure>> failed(files.size());
-  std::atomic<std::size_t> next{0};
-  auto work = [&] {
-    for (std::size_t i; (i = next++) < files.size();) try {
-        write_file(files[i].first, files[i].second, what);
-      } catch (const Failure& f) {
-        failed[i] = f;
-      } catch (const std::exception& e) {
-        failed[i] = Failure{kRuntime, files[i].first + ": cannot write the " + what + " (" + e.what() + ")"};
-      }
-  };
-  std::vector<std::thread> pool;
-  try {
-    for (std::size_t t = 1; t < std::min<std::size_t>(4, files.size()); ++t) pool.emplace_back(work);
-  } catch (const std::system_error&) {  // no thread to be had: the ones started and this one write them all
-  }
-  work();
-  for (auto& t : pool) t.join();
-  for (auto& f : failed)
-    if (f) throw *f;
-}
-
 std::string now_iso() {
   std::time_t t = std::time(nullptr);
   char b[32];
@@ -1297,7 +1272,7 @@ void write_outputs(const CompareArgs& a, const json& rep, const std::vector<Entr
     const std::string folder = page.stem().string() + "_files";
     const auto classes = rep["dataset"]["classes"].get<std::vector<std::string>>();
     std::map<std::string, std::vector<GalleryImage>> images;
-    std::vector<std::pair<std::string, std::string>> files;  // path, bytes
+    std::size_t written = 0;
     for (auto& e : entries) {
       std::string safe = e.name;
       for (char& c : safe)
@@ -1311,15 +1286,12 @@ void write_outputs(const CompareArgs& a, const json& rep, const std::vector<Entr
           std::snprintf(name, sizeof name, "%06llu_%s_as_%s.jpg", static_cast<unsigned long long>(r.frame), truth_of(r).c_str(),
                         rejection(r) ? ("rejected-" + reason_of(r)).c_str() : r.gesture->c_str());
           gi.href = folder + "/" + safe + "/" + name;
-          files.emplace_back((page.parent_path() / gi.href).string(), std::move(w.jpeg));
+          write_file((page.parent_path() / gi.href).string(), w.jpeg, "gallery image");
+          ++written;
         }
         images[e.name].push_back(std::move(gi));
       }
     }
-    // Each file is written whole (a temporary file, fsync, rename), on a few threads: one after another, the 114
-    // pictures of a 600-image comparison of 4 pipelines took 0.16 s under strace, 0.12 s on 4 threads.
-    write_files(files, "gallery image");
-    const std::size_t written = files.size();
     write_file(a.html_out, render_compare_html(rep, images), "HTML report");
     std::cout << "html: " << a.html_out;
     if (written) std::cout << " (its " << written << " full-size gallery images in " << (page.parent_path() / folder).string() << "/)";

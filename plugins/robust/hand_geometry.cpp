@@ -97,19 +97,24 @@ bool analyse_region(cv::Mat& region, cv::Point offset, cv::Size image, const Geo
     if (palm_of(region, c2, r2, S)) c = c2, r = r2;
   }
   // Border contact left after the cut, on the side the arm entered by: ~0 for a hand cut at the wrist; wide for a
-  // wall or a desk, which the cut hardly changes.
+  // wall or a desk, which the cut hardly changes. And on the other three sides (`aside`): a hand enters the view by
+  // one border, at the wrist, so a region that still meets another one runs on into a wall, a desk or a body.
+  pose.aside = 0;
   if (pose.from_border) {
-    double n = 0;
+    double n = 0, other = 0;
     for (int y = 0; y < region.rows; ++y) {
       const uchar* m = region.ptr<uchar>(y);
       const int gy = y + offset.y;
       for (int x = 0; x < region.cols; ++x) {
         if (!m[x]) continue;
         const int gx = x + offset.x;
-        n += (best == 0 && gx == 0) || (best == 1 && gx == W - 1) || (best == 2 && gy == 0) || (best == 3 && gy == H - 1);
+        const bool on[4] = {gx == 0, gx == W - 1, gy == 0, gy == H - 1};
+        for (int k = 0; k < 4; ++k)
+          if (on[k]) (k == best ? n : other) += 1;
       }
     }
     pose.entry = n / std::max(1.0, r);
+    pose.aside = other / std::max(1.0, r);
   }
   pose.palm = c + cv::Point2d(offset);
   pose.radius = r;

@@ -124,6 +124,9 @@ std::vector<HandCandidate> select_hands(const cv::Mat& skin_in, const std::vecto
     if (arm) s *= 1.5;
     else if (c.pose.from_border && c.pose.entry > 5) s *= 0.5;
     s *= 1 + 0.3 * std::min(c.pose.fingers, 5);
+    // A hand meets the view's border only where its arm enters; contact on the other borders after the cut means the
+    // region runs on into a wall, a desk or a body (a beige wall below a dark hand: 2.1-2.3 palm radii).
+    s /= 1 + c.pose.aside;
     if (palm_share < 0.15 || palm_share > 0.8) s *= 0.6;
     if (prev && std::hypot(c.pose.palm.x - prev->palm.x, c.pose.palm.y - prev->palm.y) < 3 * prev->radius) s *= 1.5;
     c.pose.score = s;

@@ -31,9 +31,9 @@ void count(const std::vector<cv::Vec3b>& px, cv::Mat& h) {
   }
 }
 
-// A log-density per bin: add-one, a Gaussian of one bin, normalised.
-cv::Mat log_density(const cv::Mat& counts) {
-  cv::Mat d = counts + 1.0;
+// A log-density per bin: `pseudo` added to every bin, a Gaussian of one bin, normalised.
+cv::Mat log_density(const cv::Mat& counts, double pseudo) {
+  cv::Mat d = counts + pseudo;
   cv::GaussianBlur(d, d, cv::Size(5, 5), 1.0, 1.0, cv::BORDER_REPLICATE);
   d /= cv::sum(d)[0];
   cv::log(d, d);
@@ -115,7 +115,12 @@ SkinHistogram read_histogram(const std::string& path) {
 
 SkinPrior SkinPrior::from_histogram(const SkinHistogram& h) {
   SkinPrior p;
-  const cv::Mat ls = log_density(h.skin), lo = log_density(h.other);
+  // Skin's chrominance fills a few dozen of the 4,096 bins and the non-skin pixels of a table like UCI's leave most
+  // of the rest empty too. With the same add-one count on both sides an empty bin's ratio is the classes' sizes,
+  // log((n_other + B) / (n_skin + B)): +1.28 on UCI's table, so every colour nobody sampled (magenta, violet, pure
+  // blue: 72% of the bins) scored as likelier skin than not. A skin pseudo-count of 1/100 makes "never seen as skin"
+  // mean "not skin" (-3.2 on UCI's table) and leaves the bins with skin counts as they were.
+  const cv::Mat ls = log_density(h.skin, kSkinPseudoCount), lo = log_density(h.other, 1.0);
   p.llr.create(256, 256, CV_32FC1);
   // Bilinear between bin centres, so the table has no steps of a bin's width.
   for (int cb = 0; cb < 256; ++cb) {

@@ -27,6 +27,9 @@ namespace gf::robust {
 
 constexpr int kBins = 64;  ///< per chrominance axis
 constexpr int kBinWidth = 256 / kBins;
+/// Added to every bin of the skin histogram before its density is taken (the non-skin one gets 1): small, so that a
+/// colour never counted as skin has a low ratio instead of one set by the two classes' sizes.
+constexpr double kSkinPseudoCount = 0.01;
 
 struct SkinHistogram {
   cv::Mat skin, other;  ///< CV_64FC1 kBins x kBins counts, row = cb bin, col = cr bin

@@ -101,6 +101,21 @@ TEST(SkinBayes, HistogramRatioSeparatesSkinFromBackgroundAndRoundTrips) {
   EXPECT_FALSE(std::filesystem::exists(dir.str("h.model.tmp")));
 }
 
+// A colour that neither histogram counted is not skin, even where the non-skin pixels outnumber the skin ones (UCI's
+// table: 194,198 against 50,859). With the same add-one count on both sides it scored log((n_other + B) / (n_skin +
+// B)) > 0, likelier skin than not, and magenta clutter passed as skin.
+TEST(SkinBayes, AColourNeverCountedIsNotSkin) {
+  cv::RNG rng(5);
+  auto skin = fill({120, 150, 200}, 2000, 10, rng);
+  auto other = fill({200, 120, 60}, 8000, 20, rng);  // four times the skin pixels
+  auto more = fill({60, 160, 60}, 8000, 20, rng);
+  other.insert(other.end(), more.begin(), more.end());
+  const SkinPrior p = SkinPrior::from_histogram(fit_histogram(skin, other));
+  EXPECT_GT(chroma_llr(p, {120, 150, 200}), 3);
+  for (cv::Vec3b unseen : {cv::Vec3b(255, 0, 255), cv::Vec3b(200, 50, 150), cv::Vec3b(220, 80, 120), cv::Vec3b(0, 0, 255)})
+    EXPECT_LT(chroma_llr(p, unseen), -2) << unseen;  // below the hysteresis' low threshold (-0.5) by far
+}
+
 TEST(SkinBayes, ModelFileErrorsNameTheFileAndField) {
   test::TempDir dir("robust_hist_bad");
   auto expect_error = [&](const std::string& text, const std::string& want) {
@@ -336,6 +351,31 @@ TEST(HandSelect, TheHandWinsOverABiggerBlobADeskAndAFace) {
   cv::circle(tiny, {50, 50}, 3, cv::Scalar(255), cv::FILLED);
   EXPECT_TRUE(select_hands(tiny, {}, HandSelectParams{}, nullptr, why).empty());
   EXPECT_EQ(why, "too_small");
+}
+
+// A hand in front of a wall of its own colour (a dark hand on a beige wall, the same chrominance): one colour
+// hypothesis holds the hand and a band of wall across the view, another the hand alone (SkinAdaptive judges them by
+// this score). The band meets the left and right borders after the wrist cut, which a hand entering from below does
+// not (`aside`, in palm radii), so the hand alone scores higher; without that term the bigger joined region did.
+TEST(HandSelect, AHandJoinedToAWallThatMeetsOtherBordersLosesToTheHandAlone) {
+  const cv::Mat alone = drawn_hand({640, 480}, {320, 280}, 30, 3);
+  cv::Mat joined = alone.clone();
+  cv::rectangle(joined, cv::Rect(0, 290, 640, 32), cv::Scalar(255), cv::FILLED);  // the wall band, border to border
+  HandPose pose;
+  cv::Mat a = joined.clone();
+  ASSERT_TRUE(analyse_region(a, {0, 0}, a.size(), GeometryParams{}, pose));
+  EXPECT_GT(pose.arm_dir.y, 0.9) << pose.arm_dir;  // the forearm's border, the bottom, is the arm's
+  EXPECT_GT(pose.aside, 1.5);                       // 32 px on each side border (the scene: 2.1-2.3)
+  cv::Mat b = alone.clone();
+  ASSERT_TRUE(analyse_region(b, {0, 0}, b.size(), GeometryParams{}, pose));
+  EXPECT_EQ(pose.aside, 0);
+  std::string why;
+  const auto j = select_hands(joined, {}, HandSelectParams{}, nullptr, why);
+  const auto h = select_hands(alone, {}, HandSelectParams{}, nullptr, why);
+  ASSERT_EQ(j.size(), 1u);
+  ASSERT_EQ(h.size(), 1u);
+  EXPECT_GT(j[0].area, h[0].area);
+  EXPECT_GT(h[0].pose.score, j[0].pose.score);
 }
 
 // A caller's kept SelectScratch (HandSelect, SkinAdaptive's hand score): over rendered masks of every size and

@@ -28,6 +28,29 @@ bool palm_of(const cv::Mat& region, cv::Point2d& c, double& r, GeometryScratch& 
   return true;
 }
 
+// Where a region meets the image border, per side (left, right, top, bottom): its pixels there and the sums of their
+// coordinates in the region's own frame. Only the region's rows and columns that lie on the border are read.
+struct Side {
+  double n = 0, sx = 0, sy = 0;
+};
+void border_sides(const cv::Mat& region, cv::Point offset, cv::Size image, Side side[4]) {
+  for (int k = 0; k < 4; ++k) side[k] = Side{};
+  auto column = [&](int x, Side& s) {
+    for (int y = 0; y < region.rows; ++y)
+      if (region.at<uchar>(y, x)) s.n += 1, s.sx += x, s.sy += y;
+  };
+  auto row = [&](int y, Side& s) {
+    const uchar* m = region.ptr<uchar>(y);
+    for (int x = 0; x < region.cols; ++x)
+      if (m[x]) s.n += 1, s.sx += x, s.sy += y;
+  };
+  if (region.empty()) return;
+  if (offset.x == 0) column(0, side[0]);
+  if (offset.x + region.cols == image.width) column(region.cols - 1, side[1]);
+  if (offset.y == 0) row(0, side[2]);
+  if (offset.y + region.rows == image.height) row(region.rows - 1, side[3]);
+}
+
 }  // namespace
 
 bool analyse_region(cv::Mat& region, cv::Point offset, cv::Size image, const GeometryParams& p, HandPose& pose,
@@ -38,23 +61,8 @@ bool analyse_region(cv::Mat& region, cv::Point offset, cv::Size image, const Geo
   double r = 0;
   if (!palm_of(region, c, r, S)) return false;
   // Where the region meets the image border: the side with the most pixels.
-  struct Side {
-    double n = 0, sx = 0, sy = 0;
-  } side[4];  // left, right, top, bottom
-  const int W = image.width, H = image.height;
-  for (int y = 0; y < region.rows; ++y) {
-    const uchar* m = region.ptr<uchar>(y);
-    const int gy = y + offset.y;
-    for (int x = 0; x < region.cols; ++x) {
-      if (!m[x]) continue;
-      const int gx = x + offset.x;
-      auto add = [&](int k) { side[k].n += 1, side[k].sx += x, side[k].sy += y; };
-      if (gx == 0) add(0);
-      if (gx == W - 1) add(1);
-      if (gy == 0) add(2);
-      if (gy == H - 1) add(3);
-    }
-  }
+  Side side[4];
+  border_sides(region, offset, image, side);
   int best = 0;
   for (int k = 1; k < 4; ++k)
     if (side[k].n > side[best].n) best = k;
@@ -101,19 +109,9 @@ bool analyse_region(cv::Mat& region, cv::Point offset, cv::Size image, const Geo
   // one border, at the wrist, so a region that still meets another one runs on into a wall, a desk or a body.
   pose.aside = 0;
   if (pose.from_border) {
-    double n = 0, other = 0;
-    for (int y = 0; y < region.rows; ++y) {
-      const uchar* m = region.ptr<uchar>(y);
-      const int gy = y + offset.y;
-      for (int x = 0; x < region.cols; ++x) {
-        if (!m[x]) continue;
-        const int gx = x + offset.x;
-        const bool on[4] = {gx == 0, gx == W - 1, gy == 0, gy == H - 1};
-        for (int k = 0; k < 4; ++k)
-          if (on[k]) (k == best ? n : other) += 1;
-      }
-    }
-    pose.entry = n / std::max(1.0, r);
+    border_sides(region, offset, image, side);
+    const double other = side[0].n + side[1].n + side[2].n + side[3].n - side[best].n;
+    pose.entry = side[best].n / std::max(1.0, r);
     pose.aside = other / std::max(1.0, r);
   }
   pose.palm = c + cv::Point2d(offset);

@@ -16,6 +16,8 @@
 #include <mutex>
 #include <thread>
 
+#include <sys/resource.h>
+
 #include <nlohmann/json.hpp>
 
 #include "gf/files.hpp"
@@ -45,8 +47,16 @@ double rss_mb() {
   return 0;
 }
 
+// The process's CPU time (user + system, every thread), seconds.
+double process_cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec) / 1e6;
+}
+
 struct Sample {
   double t = 0, rss = 0, fps = 0;
+  double cpu_ms_per_frame = 0;  // the process's CPU time in the interval over its frames
   std::uint64_t frames = 0;
   std::size_t rss_reads = 0;  // how many reads rss is the median of
   std::map<std::string, std::pair<double, double>> latency;  // stream -> (median, p99) ms in the interval
@@ -151,10 +161,11 @@ int soak(const SoakArgs& a) {
   std::printf("soak: %s for %.1f min on endless synthetic frames, a sample every %.0f s (RSS: the median of a read a "
               "second), warm-up %.0f s; outputs in %s\n",
               a.pipeline.c_str(), a.minutes, a.sample, a.warmup, out.c_str());
-  std::printf("%8s %10s %9s %8s  %s\n", "t (s)", "frames", "frames/s", "RSS MB", "latency median / p99 (ms) per gesture stream");
+  std::printf("%8s %10s %9s %8s %9s  %s\n", "t (s)", "frames", "frames/s", "RSS MB", "CPU ms/f",
+              "latency median / p99 (ms) per gesture stream");
   std::thread sampler([&] {
     std::uint64_t last_frames = 0;
-    double last_t = 0;
+    double last_t = 0, last_cpu = process_cpu_seconds();
     std::vector<double> rss_reads;  // once a second in the interval
     for (;;) {
       const double next = std::min(total, last_t + a.sample);
@@ -175,6 +186,9 @@ int soak(const SoakArgs& a) {
       rss_reads.clear();
       s.frames = frames.load();
       s.fps = static_cast<double>(s.frames - last_frames) / std::max(1e-9, s.t - last_t);
+      const double cpu = process_cpu_seconds();
+      s.cpu_ms_per_frame = s.frames > last_frames ? (cpu - last_cpu) * 1e3 / static_cast<double>(s.frames - last_frames) : 0;
+      last_cpu = cpu;
       {
         std::lock_guard<std::mutex> lk(mu);
         for (auto& [stream, v] : lat) {
@@ -185,7 +199,8 @@ int soak(const SoakArgs& a) {
       }
       std::string l;
       for (auto& [stream, m] : s.latency) l += stream + " " + cv::format("%.1f / %.1f", m.first, m.second) + "   ";
-      std::printf("%8.0f %10llu %9.1f %8.1f  %s\n", s.t, static_cast<unsigned long long>(s.frames), s.fps, s.rss, l.c_str());
+      std::printf("%8.0f %10llu %9.1f %8.1f %9.2f  %s\n", s.t, static_cast<unsigned long long>(s.frames), s.fps, s.rss,
+                  s.cpu_ms_per_frame, l.c_str());
       std::fflush(stdout);
       samples.push_back(s);
       last_frames = s.frames;
@@ -216,35 +231,47 @@ int soak(const SoakArgs& a) {
   j["frames"] = frames.load();
   j["samples"] = nlohmann::json::array();
   for (const auto& s : samples) {
-    nlohmann::json e{{"t", s.t}, {"frames", s.frames}, {"fps", s.fps}, {"rss_mb", s.rss}, {"rss_reads", s.rss_reads}};
+    nlohmann::json e{{"t", s.t}, {"frames", s.frames}, {"fps", s.fps}, {"rss_mb", s.rss}, {"rss_reads", s.rss_reads},
+                     {"cpu_ms_per_frame", s.cpu_ms_per_frame}};
     for (auto& [stream, m] : s.latency) e["latency_ms"][stream] = {{"median", m.first}, {"p99", m.second}};
     j["samples"].push_back(e);
   }
   bool ok = r.ok && StopOnSignal::received() == 0;
   std::printf("\n");
   if (steady.size() >= 2) {
-    // Start and end are each the mean of up to three samples (a third of them at most): one noisy sample on a shared
-    // machine is not a trend.
+    // Start and end are each the median of up to three samples (a third of them at most): one noisy sample on a
+    // shared machine is not a trend. (A mean let one sample move it: P1's median latency read 1.0, 2.0, 1.0 ms in
+    // the last three samples of a fresh-clone run, a mean of 1.33 against 0.83 at the start, x1.57.)
     const std::size_t w = std::max<std::size_t>(1, std::min<std::size_t>(3, steady.size() / 3));
-    auto mean_of = [&](bool head, const std::function<double(const Sample&)>& f) {
-      double sum = 0;
-      for (std::size_t i = 0; i < w; ++i) sum += f(head ? steady[i] : steady[steady.size() - 1 - i]);
-      return sum / static_cast<double>(w);
+    auto window_of = [&](bool head, const std::function<double(const Sample&)>& f) {
+      std::vector<double> v;
+      for (std::size_t i = 0; i < w; ++i) v.push_back(f(head ? steady[i] : steady[steady.size() - 1 - i]));
+      return metrics::quantile(std::move(v), 0.5);
     };
-    const double rss0 = mean_of(true, [](const Sample& s) { return s.rss; }), rss1 = mean_of(false, [](const Sample& s) { return s.rss; });
+    const double rss0 = window_of(true, [](const Sample& s) { return s.rss; }), rss1 = window_of(false, [](const Sample& s) { return s.rss; });
     double peak = 0;
     for (const auto& s : steady) peak = std::max(peak, s.rss);
     const double growth = (rss1 - rss0) / rss0 * 100;
-    std::printf("memory: %.1f MB after the warm-up, %.1f MB at the end (means of %zu samples), peak %.1f MB: %+.1f%% (limit +%.0f%%)\n",
+    std::printf("memory: %.1f MB after the warm-up, %.1f MB at the end (medians of %zu samples), peak %.1f MB: %+.1f%% (limit +%.0f%%)\n",
                 rss0, rss1, w, peak, growth, a.max_growth);
     j["rss_growth_percent"] = growth;
     j["rss_peak_mb"] = peak;
     ok = ok && growth <= a.max_growth;
+    // The work per frame: the process's CPU time over its frames. Another process on the machine slows the wall
+    // clock (the latencies below) but hardly this; a cost that grows with the run's length (a store searched every
+    // frame, say) raises both.
+    const auto cpu_of = [](const Sample& s) { return s.cpu_ms_per_frame; };
+    const double cpu0 = window_of(true, cpu_of), cpu1 = window_of(false, cpu_of);
+    const double cpu_drift = cpu0 > 0 ? cpu1 / cpu0 : 0;
+    std::printf("CPU per frame: %.2f ms after the warm-up, %.2f ms at the end: x%.2f (limit x%.2f)\n", cpu0, cpu1, cpu_drift,
+                a.max_drift);
+    j["cpu_drift"] = cpu_drift;
+    ok = ok && cpu_drift <= a.max_drift;
     for (auto& [stream, m] : steady.front().latency) {
       auto median_of = [&, s = stream](const Sample& x) { return x.latency.count(s) ? x.latency.at(s).first : 0.0; };
-      const double first = mean_of(true, median_of), lastm = mean_of(false, median_of);
+      const double first = window_of(true, median_of), lastm = window_of(false, median_of);
       const double drift = first > 0 ? lastm / first : 0;
-      std::printf("latency %s: median %.1f ms after the warm-up, %.1f ms at the end: x%.2f (limit x%.2f)\n", stream.c_str(), first,
+      std::printf("latency %s: median %.2f ms after the warm-up, %.2f ms at the end: x%.2f (limit x%.2f)\n", stream.c_str(), first,
                   lastm, drift, a.max_drift);
       j["latency_drift"][stream] = drift;
       ok = ok && drift <= a.max_drift;
@@ -290,12 +317,12 @@ std::function<int()> add_soak_command(CLI::App& app) {
   c->add_option("--sample", a->sample, "seconds between samples (default 60)")->check(CLI::Range(1.0, 3600.0));
   c->add_option("--warmup", a->warmup, "seconds before the memory and latency baseline (default 60)")->check(CLI::Range(0.0, 36000.0));
   c->add_option("--max-growth", a->max_growth, "resident memory may grow this many percent after the warm-up (default 5)");
-  c->add_option("--max-drift", a->max_drift, "the last sample's median latency may be this many times the first's (default 1.5)");
+  c->add_option("--max-drift", a->max_drift, "the median latency and the CPU time per frame at the end may be this many times those after the warm-up (default 1.5)");
   c->add_option("--set", a->sets, "node.param=value override (repeatable)");
   c->add_option("--out", a->out, "keep the results and plots in this folder (default: a temporary folder, removed)");
   c->add_option("--json", a->json, "write the samples and the verdict as JSON");
-  c->footer("Exit 0 when memory grew at most --max-growth % after the warm-up, the median latency at most --max-drift "
-            "times, and every results file holds every frame; 1 otherwise. The overlay videos are not written.");
+  c->footer("Exit 0 when memory grew at most --max-growth % after the warm-up, the median latency and the CPU time per "
+            "frame at most --max-drift times, and every results file holds every frame; 1 otherwise. The overlay videos are not written.");
   return [a, c]() -> int {
     if (!*c) return -1;
     return guarded([&] { return soak(*a); });

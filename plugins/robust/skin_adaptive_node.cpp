@@ -21,6 +21,9 @@ const ParamSchema<SkinAdaptiveParams>& SkinAdaptiveParams::schema() {
     d.choice(&P::adapt, "adapt", {"off", "face", "hand", "skin", "face_or_hand"},
              "where the person's skin is sampled: detected faces, the colour group that makes the best hand, the core of "
              "the confident skin, faces first then the hand, or not at all");
+    d.choice(&P::cast, "cast", {"off", "grey_world"},
+             "the bound of max_shift also around the prior's skin as the frame's colour cast would move it (grey_world: "
+             "the cast from the mean colour of the pixels the prior takes for not skin)");
     d.field(&P::clusters, "clusters", "colour groups tried as the person's skin (adapt: hand)").range(1, 8);
     d.field(&P::work_width, "work_width", "compute at this width (px; the mask is scaled back up; 0 = full size)").range(0, 8192);
     d.field(&P::luma_band, "luma_band", "with a person model: luma beyond its mean +- (luma_band sd + 20) is not skin (0 = off)").range(0, 20);
@@ -98,8 +101,9 @@ NodeSpec SkinAdaptiveNode::spec() {
   s.doc = "A per-pixel log-likelihood ratio of skin over non-skin from two (Cb, Cr) histograms fitted on labeled pixels "
           "(its trainer, or fit_from), mixed with a Gaussian of the person's skin sampled from detected faces, from the "
           "colour group whose mask holds the best hand (adapt: hand), or from the core of the frame's confident skin; "
-          "the update is refused when the samples' mean leaves the prior's skin by more than "
-          "max_shift, and rate < 1 keeps a running model over a recording (reset when the frame source changes). Mask = "
+          "the update is refused when the samples' mean leaves the prior's skin by more than max_shift (and, with "
+          "cast: grey_world, the prior's skin as the frame's colour cast moves it), and rate < 1 keeps a running model "
+          "over a recording (reset when the frame source changes). Mask = "
           "weak skin joined to strong skin, opened and closed; faces and necks blanked. See docs/robust.md.";
   s.input(kFrame).input(kFaces).output(kMask).output(kScore).params_from(SkinAdaptiveParams::schema());
   TrainerSpec t;
@@ -195,6 +199,8 @@ Status SkinAdaptiveNode::process(ProcessContext& ctx) {
       for (auto& b : faces) m(face_and_neck(b, m.size())).setTo(0);
   };
   score_map(ycrcb, prior_, &person_, ap_, p_.min_luma, score, &scratch_, &cells_);
+  ap_.cast = {0, 0};
+  if (p_.cast == "grey_world") ap_.cast = cast_offset(small, score, score_byte(p_.low), prior_.skin.mean);
   const bool use_face = (p_.adapt == "face" || p_.adapt == "face_or_hand") && !faces.empty();
   if (use_face) {
     cv::Mat& where = where_;

@@ -27,10 +27,10 @@ namespace gf::robust {
 
 struct SkinAdaptiveParams {
   std::string model, fit_from;
-  std::string adapt = "face_or_hand";
+  std::string adapt = "face_or_hand", cast = "grey_world";
   int clusters = 4, work_width = 320;
   double luma_band = 3;
-  double lambda = 0.6, person_radius = 3, rate = 1, max_shift = 2.5, min_var = 4;
+  double lambda = 0.6, person_radius = 3, rate = 1, max_shift = 3.0, min_var = 4;
   int min_samples = 150;
   double low = -0.5, high = 1.5;
   int min_luma = 30;

@@ -169,6 +169,35 @@ SkinPrior SkinPrior::classic() {
   return p;
 }
 
+cv::Vec2d cast_offset(const cv::Mat& bgr, const cv::Mat& score, int low, const cv::Vec2d& skin) {
+  CV_Assert(bgr.type() == CV_8UC3 && score.type() == CV_8UC1 && bgr.size() == score.size());
+  // One pass over the pixels, sums per row in 32 bits (16 million pixels of 255 fit), then in 64.
+  std::uint64_t sb = 0, sg = 0, sr = 0, n = 0;
+  for (int y = 0; y < bgr.rows; ++y) {
+    const uchar* s = score.ptr<uchar>(y);
+    const uchar* p = bgr.ptr<uchar>(y);
+    std::uint32_t b = 0, g = 0, r = 0, c = 0;
+    for (int x = 0; x < bgr.cols; ++x) {
+      const std::uint32_t k = s[x] < low;
+      b += k * p[3 * x];
+      g += k * p[3 * x + 1];
+      r += k * p[3 * x + 2];
+      c += k;
+    }
+    sb += b, sg += g, sr += r, n += c;
+  }
+  if (n == 0 || n < bgr.total() / 20) return {0, 0};
+  const cv::Vec3d m(static_cast<double>(sb) / static_cast<double>(n), static_cast<double>(sg) / static_cast<double>(n),
+                    static_cast<double>(sr) / static_cast<double>(n));
+  if (m[1] < 8) return {0, 0};
+  const double gb = std::clamp(m[0] / m[1], 0.6, 1.6), gr = std::clamp(m[2] / m[1], 0.6, 1.6);
+  // The skin mean at luma 128 in RGB (OpenCV's YCrCb coefficients), given the gains, and back.
+  const double y = 128, cb = skin[0] - 128, cr = skin[1] - 128;
+  const double r = (y + 1.403 * cr) * gr, g = y - 0.714 * cr - 0.344 * cb, b = (y + 1.773 * cb) * gb;
+  const double y2 = 0.299 * r + 0.587 * g + 0.114 * b;
+  return {(b - y2) * 0.564 + 128 - skin[0], (r - y2) * 0.713 + 128 - skin[1]};
+}
+
 bool PersonModel::update(const std::vector<cv::Vec3d>& samples, const SkinPrior& prior, const AdaptParams& p, std::string* why) {
   auto refuse = [&](const std::string& w) {
     if (why) *why = w;
@@ -183,7 +212,8 @@ bool PersonModel::update(const std::vector<cv::Vec3d>& samples, const SkinPrior&
   ym /= static_cast<double>(samples.size());
   for (auto& s : samples) yy += (s[2] - ym) * (s[2] - ym);
   const double ysd = std::sqrt(yy / static_cast<double>(samples.size() - 1));
-  const double shift = std::sqrt(prior.skin.mahal2(m[0], m[1]));
+  const double shift = std::min(std::sqrt(prior.skin.mahal2(m[0], m[1])),
+                                std::sqrt(prior.skin.mahal2(m[0] - p.cast[0], m[1] - p.cast[1])));
   if (shift > p.max_shift) return refuse("sample mean " + std::to_string(shift) + " from the prior's skin, over max_shift");
   cv::Matx22d c(0, 0, 0, 0);
   for (auto& s : samples) {

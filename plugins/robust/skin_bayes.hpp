@@ -10,8 +10,9 @@
 // centre, or the core of the most confident skin region of the frame). Its term is LLR_p = (k^2 - d_p^2) / 2 with
 // k = person_radius, and the score of a pixel is (1 - lambda) LLR + lambda LLR_p while a person model is held.
 // Update rule (per frame, from S sample pixels): mu_f, Sigma_f of the samples; refused when S < min_samples or when
-// mu_f lies farther than max_shift (Mahalanobis, under the prior's skin covariance) from the prior's skin mean —
-// the bound that keeps it off a beige wall or a desk; Sigma_f's eigenvalues clamped to [min_var, the prior's];
+// mu_f lies farther than max_shift (Mahalanobis, under the prior's skin covariance) from the prior's skin mean, and
+// from that mean moved by the frame's colour cast (cast_offset, when the node estimates one) — the bound that keeps
+// it off a beige wall or a desk; Sigma_f's eigenvalues clamped to [min_var, the prior's];
 // then mu <- (1 - rate) mu + rate mu_f, Sigma likewise (rate 1: this frame only). See docs/robust.md.
 #include <array>
 #include <cstdint>
@@ -65,11 +66,21 @@ struct AdaptParams {
   double lambda = 0.6;        ///< weight of the person term
   double person_radius = 3;   ///< k: the person term is 0 at this Mahalanobis distance
   double rate = 1;            ///< EMA rate of the update (1: this frame only)
-  double max_shift = 2.5;     ///< bound on the person mean's distance from the prior's skin mean
+  double max_shift = 3.0;     ///< bound on the person mean's distance from the prior's skin mean
   double min_var = 4;         ///< smallest variance of the person model (units^2)
   int min_samples = 150;
   double luma_band = 3;       ///< person model: pixels outside luma mean +- (luma_band sd + 20) are not skin (0 = off)
+  /// The frame's estimated colour cast as an offset of the prior's skin mean in (cb, cr): samples within max_shift of
+  /// the prior's mean or of the mean moved by this offset are taken (0, 0: no cast, the plain bound).
+  cv::Vec2d cast{0, 0};
 };
+
+/// The frame's colour cast as the move it gives the prior's skin mean `skin` (cb, cr): grey world on the pixels of
+/// `bgr` whose `score` byte is under `low` (not skin). Their mean colour is the light's; the skin mean at luma 128 gets
+/// those channel gains relative to green (each within [0.6, 1.6]) and the offset is where it lands minus `skin`.
+/// (0, 0) when under 5% of the pixels are not skin or they are nearly black. `bgr` CV_8UC3 and `score` CV_8UC1 of one
+/// size.
+cv::Vec2d cast_offset(const cv::Mat& bgr, const cv::Mat& score, int low, const cv::Vec2d& skin);
 
 class PersonModel {
  public:

@@ -164,6 +164,56 @@ TEST(SkinBayes, PersonUpdateFollowsTheRuleAndItsBounds) {
   EXPECT_NEAR(m.gauss().mean[0], 0.75 * 112.5 + 0.25 * 120.5, 1e-9);
 }
 
+// Grey world on the pixels that are not skin: a warm light (blue x 0.75, red x 1.17) on a background of mixed colours
+// moves the bound's centre as it moves a skin colour, and samples of skin under that light, past max_shift from the
+// prior's mean, are taken with the cast and refused without it. No light: no cast.
+TEST(SkinBayes, AColourCastFromTheBackgroundMovesTheBoundWithTheLight) {
+  const SkinPrior prior = SkinPrior::classic();
+  cv::RNG rng(7);
+  cv::Mat bg(120, 160, CV_8UC3);
+  rng.fill(bg, cv::RNG::UNIFORM, cv::Scalar(40, 40, 40), cv::Scalar(216, 216, 216));
+  const cv::Mat score(bg.size(), CV_8UC1, cv::Scalar(0));  // every pixel below `low`: not skin
+  const cv::Vec2d none = cast_offset(bg, score, 100, prior.skin.mean);
+  EXPECT_LT(std::hypot(none[0], none[1]), 1.5) << none;
+  cv::Mat warm;
+  cv::multiply(bg, cv::Scalar(0.75, 1.0, 1.17), warm);
+  const cv::Vec2d cast = cast_offset(warm, score, 100, prior.skin.mean);
+  // The same light on a skin colour (OpenCV's conversions, at the prior's mean chroma and luma 128).
+  auto chroma = [](const cv::Mat& px) {
+    cv::Mat y;
+    cv::cvtColor(px, y, cv::COLOR_BGR2YCrCb);
+    return cv::Vec2d(y.at<cv::Vec3f>(0, 0)[2] * 255, y.at<cv::Vec3f>(0, 0)[1] * 255);
+  };
+  cv::Mat ycc(1, 1, CV_32FC3, cv::Scalar(128 / 255.0, prior.skin.mean[1] / 255.0, prior.skin.mean[0] / 255.0)), skin;
+  cv::cvtColor(ycc, skin, cv::COLOR_YCrCb2BGR);
+  cv::Mat lit;
+  cv::multiply(skin, cv::Scalar(0.75, 1.0, 1.17), lit);
+  const cv::Vec2d moved = chroma(lit) - chroma(skin);
+  EXPECT_LT(moved[0], -8);  // bluer light out, redder in
+  EXPECT_GT(moved[1], 8);
+  EXPECT_LT(std::hypot(cast[0] - moved[0], cast[1] - moved[1]), 0.2 * std::hypot(moved[0], moved[1])) << cast << " vs " << moved;
+  // Skin under the light: past the plain bound, within the cast one.
+  const cv::Vec2d lit_mean = prior.skin.mean + moved;
+  std::vector<cv::Vec3d> samples;
+  for (int i = 0; i < 400; ++i) samples.emplace_back(lit_mean[0] + (i % 3) - 1, lit_mean[1] + (i % 5) - 2, 128);
+  AdaptParams ap;
+  ap.max_shift = 1.5;  // the classic prior's skin is wider than the fitted one's: this light moves it by 1.8
+  ASSERT_GT(std::sqrt(prior.skin.mahal2(lit_mean[0], lit_mean[1])), ap.max_shift);
+  PersonModel m;
+  std::string why;
+  EXPECT_FALSE(m.update(samples, prior, ap, &why));
+  EXPECT_NE(why.find("max_shift"), std::string::npos);
+  ap.cast = cast;
+  EXPECT_TRUE(m.update(samples, prior, ap, &why)) << why;
+  // A wall far from any skin stays refused whatever the cast.
+  std::vector<cv::Vec3d> blue(500, cv::Vec3d(170, 100, 120));
+  EXPECT_FALSE(m.update(blue, prior, ap, &why));
+  // Mostly skin (under 5% not skin), or black: no cast.
+  const cv::Mat skin_score(bg.size(), CV_8UC1, cv::Scalar(255));
+  EXPECT_EQ(cast_offset(warm, skin_score, 100, prior.skin.mean), cv::Vec2d(0, 0));
+  EXPECT_EQ(cast_offset(cv::Mat::zeros(bg.size(), CV_8UC3), score, 100, prior.skin.mean), cv::Vec2d(0, 0));
+}
+
 TEST(SkinBayes, HysteresisKeepsWeakSkinJoinedToStrongSkin) {
   cv::Mat score(120, 160, CV_8UC1, cv::Scalar(0));
   cv::rectangle(score, cv::Rect(10, 10, 40, 40), cv::Scalar(100), cv::FILLED);  // weak, joined to strong

@@ -69,6 +69,7 @@ bool analyse_region(cv::Mat& region, cv::Point offset, cv::Size image, const Geo
   cv::Point2d dir(0, 1);
   pose.from_border = false;
   pose.entry = side[best].n / r;
+  const double touching = side[0].n + side[1].n + side[2].n + side[3].n;
   if (side[best].n >= std::max(3.0, 0.4 * r)) {
     const cv::Point2d e(side[best].sx / side[best].n, side[best].sy / side[best].n);
     const cv::Point2d d = e - c;
@@ -114,6 +115,7 @@ bool analyse_region(cv::Mat& region, cv::Point offset, cv::Size image, const Geo
     pose.entry = side[best].n / std::max(1.0, r);
     pose.aside = other / std::max(1.0, r);
   }
+  pose.contact = touching / std::max(1.0, r);
   pose.palm = c + cv::Point2d(offset);
   pose.radius = r;
   pose.arm_dir = dir;

@@ -24,6 +24,7 @@ struct HandPose {
   bool from_border = false;    ///< the arm direction came from a border contact (else assumed down)
   double entry = 0;            ///< pixels left on that border side after the wrist cut, in palm radii (a cut hand: ~0)
   double aside = 0;            ///< pixels on the other three borders after the wrist cut, in palm radii (a hand: ~0)
+  double contact = 0;          ///< pixels on any border before the cut, in the cut hand's palm radii (a forearm: ~2)
   bool cut = false;            ///< the wrist cut removed pixels
   double score = 0;            ///< hand score of the region (see HandSelect)
   int fingers = 0;             ///< crossings on the circle at 2 palm radii

@@ -19,6 +19,10 @@ const ParamSchema<HandSelectParams>& HandSelectParams::schema() {
     d.field(&P::hands, "hands", "hands to keep (2: both, ordered left then right)").range(1, 2);
     d.choice(&P::pick, "pick", {"best", "left", "right"}, "of the two best candidates: the best, the left or the right one");
     d.field(&P::track, "track", "prefer the candidate near the previous frame's hand");
+    d.field(&P::max_contact, "max_contact",
+            "a region meeting the image border over more than this many palm radii before the wrist cut scores "
+            "1 / (1 + excess / max_contact) as much (a wall, a desk; 0 = off)")
+        .range(0, 100);
     d.field(&P::min_score, "min_score", "reject (not_hand) when the best hand score is below this").range(0, 100);
     d.field(&P::work_width, "work_width", "choose on the mask scaled down to this width (px), the hands scaled back up (0 = full size)")
         .range(0, 8192);
@@ -127,6 +131,9 @@ std::vector<HandCandidate> select_hands(const cv::Mat& skin_in, const std::vecto
     // A hand meets the view's border only where its arm enters; contact on the other borders after the cut means the
     // region runs on into a wall, a desk or a body (a beige wall below a dark hand: 2.1-2.3 palm radii).
     s /= 1 + c.pose.aside;
+    // And before the cut: a forearm meets the border over about its width, two palm radii (three or four where it
+    // enters at a slant or at a corner); a wall, a desk or a band of background across the view, over many more.
+    if (p.max_contact > 0 && c.pose.contact > p.max_contact) s /= 1 + (c.pose.contact - p.max_contact) / p.max_contact;
     if (palm_share < 0.15 || palm_share > 0.8) s *= 0.6;
     if (prev && std::hypot(c.pose.palm.x - prev->palm.x, c.pose.palm.y - prev->palm.y) < 3 * prev->radius) s *= 1.5;
     c.pose.score = s;

@@ -22,6 +22,9 @@ struct HandSelectParams {
   std::string pick = "best";
   bool track = true;
   double min_score = 0;
+  /// Border contact before the cut, in palm radii, past which the score shrinks (0 = off; SkinAdaptive judges its
+  /// colour groups with 4).
+  double max_contact = 0;
   int work_width = 320;  ///< choose on the mask scaled down to this width; the hands are scaled back up (0 = full size)
   static const ParamSchema<HandSelectParams>& schema();
 };

@@ -24,6 +24,10 @@ const ParamSchema<SkinAdaptiveParams>& SkinAdaptiveParams::schema() {
     d.choice(&P::cast, "cast", {"off", "grey_world"},
              "the bound of max_shift also around the prior's skin as the frame's colour cast would move it (grey_world: "
              "the cast from the mean colour of the pixels the prior takes for not skin)");
+    d.field(&P::max_contact, "max_contact",
+            "judging the colour groups: a region meeting the image border over more than this many palm radii before "
+            "the wrist cut scores 1 / (1 + excess / max_contact) as much (a hand run into a desk or a wall; 0 = off)")
+        .range(0, 100);
     d.field(&P::clusters, "clusters", "colour groups tried as the person's skin (adapt: hand)").range(1, 8);
     d.field(&P::work_width, "work_width", "compute at this width (px; the mask is scaled back up; 0 = full size)").range(0, 8192);
     d.field(&P::luma_band, "luma_band", "with a person model: luma beyond its mean +- (luma_band sd + 20) is not skin (0 = off)").range(0, 20);
@@ -157,10 +161,11 @@ Status SkinAdaptiveNode::open(const Params& params) {
 
 namespace {
 // The best hand score a mask holds (0: none).
-double hand_score(const cv::Mat& mask, const std::vector<cv::Rect>& faces, SelectScratch& scratch) {
+double hand_score(const cv::Mat& mask, const std::vector<cv::Rect>& faces, double max_contact, SelectScratch& scratch) {
   HandSelectParams hp;
   hp.track = false;
   hp.work_width = 160;  // a hypothesis is judged on a coarse mask
+  hp.max_contact = max_contact;
   std::string why;
   const auto c = select_hands(mask, faces, hp, nullptr, why, &scratch);
   return c.empty() ? 0.0 : c.front().pose.score;
@@ -217,7 +222,7 @@ Status SkinAdaptiveNode::process(ProcessContext& ctx) {
     // Colour hypotheses of the person's skin, each judged by the hand its mask holds.
     hysteresis_mask(score, lo, hi, mask, &scratch_);
     blank_faces(mask);
-    double best = hand_score(mask, faces, select_);
+    double best = hand_score(mask, faces, p_.max_contact, select_);
     const std::vector<cv::Vec3d> px = sample_chroma(ycrcb, mask, 3000);
     if (static_cast<int>(px.size()) >= ap_.min_samples && p_.clusters > 0) {
       // (the samples in a kept buffer: up to 3000 rows, a frame's worth of bytes at 320 x 240)
@@ -251,7 +256,7 @@ Status SkinAdaptiveNode::process(ProcessContext& ctx) {
         score_map(ycrcb, prior_, &h, ap_, p_.min_luma, s, &scratch_, &cells_);
         hysteresis_mask(s, lo, hi, m, &scratch_);
         blank_faces(m);
-        const double sc = hand_score(m, faces, select_);
+        const double sc = hand_score(m, faces, p_.max_contact, select_);
         if (sc > best) {
           best = sc;
           chosen = c;

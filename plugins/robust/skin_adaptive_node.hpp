@@ -29,7 +29,7 @@ struct SkinAdaptiveParams {
   std::string model, fit_from;
   std::string adapt = "face_or_hand", cast = "grey_world";
   int clusters = 4, work_width = 320;
-  double luma_band = 3;
+  double luma_band = 3, max_contact = 4;
   double lambda = 0.6, person_radius = 3, rate = 1, max_shift = 3.0, min_var = 4;
   int min_samples = 150;
   double low = -0.5, high = 1.5;

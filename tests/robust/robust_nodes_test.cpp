@@ -428,6 +428,36 @@ TEST(HandSelect, AHandJoinedToAWallThatMeetsOtherBordersLosesToTheHandAlone) {
   EXPECT_GT(h[0].pose.score, j[0].pose.score);
 }
 
+// A hand whose forearm runs into a desk of its colour along the bottom border (a synthetic "all extras" scene: that
+// colour group's mask was chosen, the palm found on the arm). The desk is below the wrist, so the cut takes it off
+// and after the cut the two regions look alike; before the cut the desk meets the border over many palm radii, the
+// forearm alone over its width. With max_contact 4 (SkinAdaptive's, judging its colour groups) the hand alone scores
+// higher; without it (0, HandSelect's default: a hand merged with a desk in the only mask there is must still win over
+// a blob, TheHandWinsOverABiggerBlobADeskAndAFace), not.
+TEST(HandSelect, AHandRunningIntoADeskAlongTheBorderLosesToTheHandAlone) {
+  const cv::Mat alone = drawn_hand({640, 480}, {320, 250}, 30, 3);
+  cv::Mat joined = alone.clone();
+  cv::rectangle(joined, cv::Rect(0, 420, 340, 60), cv::Scalar(255), cv::FILLED);  // the desk, to the left border
+  HandPose pa, pj;
+  cv::Mat a = alone.clone(), j = joined.clone();
+  ASSERT_TRUE(analyse_region(a, {0, 0}, a.size(), GeometryParams{}, pa));
+  ASSERT_TRUE(analyse_region(j, {0, 0}, j.size(), GeometryParams{}, pj));
+  EXPECT_LT(pa.contact, 2.5) << pa.contact;  // the forearm, 1.6 palm radii wide
+  EXPECT_GT(pj.contact, 10) << pj.contact;   // the forearm and 340 px of desk
+  EXPECT_EQ(pj.aside, 0);                    // after the cut nothing of the desk is left to see
+  std::string why;
+  HandSelectParams p;
+  EXPECT_EQ(p.max_contact, 0);
+  p.max_contact = 4;
+  auto ca = select_hands(alone, {}, p, nullptr, why), cj = select_hands(joined, {}, p, nullptr, why);
+  ASSERT_EQ(ca.size(), 1u);
+  ASSERT_EQ(cj.size(), 1u);
+  EXPECT_GT(ca[0].pose.score, 2 * cj[0].pose.score) << ca[0].pose.score << " " << cj[0].pose.score;  // 0.375, 0.148
+  p.max_contact = 0;
+  ca = select_hands(alone, {}, p, nullptr, why), cj = select_hands(joined, {}, p, nullptr, why);
+  EXPECT_GT(cj[0].pose.score, ca[0].pose.score) << ca[0].pose.score << " " << cj[0].pose.score;  // 0.375, 0.453
+}
+
 // A caller's kept SelectScratch (HandSelect, SkinAdaptive's hand score): over rendered masks of every size and
 // setting, with the buffers dirty from the frames before, the candidates are a fresh call's exactly (crops, boxes,
 // poses), and once warm the scratch stops growing. The crops are views of the scratch's buffers: the palm's border

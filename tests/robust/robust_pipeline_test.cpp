@@ -91,7 +91,8 @@ TEST(RobustPipelines, DigitsPersonSplitBeatsP1AndP2) {
 
 TEST(RobustPipelines, SyntheticScenesWithFaceWarmCastAndSidewaysThumb) {
   // Scenes under what the papers exclude: the person's face beside the hand, a warm cast, a sideways thumb. (With
-  // every extra at once the robust pipeline still falls below P1's tip rule: docs/robust.md, known limits.)
+  // every extra at once the robust pipeline is only a little above P1's tip rule, 46.2 against 41.0% on 78 frames:
+  // docs/robust.md.)
   // The robust skin prior is the one the pipeline ships with: learned from ../shared's UCI skin table.
   if (gf::test::shared_data().empty()) GTEST_SKIP() << "../shared/data is absent (a user's clone): the UCI skin table is needed";
   gf::test::TempDir dir("robust_synth");

@@ -36,6 +36,7 @@ struct ImageFolderSourceParams {
   double fps = 30;
   double max_megapixels = 100;
   int decode_threads = 0;
+  bool mirror = false;
   static const ParamSchema<ImageFolderSourceParams>& schema() {
     static const auto s = ParamSchema<ImageFolderSourceParams>::build([](auto& d) {
       using P = ImageFolderSourceParams;
@@ -60,6 +61,9 @@ struct ImageFolderSourceParams {
               "images decoded ahead in parallel on this many threads (0 = one per core, at most 4; 1 = one at a time "
               "in the source); frames still come in dataset order")
           .range(0, 64);
+      d.field(&P::mirror, "mirror",
+              "also emit every image mirrored left to right, right after it, with its label, person and mirrored mask "
+              "(source: PATH#mirror): training augmentation, set by train/compare --augment mirror");
     });
     return s;
   }
@@ -98,6 +102,8 @@ Status ImageFolderSourceNode::open(const Params& p) {
   max_pixels_ = cfg.max_megapixels * 1e6;
   end_ = cfg.limit > 0 ? std::min(ds_.items.size(), static_cast<std::size_t>(cfg.limit)) : ds_.items.size();
   fps_ = cfg.fps;
+  mirror_ = cfg.mirror;
+  pending_.reset();
   const int threads = cfg.decode_threads > 0 ? cfg.decode_threads
                                              : static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 4u));
   stop_workers();  // a node opened again starts over
@@ -206,6 +212,14 @@ ImageFolderSourceNode::~ImageFolderSourceNode() { stop_workers(); }
 
 Status ImageFolderSourceNode::process(ProcessContext& ctx) {
   id_ = ctx.node_id();
+  if (pending_) {  // the mirrored copy of item next_ - 1: sequence 2 i + 1
+    const std::size_t i = next_ - 1;
+    ctx.set_clock(2 * i + 1, static_cast<double>(2 * i + 1) / fps_);
+    ctx.emit(kFrame, std::move(*pending_));
+    pending_.reset();
+    ++emitted_;
+    return Status::ok();
+  }
   while (next_ < end_) {
     const std::size_t i = next_;
     Loaded l;
@@ -227,7 +241,17 @@ Status ImageFolderSourceNode::process(ProcessContext& ctx) {
       ++skipped_;
       continue;
     }
-    ctx.set_clock(i, static_cast<double>(i) / fps_);
+    if (mirror_) {
+      Frame m;  // its own pixels (a copy of the Frame would share them)
+      m.label = l.frame.label;
+      cv::flip(l.frame.bgr, m.bgr, 1);
+      if (!l.frame.truth_mask.empty()) cv::flip(l.frame.truth_mask, m.truth_mask, 1);
+      m.source = l.frame.source + "#mirror";
+      pending_ = std::move(m);
+      ctx.set_clock(2 * i, static_cast<double>(2 * i) / fps_);
+    } else {
+      ctx.set_clock(i, static_cast<double>(i) / fps_);
+    }
     ctx.emit(kFrame, std::move(l.frame));
     ++emitted_;
     return Status::ok();

@@ -18,6 +18,7 @@
 //     outputs: {FRAME: frames}
 #include <condition_variable>
 #include <map>
+#include <optional>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -50,6 +51,8 @@ class ImageFolderSourceNode : public Node {
   std::size_t next_ = 0, end_ = 0, skipped_ = 0, emitted_ = 0;
   int max_side_ = 0;
   double fps_ = 30, max_pixels_ = 100e6;
+  bool mirror_ = false;           // each image also mirrored, right after it (training augmentation)
+  std::optional<Frame> pending_;  // the mirrored copy of the frame just emitted
   std::string id_;
   // Decoding ahead on decode_threads threads, at most 2 per thread ahead of the frame being emitted; frames are
   // emitted in dataset order whatever order they finish in.

@@ -127,6 +127,57 @@ TEST(ImageFolderSource, ClassesAliasesAndMaxSide) {
   for (auto& z : s.sizes) EXPECT_LE(std::max(z.width, z.height), 100);
 }
 
+// mirror: true (train/compare --augment mirror) emits each image, then the same image mirrored left to right with its
+// label and its mirrored mask, as the next sequence number; a corrupt file leaves a gap of two. The same with the
+// decoding ahead on threads.
+TEST(ImageFolderSource, MirrorEmitsEveryImageThenItsMirrorWithTheMirroredMask) {
+  TempDir d("folder_mirror");
+  int n = 1000;
+  for (std::string label : {"0", "1"}) {
+    fs::create_directories(d.path / label);
+    for (int i = 0; i < 3; ++i, ++n) {
+      cv::Mat img(24, 40, CV_8UC3);
+      for (int x = 0; x < img.cols; ++x) img.col(x).setTo(cv::Scalar(6 * x, 100 + i, 250 - 6 * x));  // not symmetric
+      const std::string name = "IMG_" + std::to_string(n);
+      cv::imwrite((d.path / label / (name + ".png")).string(), img);
+      cv::Mat mask = cv::Mat::zeros(img.size(), CV_8UC1);
+      cv::rectangle(mask, cv::Rect(2, 3, 8 + i, 6), cv::Scalar(255), cv::FILLED);  // on the left
+      cv::imwrite((d.path / label / (name + ".mask.png")).string(), mask);
+    }
+  }
+  gf::test::write_bytes((d.path / "1" / "IMG_1001b.png").string(), "not a png at all");  // first in label 1's order
+  for (const char* threads : {"1", "3"}) {
+    SCOPED_TRACE(threads);
+    std::vector<std::uint64_t> seq;
+    std::vector<Frame> frames;
+    RunResult r = gf::test::run_yaml(folder_graph(d.str(), std::string(", mirror: true, decode_threads: ") + threads), nullptr,
+                                     {{"frames", [&](const Packet& p) {
+                                         const Frame& f = p.get<Frame>();
+                                         seq.push_back(p.seq());
+                                         frames.push_back(Frame{f.bgr.clone(), f.source, f.label, f.truth_mask.clone()});
+                                       }}});
+    ASSERT_TRUE(r.ok) << r.stop_reason;
+    ASSERT_EQ(frames.size(), 12u) << "6 images, each twice; the corrupt file skipped";
+    for (std::size_t k = 0; k < frames.size(); k += 2) {
+      SCOPED_TRACE(frames[k].source);
+      const Frame &a = frames[k], &m = frames[k + 1];
+      EXPECT_EQ(seq[k + 1], seq[k] + 1);
+      EXPECT_EQ(seq[k] % 2, 0u);
+      EXPECT_EQ(m.source, a.source + "#mirror");
+      EXPECT_EQ(m.label, a.label);
+      cv::Mat flipped;
+      cv::flip(a.bgr, flipped, 1);
+      EXPECT_EQ(cv::norm(m.bgr, flipped, cv::NORM_INF), 0);
+      EXPECT_GT(cv::norm(a.bgr, m.bgr, cv::NORM_INF), 0);  // the original is not flipped too
+      ASSERT_FALSE(m.truth_mask.empty());
+      cv::flip(a.truth_mask, flipped, 1);
+      EXPECT_EQ(cv::norm(m.truth_mask, flipped, cv::NORM_INF), 0);
+      EXPECT_GT(cv::countNonZero(m.truth_mask.colRange(20, 40)), 0);  // now on the right
+    }
+    EXPECT_EQ(seq.back(), 13u) << "7 files: the corrupt one's two numbers are a gap";
+  }
+}
+
 TEST(Dataset, SplitsAreDeterministicDisjointAndKeepPersonsTogether) {
   TempDir d("split");
   make_folder(d.path);

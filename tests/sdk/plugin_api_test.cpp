@@ -154,6 +154,31 @@ TEST_F(KnnPlugin, TrainTrainsItAndEvaluatesTheRealNode) {
   EXPECT_NE(out.find("--folds is not an option of KnnClassifier's trainer: ignored"), std::string::npos) << out;
 }
 
+// --augment mirror: the train part twice (as read and mirrored), the held-out part once, as without it.
+TEST_F(KnnPlugin, TrainAugmentMirrorDoublesTheTrainPartOnly) {
+  std::string out;
+  const std::string plain = dir_->str("plain.json"), mirrored = dir_->str("mirrored.json");
+  ASSERT_EQ(shell(kCli + " train " + q(dir_->str("knn.yaml")) + " --split person --out " + q(dir_->str("plain.model")) +
+                      " --report " + q(plain) + " 2>&1",
+                  out),
+            0)
+      << out;
+  ASSERT_EQ(shell(kCli + " train " + q(dir_->str("knn.yaml")) + " --split person --augment mirror --out " +
+                      q(dir_->str("mirrored.model")) + " --report " + q(mirrored) + " 2>&1",
+                  out),
+            0)
+      << out;
+  EXPECT_NE(out.find(", each also mirrored (--augment mirror)"), std::string::npos) << out;
+  const json a = json::parse(read_file(plain)), b = json::parse(read_file(mirrored));
+  EXPECT_EQ(a["augment"], "none");
+  EXPECT_EQ(b["augment"], "mirror");
+  EXPECT_EQ(b["knn"]["samples"].get<int>(), 2 * a["knn"]["samples"].get<int>());
+  EXPECT_EQ(b["test"]["images"], a["test"]["images"]);
+  ASSERT_EQ(shell(kCli + " train " + q(dir_->str("knn.yaml")) + " --augment flip 2>&1", out), 2) << out;
+  EXPECT_NE(out.find("--augment"), std::string::npos) << out;
+  EXPECT_NE(out.find("mirror"), std::string::npos) << out;
+}
+
 TEST_F(KnnPlugin, CompareAutoTrainsItBesideP1sSvm) {
   std::string out;
   const std::string rep = dir_->str("compare.json");

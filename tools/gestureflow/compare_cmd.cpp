@@ -49,7 +49,7 @@ const char* const kFrames = "frames";
 struct CompareArgs {
   std::vector<std::string> inputs, sets;
   std::string dataset, classes, labels_map, train_split, json_out, html_out, overlays, results_out;
-  std::string models = "out/compare/models", grid = "full";
+  std::string models = "out/compare/models", grid = "full", augment = "none";
   int bootstrap = 1000, gallery = 3, gallery_memory = 128, threads = -1, in_flight = 1;
   unsigned seed = 1;
   bool retrain = false;
@@ -322,6 +322,7 @@ void provide_models(Entry& e, const CompareArgs& a, const SourcePlan& sp) {
     fs::create_directories(a.models, ec);
     t.out = (fs::path(a.models) / (e.name + "." + n.id + ".model")).string();
     t.no_evaluate = true;
+    t.augment = a.augment;
     for (auto& [flag, opt] : spec.trainer->flag_aliases)
       if (flag == "grid") t.legacy["grid"] = a.grid;  // compare's --grid, for the trainers that take one
     t.split = p.get<std::string>("split_by") == "group" ? "person" : "seed";
@@ -337,7 +338,7 @@ void provide_models(Entry& e, const CompareArgs& a, const SourcePlan& sp) {
     std::cout << "\n";
     m.path = t.out;
     m.provenance = "trained";
-    m.trained_on = "the train part of " + sp.path + " (the same split)";
+    m.trained_on = "the train part of " + sp.path + " (the same split)" + (a.augment == "mirror" ? ", each image also mirrored" : "");
     set_param(n, artifact, YAML::Node(m.path));
     e.models.push_back(m);
   }
@@ -1398,6 +1399,10 @@ std::function<int()> add_compare_command(CLI::App& app, std::function<bool()> lo
   c->add_option("--models", a->models, "where models trained by compare go")->default_val("out/compare/models");
   c->add_flag("--retrain", a->retrain, "train every trainable classifier even when its model file exists");
   c->add_option("--grid", a->grid, "SVM training grid: full or coarse")->default_val("full")->check(CLI::IsMember({"full", "coarse"}));
+  c->add_option("--augment", a->augment, "models trained here: mirror also reads the train part mirrored left to right "
+                                         "(train --augment); none (default)")
+      ->default_val("none")
+      ->check(CLI::IsMember({"none", "mirror"}));
   c->add_option("--set", a->sets, "override a param: node.param=value (every pipeline with that node), NAME:node.param=value (one "
                 "pipeline), source.param=value (the shared source)")
       ->allow_extra_args(false);

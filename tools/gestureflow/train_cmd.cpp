@@ -230,6 +230,7 @@ struct SourcePart {
   Dataset train, test;
   std::string split_desc = "all (no held-out part)";
   bool evaluate = false;
+  bool mirrored = false;  // --augment mirror: the train part's frames twice, as read and mirrored
 };
 
 SourcePart plan_source(GraphConfig& cfg, const std::set<int>& up, const std::string& clf_id, const TrainArgs& a) {
@@ -249,6 +250,9 @@ SourcePart plan_source(GraphConfig& cfg, const std::set<int>& up, const std::str
   if (s.frame_stream.empty())
     throw Failure{kExitInvalid, a.pipeline + ": source '" + src.id + "' has no Frame output to read labels from"};
   s.dataset = sspec.source_uri && sspec.source_uri->dataset;
+  if (!s.dataset && a.augment != "none")
+    throw Failure{kExitInvalid, "--augment " + a.augment + ": the source '" + src.id + "' is a " + src.type +
+                                    ", not a dataset (use --source dataset:PATH)"};
   if (!s.dataset) {
     if (!a.dataset.empty() || !a.classes.empty() || !a.split.empty())
       throw Failure{kExitInvalid, "--dataset, --classes and --split set a dataset source's params; the source '" + src.id +
@@ -266,6 +270,14 @@ SourcePart plan_source(GraphConfig& cfg, const std::set<int>& up, const std::str
   set_param(src, "split_by", YAML::Node(split_by));
   const bool split_all = a.split == "all";
   set_param(src, "split", YAML::Node(split_all ? "all" : "train"));
+  if (a.augment == "mirror") {
+    if (!sspec.find_param("mirror"))
+      throw Failure{kExitInvalid, "--augment mirror: the source '" + src.id + "' (" + src.type + ") has no 'mirror' param"};
+    set_param(src, "mirror", YAML::Node(true));  // the train part only: the held-out runs turn it off
+    s.mirrored = true;
+  } else if (a.augment != "none") {
+    throw Failure{kExitInvalid, "--augment: '" + a.augment + "' is not one of none, mirror"};
+  }
   Params sp = resolve_params(src, sspec);
   try {
     DatasetOptions o = dataset_options(sp);
@@ -311,6 +323,7 @@ json evaluate(const GraphConfig& cfg, const SourcePart& sp, const NodeConfig& cl
               const std::vector<std::string>& classes) {
   GraphConfig ev = cfg;
   set_param(ev.nodes[static_cast<std::size_t>(sp.index)], "split", YAML::Node("test"));
+  if (sp.mirrored) set_param(ev.nodes[static_cast<std::size_t>(sp.index)], "mirror", YAML::Node(false));
   int ci = -1;
   for (std::size_t i = 0; i < ev.nodes.size(); ++i)
     if (ev.nodes[i].id == clf.id) ci = static_cast<int>(i);
@@ -462,6 +475,7 @@ int run_train(const TrainArgs& a) {
     std::cout << "dataset: " << sp.train.root << ", classes " << join(sp.train.labels) << ", split " << sp.split_desc << "\n"
               << "  train part: " << sp.train.items.size() << " images"
               << (sp.train.groups ? " of " + std::to_string(sp.train.groups) + " persons" : std::string())
+              << (sp.mirrored ? ", each also mirrored (--augment mirror)" : "")
               << (sp.evaluate ? ", test part: " + std::to_string(sp.test.items.size()) + " images" +
                                     (sp.test.groups ? " of " + std::to_string(sp.test.groups) + " persons" : std::string())
                               : std::string())
@@ -472,12 +486,13 @@ int run_train(const TrainArgs& a) {
   rep["type"] = clf.type;
   rep["dataset"] = sp.dataset ? sp.train.root : src.id;
   rep["split"] = sp.split_desc;
+  rep["augment"] = a.augment;
 
   // 1. The trainer's input packets on the train part (the held-out part's only if the trainer asks for them).
   const auto t_feat = std::chrono::steady_clock::now();
   const GraphConfig feat_cfg = subgraph(cfg, feat_nodes);
   auto rows = collect(feat_cfg, sp.frame_stream, input_stream, "", t.input,
-                      sp.dataset ? static_cast<long long>(sp.train.items.size()) : 0, "no model written");
+                      sp.dataset ? static_cast<long long>(sp.train.items.size()) * (sp.mirrored ? 2 : 1) : 0, "no model written");
   const double feat_s = seconds_since(t_feat);
   TrainData data;
   std::size_t unlabeled = 0, lost = 0;
@@ -497,7 +512,10 @@ int run_train(const TrainArgs& a) {
       if (!held_out) {
         GraphConfig held = feat_cfg;
         for (auto& n : held.nodes)
-          if (n.id == src.id) set_param(n, "split", YAML::Node("test"));
+          if (n.id == src.id) {
+            set_param(n, "split", YAML::Node("test"));
+            if (sp.mirrored) set_param(n, "mirror", YAML::Node(false));
+          }
         std::size_t u = 0, l = 0;
         held_out = samples_of(collect(held, sp.frame_stream, input_stream, "", t.input + " (held out)",
                                       static_cast<long long>(sp.test.items.size()), ""),
@@ -593,6 +611,10 @@ std::function<std::function<int()>()> add_train_commands(CLI::App& app, bool plu
   c->add_option("--opt", a->options, "a trainer option: NAME=VALUE (repeatable)")->allow_extra_args(false);
   c->add_option("--report", a->report, "write every figure as JSON to this file");
   c->add_flag("--no-evaluate", a->no_evaluate, "do not run the held-out part");
+  c->add_option("--augment", a->augment,
+                "mirror: the train part is also read mirrored left to right (twice the samples; the dataset source's "
+                "mirror param); none (default)")
+      ->check(CLI::IsMember({"none", "mirror"}));
   c->add_option("--jobs", a->jobs, "threads the trainer may use (0 = every core)")->default_val(0)->check(CLI::Range(0, 256));
   // The trainers' own flags (e.g. --folds of the SVM's), kept as aliases of --opt.
   for (auto& [flag, owners] : plugin_flags ? trainer_flags() : std::map<std::string, std::vector<std::string>>{}) {

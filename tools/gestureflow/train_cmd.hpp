@@ -15,6 +15,7 @@ struct TrainArgs {
   std::vector<std::string> options;  ///< --opt NAME=VALUE, in command-line order
   std::vector<std::string> data;     ///< --data FILE: a file trainer's input
   std::string source;                ///< swap the pipeline's source first, as `run --source` (compare: dataset:PATH)
+  std::string augment = "none";      ///< --augment: none, or mirror (the train part also mirrored left to right)
   int jobs = 0;
   bool no_evaluate = false;
   /// Trainers' legacy flags given on the command line (e.g. --folds 5 -> {"folds", "5"}): aliases of --opt.

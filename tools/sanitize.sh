@@ -119,6 +119,28 @@ export OPENCV_VIDEOIO_PRIORITY_GSTREAMER=0
 rc=0
 failed=()
 t_all=$SECONDS
+# LeakSanitizer's stop-the-world tracer itself sometimes dies at exit ("Tracer caught signal 11", then "LeakSanitizer
+# has encountered a fatal error") after every test has passed: a known intermittent fault of LSan's ptrace-based
+# tracer (google/sanitizers#1353), not a leak or an error it found. Only then, and once, the suite runs again; a
+# finding (an ASan/UBSan/TSan report, a leak report, a failed test) never reruns.
+tracer_crash_only() {
+  grep -q 'Tracer caught signal' "$1" && grep -q 'LeakSanitizer has encountered a fatal error' "$1" &&
+    grep -q '^\[  PASSED  \]' "$1" &&
+    ! grep -qE 'ERROR: (AddressSanitizer|LeakSanitizer: detected)|runtime error:|WARNING: ThreadSanitizer|^\[  FAILED  \]' "$1"
+}
+run_log=$(mktemp)
+trap 'rm -f "$run_log"' EXIT
+run_suite() {
+  local ok
+  "$BUILD/bin/$suite" --gtest_brief=1 --gtest_filter="$filter" 2>&1 | tee "$run_log"
+  ok=${PIPESTATUS[0]}
+  if [ "$ok" != 0 ] && tracer_crash_only "$run_log"; then
+    echo "== $suite: every test passed, then LeakSanitizer's own tracer crashed at exit (not a finding); running it once more"
+    "$BUILD/bin/$suite" --gtest_brief=1 --gtest_filter="$filter" 2>&1 | tee "$run_log"
+    ok=${PIPESTATUS[0]}
+  fi
+  return "$ok"
+}
 for s in "${suites[@]}"; do
   suite=${s%%:*}
   filter='*'
@@ -141,7 +163,7 @@ for s in "${suites[@]}"; do
   fi
   echo "== $suite ($mode sanitizer, filter $filter)"
   t0=$SECONDS
-  if "$BUILD/bin/$suite" --gtest_brief=1 --gtest_filter="$filter"; then
+  if run_suite; then
     echo "== $suite: clean in $((SECONDS - t0)) s"
   else
     rc=1

@@ -121,7 +121,9 @@ failed=()
 t_all=$SECONDS
 # LeakSanitizer's stop-the-world tracer itself sometimes dies at exit ("Tracer caught signal 11", then "LeakSanitizer
 # has encountered a fatal error") after every test has passed: a known intermittent fault of LSan's ptrace-based
-# tracer (google/sanitizers#1353), not a leak or an error it found. Only then, and once, the suite runs again; a
+# tracer (google/sanitizers#1353), not a leak or an error it found. Only then, and once, the suite runs again, as two
+# gtest shards (each test once, under the same sanitizer and leak check): the crash follows the process's whole run
+# (robust_tests at 48be584 hit it on every full run and on no subset tried), so a plain rerun would crash again. A
 # finding (an ASan/UBSan/TSan report, a leak report, a failed test) never reruns.
 tracer_crash_only() {
   grep -q 'Tracer caught signal' "$1" && grep -q 'LeakSanitizer has encountered a fatal error' "$1" &&
@@ -135,9 +137,12 @@ run_suite() {
   "$BUILD/bin/$suite" --gtest_brief=1 --gtest_filter="$filter" 2>&1 | tee "$run_log"
   ok=${PIPESTATUS[0]}
   if [ "$ok" != 0 ] && tracer_crash_only "$run_log"; then
-    echo "== $suite: every test passed, then LeakSanitizer's own tracer crashed at exit (not a finding); running it once more"
-    "$BUILD/bin/$suite" --gtest_brief=1 --gtest_filter="$filter" 2>&1 | tee "$run_log"
-    ok=${PIPESTATUS[0]}
+    echo "== $suite: every test passed, then LeakSanitizer's own tracer crashed at exit (not a finding); running it once more, in two shards"
+    ok=0
+    for shard in 0 1; do
+      GTEST_TOTAL_SHARDS=2 GTEST_SHARD_INDEX=$shard "$BUILD/bin/$suite" --gtest_brief=1 --gtest_filter="$filter" 2>&1 | tee "$run_log"
+      [ "${PIPESTATUS[0]}" = 0 ] || ok=1
+    done
   fi
   return "$ok"
 }

@@ -204,8 +204,8 @@ Status SkinAdaptiveNode::process(ProcessContext& ctx) {
       for (auto& b : faces) m(face_and_neck(b, m.size())).setTo(0);
   };
   score_map(ycrcb, prior_, &person_, ap_, p_.min_luma, score, &scratch_, &cells_);
-  ap_.cast = {0, 0};
-  if (p_.cast == "grey_world") ap_.cast = cast_offset(small, score, score_byte(p_.low), prior_.skin.mean);
+  ap_.cast = {0, 0};  // read only by the person model's updates: none with adapt: off
+  if (p_.cast == "grey_world" && p_.adapt != "off") ap_.cast = cast_offset(small, score, lo, prior_.skin.mean);
   const bool use_face = (p_.adapt == "face" || p_.adapt == "face_or_hand") && !faces.empty();
   if (use_face) {
     cv::Mat& where = where_;

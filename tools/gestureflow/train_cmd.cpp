@@ -233,6 +233,12 @@ struct SourcePart {
   bool mirrored = false;  // --augment mirror: the train part's frames twice, as read and mirrored
 };
 
+// The source node read the held-out part: split test, and no mirrored copies (--augment is for training only).
+void to_held_out(NodeConfig& src, const SourcePart& sp) {
+  set_param(src, "split", YAML::Node("test"));
+  if (sp.mirrored) set_param(src, "mirror", YAML::Node(false));
+}
+
 SourcePart plan_source(GraphConfig& cfg, const std::set<int>& up, const std::string& clf_id, const TrainArgs& a) {
   SourcePart s;
   const GraphModel model = GraphModel::build(cfg);
@@ -322,8 +328,7 @@ json evaluate(const GraphConfig& cfg, const SourcePart& sp, const NodeConfig& cl
               const std::string& artifact, const std::string& input_stream, const std::string& gesture_stream,
               const std::vector<std::string>& classes) {
   GraphConfig ev = cfg;
-  set_param(ev.nodes[static_cast<std::size_t>(sp.index)], "split", YAML::Node("test"));
-  if (sp.mirrored) set_param(ev.nodes[static_cast<std::size_t>(sp.index)], "mirror", YAML::Node(false));
+  to_held_out(ev.nodes[static_cast<std::size_t>(sp.index)], sp);
   int ci = -1;
   for (std::size_t i = 0; i < ev.nodes.size(); ++i)
     if (ev.nodes[i].id == clf.id) ci = static_cast<int>(i);
@@ -512,10 +517,7 @@ int run_train(const TrainArgs& a) {
       if (!held_out) {
         GraphConfig held = feat_cfg;
         for (auto& n : held.nodes)
-          if (n.id == src.id) {
-            set_param(n, "split", YAML::Node("test"));
-            if (sp.mirrored) set_param(n, "mirror", YAML::Node(false));
-          }
+          if (n.id == src.id) to_held_out(n, sp);
         std::size_t u = 0, l = 0;
         held_out = samples_of(collect(held, sp.frame_stream, input_stream, "", t.input + " (held out)",
                                       static_cast<long long>(sp.test.items.size()), ""),

@@ -28,6 +28,10 @@ const ParamSchema<SkinAdaptiveParams>& SkinAdaptiveParams::schema() {
             "judging the colour groups: a region meeting the image border over more than this many palm radii before "
             "the wrist cut scores 1 / (1 + excess / max_contact) as much (a hand run into a desk or a wall; 0 = off)")
         .range(0, 100);
+    d.field(&P::cast_hypothesis, "cast_hypothesis",
+            "with cast: grey_world, the prior moved by the frame's cast is one more hypothesis of the person's skin; it is "
+            "taken when its hand scores this many times the unmoved prior's and best of all (0 = off)")
+        .range(0, 100);
     d.field(&P::clusters, "clusters", "colour groups tried as the person's skin (adapt: hand)").range(1, 8);
     d.field(&P::work_width, "work_width", "compute at this width (px; the mask is scaled back up; 0 = full size)").range(0, 8192);
     d.field(&P::luma_band, "luma_band", "with a person model: luma beyond its mean +- (luma_band sd + 20) is not skin (0 = off)").range(0, 20);
@@ -222,7 +226,9 @@ Status SkinAdaptiveNode::process(ProcessContext& ctx) {
     // Colour hypotheses of the person's skin, each judged by the hand its mask holds.
     hysteresis_mask(score, lo, hi, mask, &scratch_);
     blank_faces(mask);
-    double best = hand_score(mask, faces, p_.max_contact, select_);
+    const double prior_score = hand_score(mask, faces, p_.max_contact, select_);
+    double best = prior_score;
+    bool chosen = false;
     const std::vector<cv::Vec3d> px = sample_chroma(ycrcb, mask, 3000);
     if (static_cast<int>(px.size()) >= ap_.min_samples && p_.clusters > 0) {
       // (the samples in a kept buffer: up to 3000 rows, a frame's worth of bytes at 320 x 240)
@@ -239,7 +245,6 @@ Status SkinAdaptiveNode::process(ProcessContext& ctx) {
       cv::kmeans(data, K, labels, cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 10, 0.5), 1,
                  cv::KMEANS_PP_CENTERS, centres);
       cv::theRNG() = saved;
-      int chosen = -1;
       if (hyp_score_.size() < static_cast<std::size_t>(K)) hyp_score_.resize(static_cast<std::size_t>(K));
       if (hyp_mask_.size() < static_cast<std::size_t>(K)) hyp_mask_.resize(static_cast<std::size_t>(K));
       for (int c = 0; c < K; ++c) {
@@ -259,16 +264,33 @@ Status SkinAdaptiveNode::process(ProcessContext& ctx) {
         const double sc = hand_score(m, faces, p_.max_contact, select_);
         if (sc > best) {
           best = sc;
-          chosen = c;
+          chosen = true;
           score_at = &s;
+          mask_at = &m;
         }
       }
-      if (chosen >= 0) {
-        mask_at = &hyp_mask_[static_cast<std::size_t>(chosen)];
-        // The running model (rate < 1) moves towards the chosen group.
-        std::vector<cv::Vec3d> again = sample_chroma(ycrcb, *mask_at, 3000);
-        person_.update(again, prior_, ap_, nullptr);
+    }
+    // The cast hypothesis: the prior itself moved by the frame's colour cast (a hand the cast took out of the prior's
+    // skin, where no colour group can start from). It must beat the unmoved prior's hand by cast_hypothesis times,
+    // since the cast is estimated from the background, and then every other hypothesis.
+    if (p_.cast_hypothesis > 0 && (std::abs(ap_.cast[0]) >= 2 || std::abs(ap_.cast[1]) >= 2)) {
+      AdaptParams moved = ap_;
+      moved.shift = ap_.cast;
+      score_map(ycrcb, prior_, nullptr, moved, p_.min_luma, cast_score_, &scratch_, &cells_);
+      hysteresis_mask(cast_score_, lo, hi, cast_mask_, &scratch_);
+      blank_faces(cast_mask_);
+      const double sc = hand_score(cast_mask_, faces, p_.max_contact, select_);
+      if (sc > p_.cast_hypothesis * prior_score && sc > best) {
+        best = sc;
+        chosen = true;
+        score_at = &cast_score_;
+        mask_at = &cast_mask_;
       }
+    }
+    if (chosen) {
+      // The running model (rate < 1) moves towards the chosen hypothesis.
+      std::vector<cv::Vec3d> again = sample_chroma(ycrcb, *mask_at, 3000);
+      person_.update(again, prior_, ap_, nullptr);
     }
   } else if (p_.adapt == "skin") {
     hysteresis_mask(score, lo, hi, mask, &scratch_);

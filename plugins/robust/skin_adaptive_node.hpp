@@ -29,7 +29,7 @@ struct SkinAdaptiveParams {
   std::string model, fit_from;
   std::string adapt = "face_or_hand", cast = "grey_world";
   int clusters = 4, work_width = 320;
-  double luma_band = 3, max_contact = 4;
+  double luma_band = 3, max_contact = 4, cast_hypothesis = 2;
   double lambda = 0.6, person_radius = 3, rate = 1, max_shift = 3.0, min_var = 4;
   int min_samples = 150;
   double low = -0.5, high = 1.5;
@@ -56,7 +56,7 @@ class SkinAdaptiveNode : public Node {
   std::string last_source_;
   // Kept between frames, so a warm node allocates no image: the work-size images, a score and mask per colour group,
   // the hysteresis' and the table's buffers, the hand score's, and pools for the two full-size outputs.
-  cv::Mat small_, ycrcb_, score_, mask_, where_, at_least_, up_, samples_;
+  cv::Mat small_, ycrcb_, score_, mask_, where_, at_least_, up_, samples_, cast_score_, cast_mask_;
   std::vector<cv::Mat> hyp_score_, hyp_mask_;
   SkinScratch scratch_;
   std::vector<std::uint16_t> cells_;  // the frame's score table entries (table_cells)

@@ -1,5 +1,6 @@
 #include "skin_bayes.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -269,11 +270,14 @@ void score_map(const cv::Mat& ycrcb, const SkinPrior& prior, const PersonModel* 
   lut.create(128, 128, CV_8UC1);  // every entry the pixels read is written below
   const bool adapt = person && person->held();
   const double k2 = p.person_radius * p.person_radius;
+  const int sb = static_cast<int>(std::lround(p.shift[0])), sr = static_cast<int>(std::lround(p.shift[1]));
   const auto entry = [&](int b, int r) {
     const int cb = 2 * b, cr = 2 * r;
-    const float* l0 = prior.llr.ptr<float>(cb);
-    const float* l1 = prior.llr.ptr<float>(cb + 1);
-    double s = 0.25 * (l0[cr] + l0[cr + 1] + l1[cr] + l1[cr + 1]);
+    // The prior's 2 x 2 cell at (cb, cr) - shift, inside the table (the plain cell when there is no shift).
+    const int pb = std::clamp(cb - sb, 0, 254), pr = std::clamp(cr - sr, 0, 254);
+    const float* l0 = prior.llr.ptr<float>(pb);
+    const float* l1 = prior.llr.ptr<float>(pb + 1);
+    double s = 0.25 * (l0[pr] + l0[pr + 1] + l1[pr] + l1[pr + 1]);
     if (adapt) s = (1 - p.lambda) * s + p.lambda * 0.5 * (k2 - std::min(person->gauss().mahal2(cb + 0.5, cr + 0.5), 64.0));
     return static_cast<uchar>(score_byte(s));
   };

@@ -73,6 +73,9 @@ struct AdaptParams {
   /// The frame's estimated colour cast as an offset of the prior's skin mean in (cb, cr): samples within max_shift of
   /// the prior's mean or of the mean moved by this offset are taken (0, 0: no cast, the plain bound).
   cv::Vec2d cast{0, 0};
+  /// score_map reads the prior at (cb, cr) - shift (rounded to whole units, clamped to the table): the prior's skin
+  /// as a colour cast moves it (SkinAdaptive's cast hypothesis; 0, 0: the prior as fitted).
+  cv::Vec2d shift{0, 0};
 };
 
 /// The frame's colour cast as the move it gives the prior's skin mean `skin` (cb, cr): grey world on the pixels of

@@ -204,10 +204,19 @@ int main(int argc, char** argv) {
     const double p1 = gf::bench::median(g_ms[label + "|p1"]), p2 = gf::bench::median(g_ms[label + "|p2"]),
                  rb = gf::bench::median(g_ms[label + "|robust"]);
     std::printf("%s:\n", label.c_str());
-    std::printf("  P1 graph (threads: 0):     %.3f ms\n", p1);
-    std::printf("  P2 graph (threads: 0):     %.3f ms\n", p2);
-    std::printf("  robust graph (threads: 0): %.3f ms  = %.2f x P1, %.2f x P2  target <= 8 ms: %s\n", rb, p1 > 0 ? rb / p1 : 0.0,
-                p2 > 0 ? rb / p2 : 0.0, rb <= 8 ? "met" : "MISSED");
+    // A graph that --benchmark_filter left out has no figure (not a 0 ms one that meets the target).
+    auto ms = [](double v) {
+      char b[32];
+      std::snprintf(b, sizeof b, "%.3f ms", v);
+      return v > 0 ? std::string(b) : std::string("not measured");
+    };
+    std::printf("  P1 graph (threads: 0):     %s\n", ms(p1).c_str());
+    std::printf("  P2 graph (threads: 0):     %s\n", ms(p2).c_str());
+    std::string vs;
+    if (rb > 0 && p1 > 0) vs += "  = " + std::to_string(rb / p1).substr(0, 4) + " x P1";
+    if (rb > 0 && p2 > 0) vs += (vs.empty() ? "  = " : ", ") + std::to_string(rb / p2).substr(0, 4) + " x P2";
+    std::printf("  robust graph (threads: 0): %s%s%s\n", ms(rb).c_str(), vs.c_str(),
+                rb > 0 ? (rb <= 8 ? "  target <= 8 ms: met" : "  target <= 8 ms: MISSED") : "");
     std::string nodes;
     for (auto& [id, v] : g_node_ms[label + "|robust"]) nodes += "  " + id + " " + std::to_string(gf::bench::median(v)).substr(0, 5);
     std::printf("    its nodes (median process() ms):%s\n", nodes.c_str());

@@ -214,6 +214,37 @@ TEST(SkinBayes, AColourCastFromTheBackgroundMovesTheBoundWithTheLight) {
   EXPECT_EQ(cast_offset(cv::Mat::zeros(bg.size(), CV_8UC3), score, 100, prior.skin.mean), cv::Vec2d(0, 0));
 }
 
+TEST(SkinBayes, AShiftReadsThePriorWhereTheCastWouldHaveMovedTheColour) {
+  // With shift (6, -10) a pixel (cb, cr) scores what the unmoved prior gives (cb - 6, cr + 10); even shifts keep the
+  // table's 2-unit cells, so the two score images are equal byte for byte.
+  const SkinPrior prior = SkinPrior::classic();
+  cv::RNG rng(3);
+  cv::Mat ycrcb(60, 80, CV_8UC3);
+  rng.fill(ycrcb, cv::RNG::UNIFORM, cv::Scalar(60, 30, 30), cv::Scalar(230, 225, 225));
+  cv::Mat moved = ycrcb.clone();
+  for (int y = 0; y < moved.rows; ++y)
+    for (int x = 0; x < moved.cols; ++x) {
+      cv::Vec3b& v = moved.at<cv::Vec3b>(y, x);  // Y, Cr, Cb
+      v[1] = static_cast<uchar>(v[1] + 10);
+      v[2] = static_cast<uchar>(v[2] - 6);
+    }
+  AdaptParams plain, shifted;
+  shifted.shift = {6, -10};
+  cv::Mat a, b;
+  score_map(ycrcb, prior, nullptr, shifted, 0, a);
+  score_map(moved, prior, nullptr, plain, 0, b);
+  EXPECT_EQ(cv::countNonZero(a != b), 0);
+  EXPECT_GT(cv::countNonZero(a != [&] {
+              cv::Mat c;
+              score_map(ycrcb, prior, nullptr, plain, 0, c);
+              return c;
+            }()), ycrcb.total() / 4);  // and the shift does move the scores
+  // Far beyond the table, the edge cell is read (no read outside the 256 x 256 prior).
+  shifted.shift = {-400, 400};
+  score_map(ycrcb, prior, nullptr, shifted, 0, a);
+  EXPECT_EQ(a.size(), ycrcb.size());
+}
+
 TEST(SkinBayes, HysteresisKeepsWeakSkinJoinedToStrongSkin) {
   cv::Mat score(120, 160, CV_8UC1, cv::Scalar(0));
   cv::rectangle(score, cv::Rect(10, 10, 40, 40), cv::Scalar(100), cv::FILLED);  // weak, joined to strong
@@ -612,12 +643,13 @@ TEST(FaceDetect, DebiansCascadeLoadsAndFindsNoFaceInAHandScene) {
       << missing.error();
 }
 
-TEST(SkinAdaptive, MaskOfRenderedHandsAgainstTheirTruth) {
-  test::load_plugins();
-  // A histogram learned from labeled pixels (here: rendered scenes' pixel-exact masks, other persons than the test's).
+namespace {
+// A histogram learned from labeled pixels (here: rendered easy scenes' pixel-exact masks, of other persons than the
+// tests'), written to `path`.
+void write_rendered_histogram(const std::string& path) {
   synth::Options o;
   o.difficulty = synth::Difficulty::Easy;
-  synth::Renderer train(31), rr(9);
+  synth::Renderer train(31);
   std::vector<cv::Vec3b> skin, other;
   for (int p = 0; p < 6; ++p) {
     const synth::Person person = train.sample_person(o);
@@ -628,8 +660,22 @@ TEST(SkinAdaptive, MaskOfRenderedHandsAgainstTheirTruth) {
           (img.mask.at<uchar>(y, x) ? skin : other).push_back(img.bgr.at<cv::Vec3b>(y, x));
     }
   }
+  write_histogram(path, fit_histogram(skin, other), YAML::Node());
+}
+
+double mask_iou(const cv::Mat& a, const cv::Mat& b) {
+  const double uni = cv::countNonZero(a | b);
+  return uni > 0 ? cv::countNonZero(a & b) / uni : 1.0;
+}
+}  // namespace
+
+TEST(SkinAdaptive, MaskOfRenderedHandsAgainstTheirTruth) {
+  test::load_plugins();
+  synth::Options o;
+  o.difficulty = synth::Difficulty::Easy;
+  synth::Renderer rr(9);
   test::TempDir dir("robust_skin");
-  write_histogram(dir.str("skin.model"), fit_histogram(skin, other), YAML::Node());
+  write_rendered_histogram(dir.str("skin.model"));
   NodeRunner r("SkinAdaptive", "{model: '" + dir.str("skin.model") + "'}");
   ASSERT_TRUE(r.ok()) << r.error();
   double iou_sum = 0;
@@ -644,8 +690,7 @@ TEST(SkinAdaptive, MaskOfRenderedHandsAgainstTheirTruth) {
     ASSERT_TRUE(r.run().is_ok());
     const cv::Mat& m = r.last<Mask>("MASK").mask;
     ASSERT_EQ(m.size(), img.mask.size());
-    const double inter = cv::countNonZero(m & img.mask), uni = cv::countNonZero(m | img.mask);
-    iou_sum += inter / uni;
+    iou_sum += mask_iou(m, img.mask);
   }
   EXPECT_GT(iou_sum / n, 0.85);
   NodeRunner bad("SkinAdaptive", "{low: 2, high: 1}");
@@ -653,6 +698,47 @@ TEST(SkinAdaptive, MaskOfRenderedHandsAgainstTheirTruth) {
   NodeRunner nomodel("SkinAdaptive", "{model: /nonexistent/skin.model}");
   EXPECT_NE(nomodel.error().find("param 'model': /nonexistent/skin.model"), std::string::npos) << nomodel.error();
   EXPECT_NE(nomodel.error().find("gestureflow fit-skin-hist"), std::string::npos) << nomodel.error();
+}
+
+TEST(SkinAdaptive, AHandTheCastTookOutOfThePriorsSkinIsFoundUnderThePriorMovedByTheCast) {
+  test::load_plugins();
+  // Plain-wall scenes under a strong green light (blue x1.0, green x1.18, red x0.82, on the renderer's own cast
+  // step): the light hands leave the prior's skin, so no colour group starts from them; the cast hypothesis (the
+  // prior moved by the grey-world cast of the wall) finds them.
+  synth::Options o;
+  o.difficulty = synth::Difficulty::Easy;
+  synth::Renderer rr(9);
+  test::TempDir dir("robust_cast");
+  write_rendered_histogram(dir.str("skin.model"));
+  const std::string model = "model: '" + dir.str("skin.model") + "'";
+  NodeRunner with("SkinAdaptive", "{" + model + "}"), without("SkinAdaptive", "{" + model + ", cast_hypothesis: 0}");
+  ASSERT_TRUE(with.ok()) << with.error();
+  ASSERT_TRUE(without.ok()) << without.error();
+  double iou_with = 0, iou_without = 0, iou_plain = 0;
+  const int n = 10;
+  for (int i = 0; i < n; ++i) {
+    const synth::Person person = rr.sample_person(o);
+    synth::Scene scene = rr.sample_scene(person, i % 6, o);
+    const synth::Rendered plain = rr.render(scene);
+    scene.cast = cv::Vec3d(1.0, 1.18, 0.82);
+    const synth::Rendered img = rr.render(scene);
+    ASSERT_EQ(cv::countNonZero(img.mask != plain.mask), 0);
+    double iou[3];
+    int k = 0;
+    for (auto [runner, bgr] : {std::pair<NodeRunner*, cv::Mat>{&with, img.bgr}, {&without, img.bgr}, {&with, plain.bgr}}) {
+      Frame f;
+      f.bgr = bgr;
+      f.source = "scene" + std::to_string(i) + "_" + std::to_string(k);
+      runner->push("FRAME", f);
+      ASSERT_TRUE(runner->run().is_ok());
+      iou[k++] = mask_iou(runner->last<Mask>("MASK").mask, img.mask);
+    }
+    iou_with += iou[0] / n, iou_without += iou[1] / n, iou_plain += iou[2] / n;
+  }
+  EXPECT_LT(iou_without, 0.5) << "the unmoved prior should lose these hands";
+  EXPECT_GT(iou_with, 0.8);
+  EXPECT_GT(iou_with, iou_without + 0.3) << iou_with << " " << iou_without << " " << iou_plain;
+  EXPECT_GT(iou_plain, 0.85) << "the same scenes without the light";
 }
 
 TEST(SynthExtras, MasksStayPixelExactAndScenesWithoutExtrasAreUnchanged) {

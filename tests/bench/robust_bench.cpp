@@ -213,8 +213,9 @@ int main(int argc, char** argv) {
     std::printf("  P1 graph (threads: 0):     %s\n", ms(p1).c_str());
     std::printf("  P2 graph (threads: 0):     %s\n", ms(p2).c_str());
     std::string vs;
-    if (rb > 0 && p1 > 0) vs += "  = " + std::to_string(rb / p1).substr(0, 4) + " x P1";
-    if (rb > 0 && p2 > 0) vs += (vs.empty() ? "  = " : ", ") + std::to_string(rb / p2).substr(0, 4) + " x P2";
+    char r[64];
+    if (rb > 0 && p1 > 0) std::snprintf(r, sizeof r, "  = %.2f x P1", rb / p1), vs += r;
+    if (rb > 0 && p2 > 0) std::snprintf(r, sizeof r, "%s%.2f x P2", vs.empty() ? "  = " : ", ", rb / p2), vs += r;
     std::printf("  robust graph (threads: 0): %s%s%s\n", ms(rb).c_str(), vs.c_str(),
                 rb > 0 ? (rb <= 8 ? "  target <= 8 ms: met" : "  target <= 8 ms: MISSED") : "");
     std::string nodes;

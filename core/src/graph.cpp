@@ -17,6 +17,7 @@
 
 #include <time.h>
 
+#include <opencv2/core.hpp>
 #include <opencv2/core/utility.hpp>
 
 #include "gf/log.hpp"
@@ -44,6 +45,35 @@ LatencySummary summarize_latency(std::vector<float> s) {
   r.mean_us = sum / static_cast<double>(s.size());
   return r;
 }
+
+namespace {
+// OpenCV makes each of its matrix-expression operators (cv::MatOp, behind Mat::zeros, a + b, a > 0, ...) on first use,
+// under a lock, and reads the pointer without one afterwards. So the first use of one from two graph workers at once
+// is a race: ThreadSanitizer reported compare's pack_mask (Mat::zeros) on two workers, 2026-12-25. Making them all
+// once, before any worker starts, puts that first use before every other.
+void warm_opencv_expressions() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    const cv::Mat f = cv::Mat::eye(2, 2, CV_32F), g = cv::Mat::ones(2, 2, CV_32F), b = cv::Mat::zeros(2, 2, CV_8U);
+    cv::Mat r;
+    r = f + g;
+    r = f * 2.0;
+    r = f.mul(g);
+    r = f / g;
+    r = cv::abs(f);
+    r = cv::min(f, g);
+    r = cv::max(f, 1.0);
+    r = f * g;
+    r = f.t();
+    r = f.inv();
+    r = f.inv() * g;
+    r = b > 0;
+    r = b == b;
+    r = b & b;
+    r = ~b;
+  });
+}
+}  // namespace
 
 namespace {
 
@@ -913,6 +943,7 @@ struct Graph::Impl : std::enable_shared_from_this<Graph::Impl> {
   }
 
   void run_threads(int nthreads, double stall_timeout) {
+    warm_opencv_expressions();
     bool any_io = std::any_of(nodes.begin(), nodes.end(), [](const RtNode& n) { return n.io; });
     std::vector<std::thread> threads;
     // Each thread holds the state alive: a thread stuck in a node's process() may outlive run().

@@ -73,9 +73,6 @@ void warm_opencv_expressions() {
     r = ~b;
   });
 }
-}  // namespace
-
-namespace {
 
 // A node's process() times for its stats, in bounded memory: the exact samples while there are few (every short
 // run reports exact figures), then a histogram of 1%-wide bins, so a run of any length (the soak) keeps a few KB

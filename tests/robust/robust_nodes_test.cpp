@@ -11,6 +11,7 @@
 
 #include "faces.hpp"
 #include "gf/image_pool.hpp"
+#include "gf/results.hpp"
 #include "node_runner.hpp"
 #include "hand_geometry.hpp"
 #include "hand_renderer.hpp"
@@ -662,11 +663,6 @@ void write_rendered_histogram(const std::string& path) {
   }
   write_histogram(path, fit_histogram(skin, other), YAML::Node());
 }
-
-double mask_iou(const cv::Mat& a, const cv::Mat& b) {
-  const double uni = cv::countNonZero(a | b);
-  return uni > 0 ? cv::countNonZero(a & b) / uni : 1.0;
-}
 }  // namespace
 
 TEST(SkinAdaptive, MaskOfRenderedHandsAgainstTheirTruth) {
@@ -690,7 +686,7 @@ TEST(SkinAdaptive, MaskOfRenderedHandsAgainstTheirTruth) {
     ASSERT_TRUE(r.run().is_ok());
     const cv::Mat& m = r.last<Mask>("MASK").mask;
     ASSERT_EQ(m.size(), img.mask.size());
-    iou_sum += mask_iou(m, img.mask);
+    iou_sum += score_mask(m, img.mask).iou;
   }
   EXPECT_GT(iou_sum / n, 0.85);
   NodeRunner bad("SkinAdaptive", "{low: 2, high: 1}");
@@ -731,7 +727,7 @@ TEST(SkinAdaptive, AHandTheCastTookOutOfThePriorsSkinIsFoundUnderThePriorMovedBy
       f.source = "scene" + std::to_string(i) + "_" + std::to_string(k);
       runner->push("FRAME", f);
       ASSERT_TRUE(runner->run().is_ok());
-      iou[k++] = mask_iou(runner->last<Mask>("MASK").mask, img.mask);
+      iou[k++] = score_mask(runner->last<Mask>("MASK").mask, img.mask).iou;
     }
     iou_with += iou[0] / n, iou_without += iou[1] / n, iou_plain += iou[2] / n;
   }

@@ -107,7 +107,7 @@ TEST(Readme, EveryGestureflowCommandRunsAsWritten) {
     }
     if (has(cmd, "train pipelines/robust.yaml") && !has(cmd, "--opt grid=")) {
       // The full grid takes 2.5-8 min here; the coarse one is the same trainer on a quarter of the (C, gamma) points.
-      // RobustPipelines.* train with the full grid.
+      // p1_classifier_test's SVM tests run the full grid.
       cmd += " --opt grid=coarse";
       what = "short version";
     }

@@ -135,8 +135,10 @@ std::vector<std::string> logged(const std::string& log, const std::string& marke
 }  // namespace
 
 TEST(RobustPipelines, SmoothedGesturesDriveTheRobotsThroughTheirScripts) {
-  // The SVM trained on rendered scenes as robust_turtlebot.yaml says (full grid), then both robot pipelines on
-  // their scripted person (a sideways thumb in "1", a cluttered room).
+  // The SVM trained on rendered scenes as robust_turtlebot.yaml says, then both robot pipelines on their scripted
+  // person (a sideways thumb in "1", a cluttered room). The coarse grid (30 points, 57 s here) instead of the full
+  // one (110 points, 142 s; both gave the same commands, and 79.7 / 80.7% on the held-out persons): the same
+  // trainer, whose full grid p1_classifier_test's SVM tests run.
   if (gf::test::shared_data().empty()) GTEST_SKIP() << "../shared/data is absent (a user's clone): the UCI skin table is needed";
   gf::test::TempDir dir("robust_robots");
   std::string out;
@@ -148,7 +150,7 @@ TEST(RobustPipelines, SmoothedGesturesDriveTheRobotsThroughTheirScripts) {
   const std::string sets = " --set rb_skin.model=" + dir.str("skin.model") + " --set rb_skin.fit_from=" +
                            gf::test::shared_data() + "/uci-skin/Skin_NonSkin.txt --set rb_svm.model=" + dir.str("robust.model");
   ASSERT_EQ(gf::test::shell("cd " + kSrc + " && " + kCli + " train pipelines/robust_turtlebot.yaml --source dataset:" +
-                                dir.str("data/manifest.csv") + " --split person" + sets + " 2>&1",
+                                dir.str("data/manifest.csv") + " --split person --grid coarse" + sets + " 2>&1",
                             out),
             0)
       << out;

@@ -168,7 +168,7 @@ gtest_discover_tests(robot_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # The robust plugin: its model code directly, its nodes through the registry, its pipelines end to end.
 add_executable(robust_tests core/test_env.cpp io/io_env.cpp pipelines/digits_eval.cpp robust/robust_nodes_test.cpp
-  robust/robust_pipeline_test.cpp)
+  robust/robust_pipeline_test.cpp robust/landmarks_test.cpp)
 target_include_directories(robust_tests PRIVATE core io pipelines ${PROJECT_SOURCE_DIR}/plugins/robust)
 target_link_libraries(robust_tests PRIVATE gestureflow_testing gf_robust_model gestureflow_render nlohmann_json::nlohmann_json
   GTest::gtest GTest::gtest_main)

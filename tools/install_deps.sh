@@ -14,7 +14,7 @@ for a in "$@"; do
   esac
 done
 PKGS=(
-  build-essential cmake ninja-build pkg-config clang dpkg-dev
+  build-essential cmake ninja-build pkg-config clang dpkg-dev curl ca-certificates
   libopencv-dev opencv-data libyaml-cpp-dev libspdlog-dev libcli11-dev nlohmann-json3-dev
   libsvm-dev libsvm-tools libbullet-dev libdeflate-dev cyclonedds-dev cyclonedds-tools
   libgtest-dev libgmock-dev libbenchmark-dev

@@ -13,6 +13,12 @@ JOBS=${JOBS:-$(nproc)}
 case "$what" in demo|test|build) ;; *) echo "usage: $0 demo|test|build" >&2; exit 2;; esac
 
 bash tools/install_deps.sh
+# MediaPipe's hand-landmark model (npm @mediapipe/hands) for the landmark pipeline, into third_party/ (git-ignored). Without
+# a network the build and the rest go on, and its tests skip, saying so; CI must have it.
+if ! bash tools/fetch_models.sh; then
+  [ "${CI:-}" = true ] && exit 1
+  echo "quickstart: the landmark model was not fetched; the landmark pipeline and its tests need it (bash tools/fetch_models.sh)" >&2
+fi
 # CI (CI=true) builds with line tables only (-g1: file:line in backtraces and sanitizer reports, no variable info):
 # a quarter less compile time than RelWithDebInfo's -g, and the same code (GCC's output does not depend on -g).
 debug_info=()

@@ -75,6 +75,10 @@ open('garbage_svm.model', 'w').write('\x00\x01\x02 not a model at all\n')
 open('nul_svm.model', 'w').write(re.sub(r'(probA [^ ]+)', '\\1\\\\0\\\\0\\\\0', good, count=1))
 EOF
 # A pipeline that loads a model given on the command line (--set svm.model=FILE), on 3 synthetic frames.
+# HandLandmarks' network file (a TFLite FlatBuffer): one that is not, and one cut short.
+printf 'name: landmark_check\nnodes:\n  - {id: camera, type: SynthSource, params: {count: 2}, outputs: {FRAME: frames}}\n  - {id: lm, type: HandLandmarks, params: {crop: frame, model: no_such.tflite}, inputs: {FRAME: frames}, outputs: {FEATURES: f}}\n' > landmark_check.yaml
+printf 'TFL3 but not at byte 4' > text.tflite
+printf '\x20\x00\x00\x00TFL3\x00\x00\x00\x00' > cut.tflite
 printf 'name: model_check\ninclude: [pipelines/include/p1_core.yaml]\nnodes:\n  - {id: camera, type: SynthSource, params: {count: 3}, outputs: {FRAME: frames}}\n  - {id: svm, type: SvmClassifier, params: {model: good_svm.model}, inputs: {FEATURES: p1.features}, outputs: {GESTURE: g}}\n' > model_check.yaml
 
 # --- Images and datasets ------------------------------------------------------------------------------------

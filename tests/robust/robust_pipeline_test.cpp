@@ -3,6 +3,7 @@
 // the smoother and a robot.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 
 #include <nlohmann/json.hpp>
@@ -59,12 +60,16 @@ TEST(RobustPipelines, DigitsPersonSplitBeatsP1AndP2) {
   if (gf::test::shared_data().empty()) GTEST_SKIP() << "../shared/data is absent (a user's clone): real-data test skipped";
   gf::test::TempDir dir("robust_digits");
   const std::string data = gf::test::shared_data();
+  // With MediaPipe's landmark model fetched (tools/fetch_models.sh), the landmark variant runs beside them.
+  const bool landmarks = std::filesystem::exists(kSrc + "/third_party/mediapipe-hands/hand_landmark_lite.tflite");
+  if (!landmarks) std::cout << "[ SKIPPED  ] robust_landmarks: third_party/mediapipe-hands is absent (bash tools/fetch_models.sh)\n";
   std::string out;
   const int rc = gf::test::shell(
       "cd " + kSrc + " && " + kCli + " compare --dataset " + data + "/sign-language-digits/Dataset --classes 0,1,2,3,4,5 " +
           "--train-split person --retrain --grid coarse --models " + dir.str("models") + " --set rb_skin.model=" +
           dir.str("skin.model") + " --set rb_skin.fit_from=" + data + "/uci-skin/Skin_NonSkin.txt" +
-          " pipelines/robust.yaml pipelines/p1_svm.yaml pipelines/p2_rules_digits.yaml --json " + dir.str("c.json") + " 2>&1",
+          " pipelines/robust.yaml pipelines/p1_svm.yaml pipelines/p2_rules_digits.yaml" +
+          (landmarks ? " pipelines/robust_landmarks.yaml" : "") + " --json " + dir.str("c.json") + " 2>&1",
       out);
   ASSERT_EQ(rc, 0) << out;
   const json r = read_json(dir.str("c.json"));
@@ -87,6 +92,14 @@ TEST(RobustPipelines, DigitsPersonSplitBeatsP1AndP2) {
   EXPECT_TRUE(found) << r["warnings"].dump();
   EXPECT_NE(out.find("warning: " + warn), std::string::npos);
   for (auto& w : r["warnings"]) EXPECT_EQ(w.get<std::string>().find("robust never answered"), std::string::npos) << w;
+  if (landmarks) {
+    const json& lm = pipeline(r, "robust_landmarks");
+    std::cout << "digits, person split: robust_landmarks " << lm["accuracy"] << "\n";
+    EXPECT_GE(lm["accuracy"].get<double>(), 0.98);
+    const json& ml = mcnemar(r, "p1_svm", "robust_landmarks");  // the report's pairs are in the command's order
+    EXPECT_LT(ml["p_value"].get<double>(), 0.01);
+    EXPECT_GT(ml["only_b_correct"].get<int>(), ml["only_a_correct"].get<int>());
+  }
 }
 
 TEST(RobustPipelines, SyntheticScenesWithFaceWarmCastAndSidewaysThumb) {

@@ -261,7 +261,7 @@ if(GF_CLANGXX AND GF_LIBFUZZER AND GF_FUZZ_SECONDS GREATER 0)
   # and ran as a tail on a half-idle machine.
   set_tests_properties(fuzz_build PROPERTIES FIXTURES_SETUP fuzz TIMEOUT 2400 COST 10000
     ENVIRONMENT "FUZZ_BUILD_DIR=${CMAKE_BINARY_DIR}/fuzz")
-  foreach(t pipeline_yaml manifest model label_track image_decode)
+  foreach(t pipeline_yaml manifest model label_track image_decode tflite)
     add_test(NAME fuzz_${t} COMMAND bash tools/fuzz.sh ${t} ${GF_FUZZ_SECONDS} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
     set_tests_properties(fuzz_${t} PROPERTIES FIXTURES_REQUIRED fuzz TIMEOUT 900
       ENVIRONMENT "FUZZ_BUILD_DIR=${CMAKE_BINARY_DIR}/fuzz" PASS_REGULAR_EXPRESSION "executions, coverage")

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Fuzzes one of gestureflow's input parsers with libFuzzer (Debian's clang), under AddressSanitizer and
 # UndefinedBehaviorSanitizer, in the clang build it shares with tools/sanitize.sh (FUZZ_BUILD_DIR, default build-fuzz/).
-#   bash tools/fuzz.sh TARGET SECONDS     TARGET: pipeline_yaml manifest model label_track image_decode, or all
+#   bash tools/fuzz.sh TARGET SECONDS     TARGET: pipeline_yaml manifest model label_track image_decode tflite, or all
 #   bash tools/fuzz.sh --build            configure and build the targets only
 # Seeds: the repository's pipelines and golden invalid files (pipeline_yaml) and valid inputs each target writes
 # itself (GF_FUZZ_WRITE_SEEDS); the corpus grows in FUZZ_BUILD_DIR/corpus/TARGET across runs. A crash, a leak or a
@@ -11,7 +11,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 SRC=$PWD
 BUILD=${FUZZ_BUILD_DIR:-build-fuzz}
-TARGETS=(pipeline_yaml manifest model label_track image_decode)
+TARGETS=(pipeline_yaml manifest model label_track image_decode tflite)
 usage() { echo "usage: $0 TARGET SECONDS | all SECONDS | --build   (TARGET: ${TARGETS[*]})" >&2; exit 2; }
 [ $# -ge 1 ] || usage
 if ! command -v clang++ >/dev/null || ! ls /usr/lib/llvm-*/lib/clang/*/lib/linux/libclang_rt.fuzzer-x86_64.a >/dev/null 2>&1; then

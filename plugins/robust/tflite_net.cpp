@@ -228,7 +228,12 @@ bool load_tflite_bytes(const std::vector<unsigned char>& b, const std::string& n
       const bool has_opt = fb.field(op, 4) != 0;
       if (has_opt) opt = fb.table(fb.deref(fb.field(op, 4)));
       auto ob = [&](std::size_t i, int def) { return has_opt ? fb.byte_field(opt, i, def) : def; };
-      auto oint = [&](std::size_t i, int def) { return has_opt ? fb.int_field(opt, i, def) : def; };
+      // A stride, dilation or pool size: 1..64 (0 would divide by zero in the network).
+      auto oint = [&](std::size_t i, int def) {
+        const int v = has_opt ? fb.int_field(opt, i, def) : def;
+        if (v < 1 || v > 64) throw Bad(where + ": option " + std::to_string(i) + " is " + std::to_string(v) + " (1..64 is built)");
+        return v;
+      };
       const std::string lname = "op" + std::to_string(k) + "_" + tensor(oo[0]).name;
       cv::dnn::LayerParams lp;
       lp.name = lname;
@@ -252,6 +257,8 @@ bool load_tflite_bytes(const std::vector<unsigned char>& b, const std::string& n
           const std::vector<int>& s = tensor(oi[1]).shape;  // CONV_2D: O x H x W x I; DEPTHWISE: 1 x H x W x O
           if (s.size() != 4 || (code == kDepthwiseConv && s[0] != 1)) throw Bad(where + ": weights of an unexpected shape");
           const int O = code == kConv ? s[0] : s[3], H = s[1], W = s[2], I = code == kConv ? s[3] : 1;
+          (void)count(s);  // every dimension positive and the whole bounded, before the loops below
+          if (H > 64 || W > 64) throw Bad(where + ": a " + std::to_string(H) + " x " + std::to_string(W) + " kernel (up to 64 is built)");
           const int sz[] = {O, I, H, W};
           cv::Mat wt(4, sz, CV_32F);
           const float* src = w.ptr<float>();
@@ -272,7 +279,13 @@ bool load_tflite_bytes(const std::vector<unsigned char>& b, const std::string& n
           act = ob(static_cast<std::size_t>(f), kNone);
           lp.set("dilation_w", oint(static_cast<std::size_t>(f + 1), 1));
           lp.set("dilation_h", oint(static_cast<std::size_t>(f + 2), 1));
-          if (code == kDepthwiseConv) lp.set("group", O);
+          if (code == kDepthwiseConv) {
+            // One group per input channel: output channels c * multiplier ... read input channel c.
+            const std::vector<int>& is = tensor(oi[0]).shape;
+            const int C = is.size() == 4 ? is[3] : O;
+            if (C < 1 || O % C != 0) throw Bad(where + ": " + std::to_string(O) + " outputs from " + std::to_string(C) + " channels");
+            lp.set("group", C);
+          }
           lp.blobs.push_back(wt);
           const bool bias = oi.size() > 2 && oi[2] >= 0;
           lp.set("bias_term", bias);

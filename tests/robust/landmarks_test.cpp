@@ -10,11 +10,13 @@
 #include <random>
 
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "hand_landmarks_node.hpp"
 #include "io_env.hpp"
 #include "node_runner.hpp"
 #include "tflite_net.hpp"
+#include "tflite_writer.hpp"
 
 using namespace gf;
 using namespace gf::robust;
@@ -63,6 +65,91 @@ TEST(TfliteReader, RefusesWhatIsNotAModelWithTheFileAndTheReason) {
   b = {8, 0, 0, 0, 'T', 'F', 'L', '3', 0x40, 0, 0, 0};
   EXPECT_FALSE(load_tflite_bytes(b, "m.tflite", net, err));
   EXPECT_EQ(err, "m.tflite: a table at byte 8 has no vtable");
+}
+
+namespace {
+// The TF convolution (cross-correlation, zero padding), by plain OpenCV: filter2D per input and output channel,
+// summed, plus the bias; SAME padding centres the 3 x 3 kernel, VALID keeps the inner part.
+cv::Mat reference_conv(const cv::Mat& img /*CV_32FC3*/, const cv::Mat& w /*O x 3 x 3 x C*/, const cv::Mat& bias, int o, bool valid) {
+  std::vector<cv::Mat> ch;
+  cv::split(img, ch);
+  cv::Mat sum(img.size(), CV_32F, cv::Scalar(bias.at<float>(o)));
+  for (int i = 0; i < img.channels(); ++i) {
+    cv::Mat k(3, 3, CV_32F);
+    for (int y = 0; y < 3; ++y)
+      for (int x = 0; x < 3; ++x) k.at<float>(y, x) = w.at<float>(std::vector<int>{o, y, x, i}.data());
+    cv::Mat r;
+    cv::filter2D(ch[static_cast<std::size_t>(i)], r, CV_32F, k, {-1, -1}, 0, cv::BORDER_CONSTANT);
+    sum += r;
+  }
+  return valid ? sum(cv::Rect(1, 1, img.cols - 2, img.rows - 2)).clone() : sum;
+}
+}  // namespace
+
+TEST(TfliteReader, AConvolutionItBuildsMatchesOpenCVsFilter2D) {
+  // A 3 x 3 convolution of an 8 x 10 x 3 image to 2 channels, written as a TFLite file here, read back, run on
+  // OpenCV's dnn: against filter2D per channel, with SAME and VALID padding, float32 weights and float16 ones behind
+  // a DEQUANTIZE (as MediaPipe's files keep them), and a fused RELU6.
+  cv::RNG rng(5);
+  cv::Mat img(8, 10, CV_32FC3);
+  rng.fill(img, cv::RNG::UNIFORM, -1, 1);
+  const int sz[] = {2, 3, 3, 3};
+  cv::Mat w(4, sz, CV_32F), bias(1, 2, CV_32F);
+  rng.fill(w, cv::RNG::UNIFORM, -1, 1);
+  bias.at<float>(0) = 0.25f;
+  bias.at<float>(1) = -0.5f;
+  cv::Mat w16;  // the values float16 can hold, for the DEQUANTIZE case
+  w.convertTo(w16, CV_16F);
+  cv::Mat wr;
+  w16.convertTo(wr, CV_32F);
+  for (bool fp16 : {false, true})
+    for (int padding : {0, 1})
+      for (int act : {0, 3}) {
+        SCOPED_TRACE("fp16 " + std::to_string(fp16) + ", padding " + std::to_string(padding) + ", activation " + std::to_string(act));
+        const auto bytes = gf::test::tflite::conv_model(8, 10, 3, fp16 ? wr : w, bias, 1, padding, act, fp16);
+        TfliteNet net;
+        std::string err;
+        ASSERT_TRUE(load_tflite_bytes(bytes, "conv.tflite", net, err)) << err;
+        EXPECT_EQ(net.operators, fp16 ? 2 : 1);
+        net.net.setInput(cv::dnn::blobFromImage(img, 1.0, {}, {}, false, false));
+        std::vector<cv::Mat> out;
+        net.net.forward(out, net.output_layers);
+        ASSERT_EQ(out.size(), 1u);
+        ASSERT_EQ(out[0].dims, 4);
+        ASSERT_EQ(out[0].size[1], 2);
+        for (int o = 0; o < 2; ++o) {
+          cv::Mat want = reference_conv(img, fp16 ? wr : w, bias, o, padding == 1);
+          if (act == 3) want = cv::min(cv::max(want, 0), 6);
+          const cv::Mat got(out[0].size[2], out[0].size[3], CV_32F, out[0].ptr<float>(0, o));
+          ASSERT_EQ(got.size(), want.size());
+          EXPECT_LT(cv::norm(got, want, cv::NORM_INF), 1e-4) << "channel " << o;
+        }
+      }
+  // Stride 2 with SAME padding pads TF's way (the extra row and column at the bottom and right): output (y, x) is
+  // the kernel centred on input (2y + 1, 2x + 1).
+  {
+    const auto bytes = gf::test::tflite::conv_model(8, 10, 3, w, bias, 2, 0, 0, false);
+    TfliteNet net;
+    std::string err;
+    ASSERT_TRUE(load_tflite_bytes(bytes, "stride2.tflite", net, err)) << err;
+    net.net.setInput(cv::dnn::blobFromImage(img, 1.0, {}, {}, false, false));
+    std::vector<cv::Mat> out;
+    net.net.forward(out, net.output_layers);
+    ASSERT_EQ(out[0].size[2], 4);
+    ASSERT_EQ(out[0].size[3], 5);
+    for (int o = 0; o < 2; ++o) {
+      const cv::Mat full = reference_conv(img, w, bias, o, false);
+      const cv::Mat got(4, 5, CV_32F, out[0].ptr<float>(0, o));
+      for (int y = 0; y < 4; ++y)
+        for (int x = 0; x < 5; ++x) EXPECT_NEAR(got.at<float>(y, x), full.at<float>(2 * y + 1, 2 * x + 1), 1e-4) << o << " " << y << " " << x;
+    }
+  }
+  // A stride of 0 would divide by zero in the network: refused by name.
+  const auto zero = gf::test::tflite::conv_model(8, 10, 3, w, bias, 0, 0, 0, false);
+  TfliteNet net;
+  std::string err;
+  EXPECT_FALSE(load_tflite_bytes(zero, "stride0.tflite", net, err));
+  EXPECT_EQ(err, "stride0.tflite: operator 0 (CONV_2D): option 1 is 0 (1..64 is built)");
 }
 
 TEST(TfliteReader, ReadsTheLandmarkModelAndNamesAnOperatorItDoesNotBuild) {

@@ -181,8 +181,14 @@ bool load_tflite_bytes(const std::vector<unsigned char>& b, const std::string& n
     // Constant data, as float32 in the file's layout.
     std::map<int, cv::Mat> consts;
     auto constant = [&](int i, const std::string& what) -> cv::Mat {
-      if (auto it = consts.find(i); it != consts.end()) return it->second;
       const Tensor& t = tensor(i);
+      if (auto it = consts.find(i); it != consts.end()) {
+        // A DEQUANTIZE's output: its own shape must hold what its input held.
+        if (it->second.total() != static_cast<std::size_t>(count(t.shape)))
+          throw Bad(what + " (tensor '" + t.name + "') has " + std::to_string(count(t.shape)) + " values in its shape but " +
+                    std::to_string(it->second.total()) + " from its DEQUANTIZE");
+        return it->second;
+      }
       if (t.buffer == 0 || t.buffer >= buffers.size()) throw Bad(what + " (tensor '" + t.name + "') is not a constant");
       const Flat::Table buf = fb.table(fb.deref(buffers[t.buffer]));
       auto [at, n] = fb.bytes(buf, 0);
@@ -289,7 +295,11 @@ bool load_tflite_bytes(const std::vector<unsigned char>& b, const std::string& n
           lp.blobs.push_back(wt);
           const bool bias = oi.size() > 2 && oi[2] >= 0;
           lp.set("bias_term", bias);
-          if (bias) lp.blobs.push_back(constant(oi[2], where + "'s bias").reshape(1, 1));
+          if (bias) {
+            const cv::Mat bv = constant(oi[2], where + "'s bias");
+            if (bv.total() != static_cast<std::size_t>(O)) throw Bad(where + ": " + std::to_string(bv.total()) + " biases for " + std::to_string(O) + " outputs");
+            lp.blobs.push_back(bv.reshape(1, 1));
+          }
           add("Convolution", {oi[0]});
           break;
         }
@@ -332,7 +342,11 @@ bool load_tflite_bytes(const std::vector<unsigned char>& b, const std::string& n
           lp.blobs.push_back(w.reshape(1, s[0]));
           const bool bias = oi.size() > 2 && oi[2] >= 0;
           lp.set("bias_term", bias);
-          if (bias) lp.blobs.push_back(constant(oi[2], where + "'s bias").reshape(1, 1));
+          if (bias) {
+            const cv::Mat bv = constant(oi[2], where + "'s bias");
+            if (bv.total() != static_cast<std::size_t>(s[0])) throw Bad(where + ": " + std::to_string(bv.total()) + " biases for " + std::to_string(s[0]) + " outputs");
+            lp.blobs.push_back(bv.reshape(1, 1));
+          }
           act = ob(0, kNone);
           add("InnerProduct", {oi[0]});
           break;

@@ -144,6 +144,15 @@ TEST(TfliteReader, AConvolutionItBuildsMatchesOpenCVsFilter2D) {
         for (int x = 0; x < 5; ++x) EXPECT_NEAR(got.at<float>(y, x), full.at<float>(2 * y + 1, 2 * x + 1), 1e-4) << o << " " << y << " " << x;
     }
   }
+  // Found by fuzzing (fuzz_tflite): a DEQUANTIZE whose output claims more values than its input holds made the
+  // weights' reordering read past them. Refused now.
+  {
+    const auto bytes = gf::test::tflite::conv_model(8, 10, 3, wr, bias, 1, 0, 0, true, {2, 3, 3, 9});
+    TfliteNet net;
+    std::string err;
+    EXPECT_FALSE(load_tflite_bytes(bytes, "dq.tflite", net, err));
+    EXPECT_EQ(err, "dq.tflite: operator 1 (CONV_2D)'s weights (tensor 'weights_f32') has 162 values in its shape but 54 from its DEQUANTIZE");
+  }
   // A stride of 0 would divide by zero in the network: refused by name.
   const auto zero = gf::test::tflite::conv_model(8, 10, 3, w, bias, 0, 0, 0, false);
   TfliteNet net;

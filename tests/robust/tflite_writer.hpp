@@ -101,9 +101,10 @@ inline std::vector<unsigned char> raw(const cv::Mat& m) {  // a continuous Mat's
 
 // A model: `input` (1 x H x W x C float32) -> CONV_2D with `weights` (O x KH x KW x C, float32 or, with fp16, float16
 // behind a DEQUANTIZE), `bias` (O), `stride`, SAME (0) or VALID (1) padding, a fused activation (0 none, 1 RELU,
-// 3 RELU6) -> output.
+// 3 RELU6) -> output. `dequantized_shape` gives the DEQUANTIZE's output another shape (a corrupted file).
 inline std::vector<unsigned char> conv_model(int h, int w, int c, const cv::Mat& weights /*O x KH x KW x C, CV_32F*/,
-                                             const cv::Mat& bias, int stride, int padding, int activation, bool fp16) {
+                                             const cv::Mat& bias, int stride, int padding, int activation, bool fp16,
+                                             std::vector<int> dequantized_shape = {}) {
   const int o = weights.size[0], kh = weights.size[1], kw = weights.size[2];
   auto tensor = [](std::vector<int> shape, int type, int buffer, const std::string& name) {
     return table({ref(ints(std::move(shape))), byte(type), int32(buffer), ref(str(name))});
@@ -115,7 +116,7 @@ inline std::vector<unsigned char> conv_model(int h, int w, int c, const cv::Mat&
   std::vector<Ref> ops;
   int wt = 1;
   if (fp16) {
-    ts.push_back(tensor({o, kh, kw, c}, 0, 0, "weights_f32"));
+    ts.push_back(tensor(dequantized_shape.empty() ? std::vector<int>{o, kh, kw, c} : dequantized_shape, 0, 0, "weights_f32"));
     wt = 4;
     ops.push_back(table({int32(1), ref(ints({1})), ref(ints({4}))}));  // DEQUANTIZE
   }

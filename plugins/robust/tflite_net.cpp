@@ -209,6 +209,7 @@ bool load_tflite_bytes(const std::vector<unsigned char>& b, const std::string& n
     const Tensor& input = tensor(ins[0]);
     if (input.shape.size() != 4 || input.shape[0] != 1 || input.type != kFloat32)
       throw Bad("the input '" + input.name + "' is not a float32 1 x H x W x C image");
+    (void)count(input.shape);  // each dimension 1..2^24, the whole bounded
     TfliteNet net;
     net.input = {input.name, input.shape};
     net.net.setInputsNames({"input"});

@@ -45,7 +45,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return 0;
   }
   const auto& s = net.input.shape;
-  if (s.size() == 4 && s[1] * s[2] * s[3] <= 4096) {
+  if (s.size() == 4 && 1LL * s[1] * s[2] * s[3] <= 4096) {  // (the reader bounds each dimension to 1..2^24)
     try {
       const int shape[] = {1, s[3], s[1], s[2]};
       net.net.setInput(cv::Mat(4, shape, CV_32F, cv::Scalar(0)));

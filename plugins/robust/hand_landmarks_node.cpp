@@ -30,24 +30,29 @@ const ParamSchema<HandLandmarksParams>& HandLandmarksParams::schema() {
   return s;
 }
 
-Landmarks run_landmarks(TfliteNet& net, const cv::Mat& bgr_crop) {
+bool find_landmark_outputs(const TfliteNet& net, LandmarkOutputs& out) {
+  out = {};
+  for (std::size_t i = 0; i < net.outputs.size(); ++i) {
+    long long n = 1;
+    for (int d : net.outputs[i].shape) n *= d;
+    const int k = static_cast<int>(i);
+    if (n == 3 * kPoints && out.points < 0) out.points = k;
+    else if (n == 1 && out.presence < 0) out.presence = k;
+    else if (n == 1 && out.handedness < 0) out.handedness = k;
+  }
+  return out.points >= 0 && out.presence >= 0 && out.handedness >= 0;
+}
+
+Landmarks run_landmarks(TfliteNet& net, const LandmarkOutputs& outputs, const cv::Mat& bgr_crop) {
   cv::Mat blob = cv::dnn::blobFromImage(bgr_crop, 1.0 / 255, cv::Size(kSide, kSide), cv::Scalar(), /*swapRB=*/true, false);
   net.net.setInput(blob);
   std::vector<cv::Mat> out;
   net.net.forward(out, net.output_layers);
   Landmarks l;
-  // Outputs by their sizes: 63 (image landmarks; the first such output), 1 (hand flag), 1 (handedness), 63 (world).
-  bool have_points = false;
-  int scalars = 0;
-  for (auto& m : out) {
-    const float* v = m.ptr<float>();
-    if (m.total() == 3 * kPoints && !have_points) {
-      for (int i = 0; i < kPoints; ++i) l.points.emplace_back(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
-      have_points = true;
-    } else if (m.total() == 1) {
-      (scalars++ == 0 ? l.presence : l.handedness) = v[0];
-    }
-  }
+  const float* v = out[static_cast<std::size_t>(outputs.points)].ptr<float>();
+  for (int i = 0; i < kPoints; ++i) l.points.emplace_back(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
+  l.presence = out[static_cast<std::size_t>(outputs.presence)].ptr<float>()[0];
+  l.handedness = out[static_cast<std::size_t>(outputs.handedness)].ptr<float>()[0];
   return l;
 }
 
@@ -98,14 +103,7 @@ Status HandLandmarksNode::open(const Params& params) {
   }
   if (net_.input.shape != std::vector<int>{1, kSide, kSide, 3})
     return Status::error("param 'model': " + p_.model + ": the input is not 1 x 224 x 224 x 3 (not a hand-landmark model)");
-  int points = 0, scalars = 0;
-  for (auto& o : net_.outputs) {
-    int n = 1;
-    for (int d : o.shape) n *= d;
-    points += n == 3 * kPoints;
-    scalars += n == 1;
-  }
-  if (points < 1 || scalars < 2)
+  if (!find_landmark_outputs(net_, outputs_))
     return Status::error("param 'model': " + p_.model + ": no 63-value landmark output with a hand flag and handedness (not a hand-landmark model)");
   net_.net.setPreferableBackend(cv::dnn::DNN_BACKEND_OPENCV);
   net_.net.setPreferableTarget(cv::dnn::DNN_TARGET_CPU);
@@ -128,8 +126,8 @@ Status HandLandmarksNode::process(ProcessContext& ctx) {
     if (!r.reject_reason.empty()) return reject(r.reject_reason);
     if (r.regions.size() <= idx) return reject("no_hand");
   }
-  if (p_.crop == "palm" && (!ctx.has(kPoses) || ctx.in(kPoses).hands.size() <= idx)) return reject("no_hand");
   if (p_.crop == "palm") {
+    if (!ctx.has(kPoses) || ctx.in(kPoses).hands.size() <= idx) return reject("no_hand");
     const HandPose& pose = ctx.in(kPoses).hands[idx];
     const double r = std::max(1.0, pose.radius), side = p_.scale * r;
     const cv::Point2d c = pose.palm - pose.arm_dir * (p_.shift * r);
@@ -156,8 +154,7 @@ Status HandLandmarksNode::process(ProcessContext& ctx) {
     cv::dilate(mask_crop_, mask_crop_, k);
     crop_.setTo(cv::Scalar::all(0), mask_crop_ == 0);
   }
-  Landmarks l = run_landmarks(net_, crop_);  // on as many OpenCV threads as the runtime leaves (share_cores_with_opencv)
-  if (l.points.size() != kPoints) return Status::error("the landmark model gave no 63-value output");
+  const Landmarks l = run_landmarks(net_, outputs_, crop_);  // on the OpenCV threads the runtime leaves (share_cores_with_opencv)
   if (l.presence < p_.min_presence) return reject("no_hand");
   // Back to image px.
   cv::Matx23d back;

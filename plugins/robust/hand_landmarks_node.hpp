@@ -43,8 +43,15 @@ struct Landmarks {
   double handedness = 0;
 };
 
-/// Runs the landmark model (input 1 x 224 x 224 x 3; outputs 63 landmarks, hand flag, handedness, ...) on a BGR crop.
-Landmarks run_landmarks(TfliteNet& net, const cv::Mat& bgr_crop);
+/// Which of a network's outputs are the landmark model's: the first of 63 values (the image landmarks), then the first
+/// two single values (the hand flag, handedness).
+struct LandmarkOutputs {
+  int points = -1, presence = -1, handedness = -1;
+};
+/// Finds them by their sizes; false when the network has no such outputs (not a hand-landmark model).
+bool find_landmark_outputs(const TfliteNet& net, LandmarkOutputs& out);
+/// Runs the landmark model (input 1 x 224 x 224 x 3) on a BGR crop.
+Landmarks run_landmarks(TfliteNet& net, const LandmarkOutputs& outputs, const cv::Mat& bgr_crop);
 /// The features of 21 landmarks (image px): see the header comment. Empty when the wrist and the middle finger's base coincide.
 Features landmark_features(const std::vector<cv::Point3f>& image_points, double presence, double handedness);
 
@@ -62,6 +69,7 @@ class HandLandmarksNode : public Node {
  private:
   HandLandmarksParams p_;
   TfliteNet net_;
+  LandmarkOutputs outputs_;
   cv::Mat crop_, mask_crop_;
 };
 

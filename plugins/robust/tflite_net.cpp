@@ -260,11 +260,10 @@ bool load_tflite_bytes(const std::vector<unsigned char>& b, const std::string& n
         case kConv:
         case kDepthwiseConv: {
           if (oi.size() < 2) throw Bad(where + ": no weights");
-          const cv::Mat w = constant(oi[1], where + "'s weights");
+          const cv::Mat w = constant(oi[1], where + "'s weights");  // holds exactly count(s) values, each dimension >= 1
           const std::vector<int>& s = tensor(oi[1]).shape;  // CONV_2D: O x H x W x I; DEPTHWISE: 1 x H x W x O
           if (s.size() != 4 || (code == kDepthwiseConv && s[0] != 1)) throw Bad(where + ": weights of an unexpected shape");
           const int O = code == kConv ? s[0] : s[3], H = s[1], W = s[2], I = code == kConv ? s[3] : 1;
-          (void)count(s);  // every dimension positive and the whole bounded, before the loops below
           if (H > 64 || W > 64) throw Bad(where + ": a " + std::to_string(H) + " x " + std::to_string(W) + " kernel (up to 64 is built)");
           const int sz[] = {O, I, H, W};
           cv::Mat wt(4, sz, CV_32F);

@@ -6,7 +6,6 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <random>
 
 #include <opencv2/imgcodecs.hpp>
@@ -30,11 +29,6 @@ const std::string kLite = kModels + "hand_landmark_lite.tflite";
 bool have_model() { return std::filesystem::exists(kLite); }
 #define NEEDS_MODEL()                                                                                                   \
   if (!have_model()) GTEST_SKIP() << kLite << " is absent: bash tools/fetch_models.sh fetches it (npm @mediapipe/hands)"
-
-std::vector<unsigned char> read_all(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
-}
 
 // Fingers a rule reads off 21 landmarks (image px): a finger is up when its tip is farther from the wrist than its
 // middle joint (by a tenth); the thumb when its tip is farther from the little finger's base than its last joint and
@@ -184,7 +178,8 @@ TEST(TfliteReader, ReadsTheLandmarkModelAndNamesAnOperatorItDoesNotBuild) {
 
 TEST(TfliteReader, TruncatedAndCorruptedCopiesGiveAnErrorNeverACrash) {
   NEEDS_MODEL();
-  const std::vector<unsigned char> whole = read_all(kLite);
+  const std::string file = test::read_file(kLite);
+  const std::vector<unsigned char> whole(file.begin(), file.end());
   ASSERT_GT(whole.size(), 100000u);
   TfliteNet net;
   std::string err;
